@@ -8,9 +8,11 @@
 
 mod box2;
 mod circle;
+pub mod outline;
 
 pub use box2::Box2;
 pub use circle::Circle;
+pub use outline::{Outline, OutlineError, PolygonWithHoles};
 
 use crate::geometry::{Aabb2, DVec2};
 
