@@ -4,13 +4,13 @@
 //! the same scenario and seed.
 
 use crate::error::GrainpackError;
-use crate::scenario::{DomainSpec, Format, MethodSpec, Scenario};
+use crate::scenario::{DomainSpec, Format, MethodSpec, PolygonSource, Scenario};
 use crate::writers::{self, PackingView};
-use grainpack_core::domain::{Box2, Circle, Domain2};
-use grainpack_core::pack2d::{pack_advancing_front, Packing2};
+use grainpack_core::domain::{Box2, Circle, Domain2, Outline, PolygonDomain};
+use grainpack_core::pack2d::{pack_components, AfStats, ComponentResult, Packing2, MIN_COMPONENT_PARTICLES};
 use grainpack_core::progress::Progress;
 use grainpack_core::psd::{fidelity, Psd};
-use grainpack_core::{metrics, rng_from_seed, DVec2};
+use grainpack_core::{metrics, DVec2};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -54,6 +54,8 @@ pub struct RunOutput {
     pub coordination: Vec<u32>,
     /// 2D: the void polygons of the contact mesh as vertex loops.
     pub polygons: Option<Vec<Vec<u32>>>,
+    /// Connected component of each particle, when the container has several.
+    pub component: Option<Vec<u32>>,
     /// Bounding box of the container.
     pub bounds: ([f64; 3], [f64; 3]),
     /// Everything `metrics.json` holds.
@@ -71,7 +73,7 @@ impl RunOutput {
             radii: &self.radii,
             contacts: &self.contacts,
             coordination: &self.coordination,
-            component: None,
+            component: self.component.as_deref(),
             polygons: self.polygons.as_deref(),
             density: 2500.0,
             bounds: self.bounds,
@@ -79,7 +81,9 @@ impl RunOutput {
     }
 }
 
-/// Build a 2D domain from its specification.
+/// Build a 2D domain from its specification. Polygons and images come back whole (all
+/// their components in one distance field); the advancing front splits them with
+/// [`PolygonDomain::components`].
 pub fn build_domain_2d(scenario: &Scenario) -> Result<Box<dyn Domain2>, GrainpackError> {
     let file = scenario.display_file();
     let core = |e| GrainpackError::core(&file, e);
@@ -90,12 +94,51 @@ pub fn build_domain_2d(scenario: &Scenario) -> Result<Box<dyn Domain2>, Grainpac
         DomainSpec::Circle { center, radius } => {
             Ok(Box::new(Circle::new(DVec2::new(center[0], center[1]), *radius).map_err(core)?))
         }
+        DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => Ok(Box::new(build_polygon_domain(scenario)?)),
         other => Err(GrainpackError::unsupported(
             &file,
             "domain.type",
-            format!("domain type '{}' is not available in this version of grainpack yet (2D: box, circle)", other.type_name()),
+            format!("domain type '{}' is a 3D container; 2D packings take box, circle, polygon or image", other.type_name()),
         )),
     }
+}
+
+/// The smallest radius any 2D packer of the scenario may place (BS and densification
+/// may go below the distribution's minimum).
+fn smallest_radius(scenario: &Scenario, psd: &Psd) -> f64 {
+    let mut r = psd.r_min();
+    if let MethodSpec::AdvancingFront(a) = &scenario.method {
+        for x in [a.boundary_min_radius, a.densify.and_then(|d| d.boundary_min_radius)].into_iter().flatten() {
+            r = r.min(x);
+        }
+    }
+    r
+}
+
+/// The polygon or image container of a scenario, with its distance field.
+pub fn build_polygon_domain(scenario: &Scenario) -> Result<PolygonDomain, GrainpackError> {
+    let file = scenario.display_file();
+    let outline = match &scenario.domain.spec {
+        DomainSpec::Polygon { source: PolygonSource::Rings(rings), scale } => {
+            let pts = |r: &Vec<[f64; 2]>| r.iter().map(|p| DVec2::new(p[0], p[1]) * *scale).collect::<Vec<_>>();
+            let mut o = Outline::single(pts(&rings[0]), rings[1..].iter().map(pts).collect());
+            o.normalize();
+            o.validate().map_err(|e| GrainpackError::unsupported(&file, "domain.rings", e.to_string()))?;
+            o
+        }
+        DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => {
+            return Err(GrainpackError::unsupported(
+                &file,
+                "domain.file",
+                "polygon and image files are not readable in this version of grainpack yet (give domain.rings)".into(),
+            ))
+        }
+        other => {
+            return Err(GrainpackError::unsupported(&file, "domain.type", format!("'{}' is not a polygon", other.type_name())))
+        }
+    };
+    let psd = Psd::new(scenario.radii.clone(), 2).map_err(|e| GrainpackError::core(&file, e))?;
+    PolygonDomain::new(outline, smallest_radius(scenario, &psd), psd.r_max()).map_err(|e| GrainpackError::core(&file, e))
 }
 
 /// Run a scenario: pack, measure, and return everything (nothing is written here).
@@ -117,24 +160,94 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
                 return Err(GrainpackError::unsupported(&file, "method.algorithm", "advancing-front packs disks (dimension = 2)".into()));
             }
             let t_setup = Instant::now();
-            let domain = build_domain_2d(scenario)?;
+            let (whole, field): (Box<dyn Domain2>, Option<PolygonDomain>) = match &scenario.domain.spec {
+                DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => {
+                    let pd = build_polygon_domain(scenario)?;
+                    (Box::new(pd.clone()), Some(pd))
+                }
+                _ => (build_domain_2d(scenario)?, None),
+            };
+            let components: Vec<Box<dyn Domain2>> = match &field {
+                Some(pd) => pd
+                    .components()
+                    .map_err(|e| GrainpackError::core(&file, e))?
+                    .into_iter()
+                    .map(|c| Box::new(c) as Box<dyn Domain2>)
+                    .collect(),
+                None => vec![build_domain_2d(scenario)?],
+            };
             let setup_s = t_setup.elapsed().as_secs_f64();
-            let mut rng = rng_from_seed(scenario.seed);
+            // a seed position belongs to the component that contains it
+            let mut per_params = vec![params.clone(); components.len()];
+            if let Some(sp) = params.seed_position {
+                let home = components.iter().position(|c| c.signed_distance(sp) > 0.0).ok_or_else(|| {
+                    GrainpackError::unsupported(&file, "domain.seed_position", format!("[{}, {}] is outside the container", sp.x, sp.y))
+                })?;
+                for (k, p) in per_params.iter_mut().enumerate() {
+                    if k != home {
+                        p.seed_position = None;
+                    }
+                }
+            }
+            let refs: Vec<&dyn Domain2> = components.iter().map(|c| c.as_ref()).collect();
             let t_pack = Instant::now();
-            let packing = pack_advancing_front(domain.as_ref(), &psd, params, &mut rng, progress)
+            let results = pack_components(&refs, &per_params, &psd, scenario.seed, progress)
                 .map_err(|e| GrainpackError::core(&file, e))?;
             let pack_s = t_pack.elapsed().as_secs_f64();
+            let mut packed = Vec::new();
+            let mut too_small = Vec::new();
+            for (k, r) in results.into_iter().enumerate() {
+                match r {
+                    ComponentResult::Packed(p) => packed.push((k as u32, p)),
+                    ComponentResult::TooSmall(why) => too_small.push((k, why)),
+                }
+            }
+            if packed.is_empty() {
+                let why = too_small.first().map(|(_, w)| w.clone()).unwrap_or_default();
+                let largest = refs.iter().map(|c| c.area()).fold(0.0, f64::max);
+                return Err(GrainpackError::core(
+                    &file,
+                    grainpack_core::CoreError::Domain(format!(
+                        "no component of the container can hold {MIN_COMPONENT_PARTICLES} particles of the size distribution \
+                         ({} component(s), the largest of area {largest}; {why})",
+                        refs.len()
+                    )),
+                ));
+            }
             let t_metrics = Instant::now();
-            let mut out = measure_2d(scenario, domain.as_ref(), &psd, &packing, params.contact_tolerance);
+            let mut out = measure_2d(scenario, whole.as_ref(), &psd, &packed, params.contact_tolerance);
             let metrics_s = t_metrics.elapsed().as_secs_f64();
+            let mut stats = AfStats::default();
+            for (_, p) in &packed {
+                stats.accumulate(&p.stats);
+            }
+            if let Some(pd) = &field {
+                let fs = pd.field_stats();
+                out.metrics["domain"]["components"] = json!(refs.len());
+                out.metrics["domain"]["components_packed"] = json!(packed.len());
+                out.metrics["domain"]["components_too_small"] = json!(too_small.len());
+                out.metrics["domain"]["holes"] = json!(pd.hole_count());
+                out.metrics["domain"]["segments"] = json!(pd.segments().len());
+                out.metrics["distance_field"] = json!({
+                    "nodes": fs.nodes,
+                    "leaves": { "outer": fs.leaves_outer, "far": fs.leaves_far, "affine": fs.leaves_affine, "exact": fs.leaves_exact },
+                    "candidates": fs.candidates,
+                    "depth": fs.depth,
+                    "max_level": fs.max_level,
+                    "exact_samples": fs.exact_samples,
+                    "build_s": fs.build_s,
+                    "memory_bytes": pd.memory_bytes(),
+                    "exact_band": grainpack_core::domain::EXACT_BAND_RADII * psd.r_max(),
+                });
+            }
             let times = json!({
                 "total": t_total.elapsed().as_secs_f64(),
                 "setup": setup_s,
                 "packing": pack_s,
-                "generation": packing.stats.generation_s,
-                "relocation": packing.stats.relocation_s,
-                "boundary": packing.stats.boundary_s,
-                "densify": packing.stats.densify_s,
+                "generation": stats.generation_s,
+                "relocation": stats.relocation_s,
+                "boundary": stats.boundary_s,
+                "densify": stats.densify_s,
                 "metrics": metrics_s,
             });
             out.metrics["time_s"] = times;
@@ -148,33 +261,54 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
     }
 }
 
-fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, p: &Packing2, contact_rel: f64) -> RunOutput {
-    let n = p.centers.len();
-    let contacts = metrics::contacts_2d(&p.centers, &p.radii, contact_rel);
+fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, parts: &[(u32, Packing2)], contact_rel: f64) -> RunOutput {
+    let n: usize = parts.iter().map(|(_, p)| p.centers.len()).sum();
+    let mut centers = Vec::with_capacity(n);
+    let mut radii = Vec::with_capacity(n);
+    let mut component = Vec::with_capacity(n);
+    let mut contacts = Vec::new();
+    let mut polygons: Vec<Vec<u32>> = Vec::new();
+    let mut sides_count: std::collections::BTreeMap<usize, usize> = Default::default();
+    let mut porosity_sum = 0.0;
+    let mut mesh_bytes = 0;
+    let mut stats = AfStats::default();
+    let mut partial = false;
+    for (k, p) in parts {
+        let off = centers.len() as u32;
+        centers.extend_from_slice(&p.centers);
+        radii.extend_from_slice(&p.radii);
+        component.extend(std::iter::repeat_n(*k, p.centers.len()));
+        contacts.extend(metrics::contacts_2d(&p.centers, &p.radii, contact_rel).into_iter().map(|(a, b)| (a + off, b + off)));
+        for (s, c) in p.mesh.polygon_sides() {
+            *sides_count.entry(s).or_insert(0) += c;
+        }
+        for (_, f) in p.mesh.faces() {
+            polygons.push(f.verts.iter().map(|v| v + off).collect());
+            porosity_sum += f.porosity();
+        }
+        mesh_bytes += p.mesh.memory_bytes();
+        stats.accumulate(&p.stats);
+        partial |= p.partial;
+    }
     let (z, per) = metrics::coordination(n, &contacts);
-    let fabric = metrics::fabric_eigenvalues_2d(&p.centers, &contacts);
-    let angles = metrics::contact_angle_histogram_2d(&p.centers, &contacts, 36);
-    let overlap = metrics::overlap_stats_2d(&p.centers, &p.radii);
+    let fabric = metrics::fabric_eigenvalues_2d(&centers, &contacts);
+    let angles = metrics::contact_angle_histogram_2d(&centers, &contacts, 36);
+    let overlap = metrics::overlap_stats_2d(&centers, &radii);
     let area = domain.area();
-    let density = metrics::density_2d(&p.radii, area);
-    let fid = fidelity(psd, &p.radii);
+    let density = metrics::density_2d(&radii, area);
+    let fid = fidelity(psd, &radii);
     let mut sides = Map::new();
-    for (k, v) in p.mesh.polygon_sides() {
+    for (k, v) in sides_count {
         sides.insert(k.to_string(), json!(v));
     }
-    let polygons: Vec<Vec<u32>> = p.mesh.faces().map(|(_, f)| f.verts.clone()).collect();
-    let mean_porosity = if polygons.is_empty() {
-        0.0
-    } else {
-        p.mesh.faces().map(|(_, f)| f.porosity()).sum::<f64>() / polygons.len() as f64
-    };
-    let (rmin, rmax, rmean) = radius_summary(&p.radii);
-    let densify = if p.stats.pre_densify_n > 0 {
-        let below = p.radii.iter().filter(|&&r| r < psd.r_min()).count();
+    let mean_porosity = if polygons.is_empty() { 0.0 } else { porosity_sum / polygons.len() as f64 };
+    let (rmin, rmax, rmean) = radius_summary(&radii);
+    let densify = if stats.pre_densify_n > 0 {
+        let below = radii.iter().filter(|&&r| r < psd.r_min()).count();
         json!({
-            "particles_before": p.stats.pre_densify_n,
-            "particles_added": n as u64 - p.stats.pre_densify_n,
-            "mean_radius_before": p.stats.pre_densify_mean_radius,
+            "particles_before": stats.pre_densify_n,
+            "particles_added": n as u64 - stats.pre_densify_n,
+            "mean_radius_before": stats.pre_densify_mean_radius,
             "mean_radius_after": rmean,
             "fraction_below_psd_min": below as f64 / n.max(1) as f64,
         })
@@ -188,9 +322,9 @@ fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, p: &Packing2
         "seed": scenario.seed,
         "algorithm": "advancing-front",
         "variant": match &scenario.method { MethodSpec::AdvancingFront(a) => a.variant.name(), _ => "" },
-        "partial": p.partial,
+        "partial": partial,
         "n": n,
-        "domain": { "type": domain.kind(), "area": area },
+        "domain": { "type": scenario.domain.spec.type_name(), "area": area },
         "density": density,
         "porosity": 1.0 - density,
         "coordination": z,
@@ -204,35 +338,37 @@ fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, p: &Packing2
         "polygons": sides,
         "polygon_count": polygons.len(),
         "polygon_mean_porosity": mean_porosity,
-        "relocations": p.stats.relocations,
-        "rollbacks": p.stats.rollbacks,
-        "queue_sizes": { "prev": p.stats.queue_prev, "new": p.stats.queue_new, "prev_max": p.stats.queue_prev_max },
+        "relocations": stats.relocations,
+        "rollbacks": stats.rollbacks,
+        "queue_sizes": { "prev": stats.queue_prev, "new": stats.queue_new, "prev_max": stats.queue_prev_max },
         "densify": densify,
         "insertions": {
-            "holes": p.stats.hole_insertions,
-            "boundary": p.stats.boundary_insertions,
-            "densify_holes": p.stats.densify_hole_insertions,
-            "densify_boundary": p.stats.densify_boundary_insertions,
+            "holes": stats.hole_insertions,
+            "boundary": stats.boundary_insertions,
+            "densify_holes": stats.densify_hole_insertions,
+            "densify_boundary": stats.densify_boundary_insertions,
         },
         "front": {
-            "iterations": p.stats.iterations,
-            "rejected_radii": p.stats.rejected_radii,
-            "front_removals": p.stats.front_removals,
-            "inside_insertions": p.stats.inside_insertions,
+            "iterations": stats.iterations,
+            "rejected_radii": stats.rejected_radii,
+            "front_removals": stats.front_removals,
+            "inside_insertions": stats.inside_insertions,
         },
-        "memory_bytes": { "mesh": p.mesh.memory_bytes() },
+        "memory_bytes": { "mesh": mesh_bytes },
     });
     let bb = domain.bounding_box();
+    let several = parts.len() > 1 || parts.first().is_some_and(|(k, _)| *k != 0);
     RunOutput {
         dimension: 2,
-        centers: p.centers.iter().map(|c| [c.x, c.y, 0.0]).collect(),
-        radii: p.radii.clone(),
+        centers: centers.iter().map(|c| [c.x, c.y, 0.0]).collect(),
+        radii,
         contacts,
         coordination: per,
         polygons: Some(polygons),
+        component: several.then_some(component),
         bounds: ([bb.min.x, bb.min.y, 0.0], [bb.max.x, bb.max.y, 0.0]),
         metrics,
-        partial: p.partial,
+        partial,
     }
 }
 

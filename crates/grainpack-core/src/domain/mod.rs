@@ -2,17 +2,24 @@
 //! positive inside, zero on the boundary, negative outside. Packers only ever ask
 //! "does a disk of radius r at p fit", which is `signed_distance(p) >= r - tol`.
 //!
-//! Boxes and circles are exact. Polygons with holes and images (adaptive distance field,
-//! seed thesis section 3.3) are to implement the same trait, each connected component as a
-//! domain of its own, so that packers can run the components apart.
+//! Boxes and circles are exact. Polygons with holes (and image contours) answer through an
+//! adaptive distance field ([`adf`], seed thesis section 3.3): exact within a band of
+//! [`EXACT_BAND_RADII`] largest radii of the boundary, a certified bound beyond (a value
+//! between the band and the true distance inside; negative outside), so that every test
+//! `signed_distance(p) >= r` with `r` up to the band is exact. Each connected component
+//! can be taken as a domain of its own, so that packers run the components apart.
 
+pub mod adf;
 mod box2;
 mod circle;
 pub mod outline;
+mod polygon;
+pub mod segments;
 
 pub use box2::Box2;
 pub use circle::Circle;
 pub use outline::{Outline, OutlineError, PolygonWithHoles};
+pub use polygon::{PolygonDomain, EXACT_BAND_RADII};
 
 use crate::geometry::{Aabb2, DVec2};
 
@@ -33,4 +40,9 @@ pub trait Domain2: Send + Sync {
     }
     /// Short description for reports ("box", "circle", ...).
     fn kind(&self) -> &'static str;
+    /// One point inside each hole of the domain (none for simply connected domains):
+    /// packers use them to tell a void polygon around a hole from a fillable one.
+    fn hole_points(&self) -> Vec<DVec2> {
+        Vec::new()
+    }
 }

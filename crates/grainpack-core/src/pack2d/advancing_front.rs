@@ -153,6 +153,8 @@ pub(crate) struct AfState<'a> {
     scratch_partners: Vec<u32>,
     scratch_star: Vec<u32>,
     scratch_valid: Vec<Candidate>,
+    /// One point inside each hole of the domain: polygons around them are not voids.
+    pub(crate) domain_holes: Vec<DVec2>,
 }
 
 /// The smallest disk any strategy of `params` may add: the PSD's minimum, or less for BS
@@ -167,6 +169,11 @@ fn smallest_radius(psd: &Psd, params: &AfParams) -> f64 {
     }
     r
 }
+
+/// Random seed placement: points that fit kept before choosing the roomiest.
+const SEED_CANDIDATES: usize = 32;
+/// Random seed placement: draws in the bounding box at most.
+const SEED_DRAWS: usize = 100_000;
 
 /// Why the seeds could not be placed.
 fn seed_error(msg: String) -> CoreError {
@@ -207,6 +214,7 @@ impl<'a> AfState<'a> {
             scratch_partners: Vec::new(),
             scratch_star: Vec::new(),
             scratch_valid: Vec::new(),
+            domain_holes: domain.hole_points(),
         }
     }
 
@@ -223,9 +231,20 @@ impl<'a> AfState<'a> {
 
     /// Place the two tangent seed particles (Algorithm 2, line 2).
     pub(crate) fn place_seeds(&mut self, psd: &Psd, rng: &mut Rng) -> Result<(), CoreError> {
-        let seed = match self.params.seed_position.or_else(|| self.domain.default_seed()) {
+        let seed = match self.params.seed_position {
             Some(s) => s,
-            None => return Err(seed_error("the domain's centre of mass is outside it; give domain.seed_position".into())),
+            None => match self.domain.default_seed().filter(|&c| self.domain.signed_distance(c) >= psd.r_min()) {
+                Some(c) => c,
+                // the centre of mass is outside, or too close to the boundary: a random
+                // valid placement instead
+                None => self.random_seed_point(psd.r_min(), rng).ok_or_else(|| {
+                    seed_error(format!(
+                        "no disk of the size distribution fits: no point of the container (area {}) is farther than the smallest radius {} from its boundary",
+                        self.domain.area(),
+                        psd.r_min()
+                    ))
+                })?,
+            },
         };
         if self.domain.signed_distance(seed) < 0.0 {
             return Err(CoreError::param(
@@ -271,6 +290,40 @@ impl<'a> AfState<'a> {
             "the container cannot hold two touching particles at the seed position [{}, {}]",
             seed.x, seed.y
         )))
+    }
+
+    /// Whether polygon `f` of the contact mesh walks around a hole of the domain (then it
+    /// has no void to fill or relocate: seed thesis section 3.3, domain holes).
+    pub(crate) fn encloses_domain_hole(&self, f: u32) -> bool {
+        if self.domain_holes.is_empty() {
+            return false;
+        }
+        let Some(face) = self.mesh.face(f) else { return false };
+        let poly: SmallVec<[DVec2; 32]> = face.verts.iter().map(|&v| self.centers[v as usize]).collect();
+        self.domain_holes.iter().any(|&h| point_in_polygon(h, &poly))
+    }
+
+    /// A random point where a disk of radius `r` fits: uniform draws in the bounding box,
+    /// keeping the roomiest of the first [`SEED_CANDIDATES`] that fit (so that the seeds
+    /// do not start in a corner), or `None` after [`SEED_DRAWS`] draws without one.
+    fn random_seed_point(&self, r: f64, rng: &mut Rng) -> Option<DVec2> {
+        let bb = self.domain.bounding_box();
+        let mut best: Option<(f64, DVec2)> = None;
+        let mut found = 0;
+        for _ in 0..SEED_DRAWS {
+            let p = bb.min + DVec2::new(rng.random::<f64>(), rng.random::<f64>()) * bb.size();
+            let d = self.domain.signed_distance(p);
+            if d >= r {
+                found += 1;
+                if best.is_none_or(|(bd, _)| d > bd) {
+                    best = Some((d, p));
+                }
+                if found >= SEED_CANDIDATES {
+                    break;
+                }
+            }
+        }
+        best.map(|(_, p)| p)
     }
 
     /// Try to place a disk of radius `r_new` at front `cur`: candidates are the halo
@@ -561,4 +614,17 @@ pub fn pack_advancing_front(
         interrupted = progress.cancelled();
     }
     Ok(st.finish(interrupted))
+}
+
+/// Even-odd point-in-polygon test (the polygon as a closed vertex loop).
+fn point_in_polygon(p: DVec2, poly: &[DVec2]) -> bool {
+    let n = poly.len();
+    let mut inside = false;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
+            inside = !inside;
+        }
+    }
+    inside
 }

@@ -10,8 +10,8 @@
 //!
 //! Holes are only meaningful for polygons that do not enclose a hole of the domain (a
 //! polygon walking around an obstacle of a multiply-connected container has no void to
-//! fill there). The domains packed so far are simply connected; when domains with holes
-//! are packed, polygons enclosing one must be skipped here.
+//! fill there): such polygons are skipped here and by OLS
+//! ([`AfState::encloses_domain_hole`], from the domain's hole points).
 
 use super::advancing_front::AfState;
 use super::apollonius::tangent_circles;
@@ -187,6 +187,9 @@ impl AfState<'_> {
         // A free disk inside the polygon lies in its void (the polygon less the vertex
         // sectors), so a void smaller than the smallest disk holds none: most triangles.
         if f.area - f.solid < std::f64::consts::PI * min_r * min_r {
+            return None;
+        }
+        if self.encloses_domain_hole(face) {
             return None;
         }
         let walk: SmallVec<[u32; 16]> = f.verts.iter().copied().collect();

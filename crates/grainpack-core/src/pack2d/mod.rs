@@ -3,6 +3,7 @@
 pub mod advancing_front;
 mod apollonius;
 mod boundary;
+pub mod components;
 mod densify;
 mod internal;
 mod neighborhood;
@@ -11,4 +12,5 @@ mod ranking;
 pub mod params;
 
 pub use advancing_front::{pack_advancing_front, AfStats, Packing2};
+pub use components::{pack_components, ComponentResult, MIN_COMPONENT_PARTICLES};
 pub use params::{AfParams, Densify, OlsTrigger, Ranking, Variant};

@@ -61,7 +61,7 @@ impl AfState<'_> {
             let Some(face) = self.mesh.face(f) else { continue };
             let hit = trig.porosity.is_some_and(|p| face.porosity() >= p)
                 || trig.sides.is_some_and(|s| face.sides() >= s as usize);
-            if hit && self.on_outer_loop(f) {
+            if hit && self.on_outer_loop(f) && !self.encloses_domain_hole(f) {
                 self.relocate(f);
                 break;
             }
