@@ -270,6 +270,7 @@ fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, parts: &[(u3
     let mut polygons: Vec<Vec<u32>> = Vec::new();
     let mut sides_count: std::collections::BTreeMap<usize, usize> = Default::default();
     let mut porosity_sum = 0.0;
+    let (mut hole_polygons, mut void_polygons) = (0usize, 0usize);
     let mut mesh_bytes = 0;
     let mut stats = AfStats::default();
     let mut partial = false;
@@ -279,12 +280,16 @@ fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, parts: &[(u3
         radii.extend_from_slice(&p.radii);
         component.extend(std::iter::repeat_n(*k, p.centers.len()));
         contacts.extend(metrics::contacts_2d(&p.centers, &p.radii, contact_rel).into_iter().map(|(a, b)| (a + off, b + off)));
-        for (s, c) in p.mesh.polygon_sides() {
-            *sides_count.entry(s).or_insert(0) += c;
-        }
-        for (_, f) in p.mesh.faces() {
+        // polygons around domain holes are not voids: out of the statistics (thesis 6.10.2)
+        for (id, f) in p.mesh.faces() {
             polygons.push(f.verts.iter().map(|v| v + off).collect());
+            if p.hole_faces.binary_search(&id).is_ok() {
+                hole_polygons += 1;
+                continue;
+            }
+            *sides_count.entry(f.sides()).or_insert(0) += 1;
             porosity_sum += f.porosity();
+            void_polygons += 1;
         }
         mesh_bytes += p.mesh.memory_bytes();
         stats.accumulate(&p.stats);
@@ -301,7 +306,7 @@ fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, parts: &[(u3
     for (k, v) in sides_count {
         sides.insert(k.to_string(), json!(v));
     }
-    let mean_porosity = if polygons.is_empty() { 0.0 } else { porosity_sum / polygons.len() as f64 };
+    let mean_porosity = if void_polygons == 0 { 0.0 } else { porosity_sum / void_polygons as f64 };
     let (rmin, rmax, rmean) = radius_summary(&radii);
     let densify = if stats.pre_densify_n > 0 {
         let below = radii.iter().filter(|&&r| r < psd.r_min()).count();
@@ -336,7 +341,8 @@ fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, parts: &[(u3
         "psd": fid,
         "radius": { "min": rmin, "max": rmax, "mean": rmean },
         "polygons": sides,
-        "polygon_count": polygons.len(),
+        "polygon_count": void_polygons,
+        "hole_polygons": hole_polygons,
         "polygon_mean_porosity": mean_porosity,
         "relocations": stats.relocations,
         "rollbacks": stats.rollbacks,

@@ -77,6 +77,9 @@ pub struct Packing2 {
     pub stats: AfStats,
     /// True when the run was interrupted and stopped early.
     pub partial: bool,
+    /// Polygons of `mesh` that walk around a hole of the domain (not voids: left out of
+    /// the polygon statistics, seed thesis section 6.10.2).
+    pub hole_faces: Vec<u32>,
 }
 
 /// The rejected-radius queues of Algorithm 2.
@@ -301,6 +304,23 @@ impl<'a> AfState<'a> {
         let Some(face) = self.mesh.face(f) else { return false };
         let poly: SmallVec<[DVec2; 32]> = face.verts.iter().map(|&v| self.centers[v as usize]).collect();
         self.domain_holes.iter().any(|&h| point_in_polygon(h, &poly))
+    }
+
+    /// The polygons that enclose a hole of the domain, sorted.
+    pub(crate) fn domain_hole_faces(&self) -> Vec<u32> {
+        if self.domain_holes.is_empty() {
+            return Vec::new();
+        }
+        // a polygon around a hole is larger than the hole: skip the small ones cheaply
+        let mut v: Vec<u32> = self
+            .mesh
+            .faces()
+            .filter(|(_, f)| f.sides() > 3)
+            .map(|(id, _)| id)
+            .filter(|&id| self.encloses_domain_hole(id))
+            .collect();
+        v.sort_unstable();
+        v
     }
 
     /// A random point where a disk of radius `r` fits: uniform draws in the bounding box,
@@ -561,7 +581,8 @@ impl<'a> AfState<'a> {
         self.stats.queue_prev = self.queues.prev.len();
         self.stats.queue_new = self.queues.newly.len();
         self.stats.queue_prev_max = self.queues.prev_max;
-        Packing2 { centers: self.centers, radii: self.radii, mesh: self.mesh, first: self.first, stats: self.stats, partial }
+        let hole_faces = self.domain_hole_faces();
+        Packing2 { centers: self.centers, radii: self.radii, mesh: self.mesh, first: self.first, stats: self.stats, partial, hole_faces }
     }
 }
 

@@ -1,6 +1,7 @@
 //! Boundary strategy (BS, seed thesis section 5.3).
 //!
-//! Each pass walks the outer loop of the contact mesh near the container walls. For every
+//! Each pass walks the outer loop of the contact mesh near the container walls, and the
+//! polygons that walk around holes of the domain (whose void borders a hole's wall). For every
 //! pair of consecutive particles `(a, b)`, and every pair at the ends of a consecutive
 //! triplet `(a, b, c)` (which reaches into concave notches), the disk tangent to both on
 //! the outer side is grown from the smallest radius at which it exists until it touches
@@ -30,6 +31,8 @@ struct WallDisk {
     r: f64,
     a: u32,
     b: u32,
+    /// The face the disk goes into: the outer region, or a polygon around a domain hole.
+    face: u32,
 }
 
 impl AfState<'_> {
@@ -47,7 +50,7 @@ impl AfState<'_> {
     /// `[r_lo, r_max]`: the first root of `f(r) = d(center(r)) - r` from the smallest
     /// radius at which the disk exists. `None` when there is no root in range, the disk
     /// overlaps a particle, or it would not lie in the outer region.
-    fn wall_disk(&mut self, a: u32, b: u32, r_lo: f64) -> Option<WallDisk> {
+    fn wall_disk(&mut self, a: u32, b: u32, face: u32, r_lo: f64) -> Option<WallDisk> {
         let r_hi = self.r_max;
         let (ca, cb) = (self.centers[a as usize], self.centers[b as usize]);
         let d = (cb - ca).length();
@@ -97,11 +100,11 @@ impl AfState<'_> {
         if !self.disk_is_free(p, r) {
             return None;
         }
-        // on the outer side as seen from both particles
-        if self.mesh.face_towards(a, p, &self.centers) != OUTER || self.mesh.face_towards(b, p, &self.centers) != OUTER {
+        // in the wall face as seen from both particles
+        if self.mesh.face_towards(a, p, &self.centers) != face || self.mesh.face_towards(b, p, &self.centers) != face {
             return None;
         }
-        Some(WallDisk { p, r, a, b })
+        Some(WallDisk { p, r, a, b, face })
     }
 
     /// Insert `w` if it still fits (re-checked against the particles inserted since it was
@@ -120,14 +123,15 @@ impl AfState<'_> {
             return false;
         }
         let mut kept = contacts.clone();
-        if self.mesh.host_and_filter(w.p, &mut kept, &self.centers) != OUTER || kept.len() < 2 {
+        if self.mesh.host_and_filter(w.p, &mut kept, &self.centers) != w.face || kept.len() < 2 {
             return false;
         }
         self.insert(w.p, w.r, &contacts);
         true
     }
 
-    /// Fill the gaps between the outer loop and the container walls with disks tangent to
+    /// Fill the gaps between the outer loop (and the polygons around domain holes) and the
+    /// container walls with disks tangent to
     /// two particles and the wall, largest first, down to radius `r_lo`, until nothing fits.
     /// Returns the number of disks added.
     pub(crate) fn boundary_strategy(&mut self, r_lo: f64) -> usize {
@@ -135,12 +139,15 @@ impl AfState<'_> {
             return 0;
         }
         let mut total = 0;
-        let mut pairs: Vec<(u32, u32)> = Vec::new();
+        let mut pairs: Vec<(u32, u32, u32)> = Vec::new();
         let mut disks: Vec<WallDisk> = Vec::new();
         let mut nb = Neighborhood::default();
         for _ in 0..MAX_PASSES {
-            // pairs of the outer loop near the walls: a -> b with the outer region on its
-            // left, and a -> c across the next vertex b -> c of the loop
+            // the wall faces: the outer region and the polygons around domain holes
+            let hole_faces = self.domain_hole_faces();
+            let is_wall = |f: u32| f == OUTER || hole_faces.binary_search(&f).is_ok();
+            // pairs of a wall face near the walls: a -> b with the face on its left, and
+            // a -> c across the next vertex b -> c of the face
             pairs.clear();
             let reach = 2.0 * self.r_max;
             for v in 0..self.centers.len() as u32 {
@@ -152,19 +159,19 @@ impl AfState<'_> {
                     continue;
                 }
                 for e in self.mesh.star(v) {
-                    if e.face != OUTER {
+                    if !is_wall(e.face) {
                         continue;
                     }
-                    pairs.push((v, e.to));
+                    pairs.push((v, e.to, e.face));
                     let c = self.mesh.next_in_face(v, e.to);
                     if c != v && c != e.to {
-                        pairs.push((v, c));
+                        pairs.push((v, c, e.face));
                     }
                 }
             }
             disks.clear();
-            for &(a, b) in &pairs {
-                if let Some(w) = self.wall_disk(a, b, r_lo) {
+            for &(a, b, face) in &pairs {
+                if let Some(w) = self.wall_disk(a, b, face, r_lo) {
                     disks.push(w);
                 }
             }
