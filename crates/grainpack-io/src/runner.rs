@@ -351,6 +351,7 @@ fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, parts: &[(u3
         "insertions": {
             "holes": stats.hole_insertions,
             "boundary": stats.boundary_insertions,
+            "wall": stats.wall_insertions,
             "densify_holes": stats.densify_hole_insertions,
             "densify_boundary": stats.densify_boundary_insertions,
         },

@@ -64,6 +64,8 @@ pub struct AfStats {
     pub pre_densify_mean_radius: f64,
     /// Seconds spent in OLS relocations.
     pub relocation_s: f64,
+    /// Disks placed on one particle and the wall ([`AfParams::wall_candidates`]).
+    pub wall_insertions: u64,
 }
 
 /// A 2D packing with its contact mesh.
@@ -402,6 +404,29 @@ impl<'a> AfState<'a> {
                 valid.push(Candidate { p, contacts, df: (p - first_c).length(), preview });
             }
         }
+        if valid.is_empty() && !all_inside && self.params.wall_candidates {
+            // no pair works near the wall: disks on `cur` and the wall
+            let mut pts: SmallVec<[DVec2; 4]> = SmallVec::new();
+            self.wall_tangent_points(cc, rc, r_new, &mut pts);
+            for &p in &pts {
+                if !self.domain.contains_disk(p, r_new, self.eps) {
+                    continue;
+                }
+                let mut contacts: SmallVec<[u32; 8]> = SmallVec::new();
+                contacts.push(cur);
+                if let Fit::Collides = nb.fit_prepared(p, usize::MAX, &mut contacts) {
+                    continue;
+                }
+                let preview = if mesh_ranking {
+                    let host = self.mesh.host_and_filter(p, &mut contacts, &self.centers);
+                    self.mesh.preview(p, host, &contacts, &self.centers)
+                } else {
+                    InsertPreview { host: OUTER, contacts: contacts.len(), new_polygons: 0, max_sides: 0 }
+                };
+                valid.push(Candidate { p, contacts, df: (p - first_c).length(), preview });
+            }
+            self.stats.wall_insertions += !valid.is_empty() as u64;
+        }
         let n_valid = valid.len();
         if n_valid > 0 {
             let b = ranking::best(&valid, self.params.ranking, r_new);
@@ -455,6 +480,11 @@ impl<'a> AfState<'a> {
                     return true;
                 }
             }
+        }
+        if self.params.wall_candidates && self.domain.signed_distance(cc) < reach {
+            let mut pts: SmallVec<[DVec2; 4]> = SmallVec::new();
+            self.wall_tangent_points(cc, rc, r, &mut pts);
+            return pts.iter().any(|&p| self.domain.contains_disk(p, r, self.eps) && !nb.collides(p, r, usize::MAX, self.eps));
         }
         false
     }

@@ -129,6 +129,7 @@ impl AfStats {
         }
         self.pre_densify_n = n;
         self.relocation_s += o.relocation_s;
+        self.wall_insertions += o.wall_insertions;
     }
 }
 

@@ -9,6 +9,7 @@ mod internal;
 mod neighborhood;
 mod outer_loop;
 mod ranking;
+mod wall;
 pub mod params;
 
 pub use advancing_front::{pack_advancing_front, AfStats, Packing2};

@@ -140,6 +140,10 @@ pub struct AfParams {
     pub contact_tolerance: f64,
     /// Where the front starts; `None` = the domain's default seed.
     pub seed_position: Option<glam::DVec2>,
+    /// grainpack: when a front near the wall has no pair candidate, also try disks
+    /// tangent to the front particle and the wall (lets the front through passages
+    /// narrower than two disks; see `pack2d::wall`).
+    pub wall_candidates: bool,
 }
 
 impl AfParams {
@@ -159,6 +163,7 @@ impl AfParams {
             densify: None,
             contact_tolerance: crate::tolerance::METRIC_CONTACT_REL,
             seed_position: None,
+            wall_candidates: true,
         }
     }
 }

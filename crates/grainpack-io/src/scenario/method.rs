@@ -36,7 +36,7 @@ impl MethodSpec {
 /// The algorithm names a scenario may use.
 pub const ALGORITHMS: [&str; 2] = ["advancing-front", "xprotosphere"];
 
-const AF_KEYS: [&str; 11] = [
+const AF_KEYS: [&str; 12] = [
     "variant",
     "ols_trigger",
     "max_rejections",
@@ -48,6 +48,7 @@ const AF_KEYS: [&str; 11] = [
     "boundary_strategy",
     "ranking",
     "room_rejections",
+    "wall_candidates",
 ];
 const XPS_KEYS: [&str; 8] =
     ["insertions", "grid", "cooling_k", "radius_tolerance", "overlap_tolerance", "oddf", "sdf_resolution", "relax"];
@@ -258,6 +259,7 @@ fn parse_af(s: &mut Section<'_>, cx: &MethodContext<'_>, p: &mut Problems) -> Op
         ("internal_strategy", &mut af.internal_strategy),
         ("outer_loop_strategy", &mut af.outer_loop_strategy),
         ("boundary_strategy", &mut af.boundary_strategy),
+        ("wall_candidates", &mut af.wall_candidates),
     ] {
         if let Some(b) = s.bool(p, key) {
             *field = b;
