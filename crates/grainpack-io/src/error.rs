@@ -18,6 +18,10 @@ pub enum GrainpackError {
     /// A feature the scenario asks for is not available.
     #[error("{file}: {key}: {message}")]
     Unsupported { file: String, key: String, message: String },
+    /// A data file the scenario names (a polygon file, an image) cannot be used; `message`
+    /// names the data file and where in it the problem is.
+    #[error("{file}: {key}: {message}")]
+    InputData { file: String, key: String, message: String },
     /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     Io { path: String, source: std::io::Error },
@@ -35,6 +39,10 @@ impl GrainpackError {
     pub fn unsupported(file: &str, key: &str, message: String) -> Self {
         GrainpackError::Unsupported { file: file.to_string(), key: key.to_string(), message }
     }
+    /// A problem with a data file that `key` of scenario `file` names.
+    pub fn input_data(file: &str, key: &str, message: String) -> Self {
+        GrainpackError::InputData { file: file.to_string(), key: key.to_string(), message }
+    }
     /// An I/O error on `path`.
     pub fn io(path: &Path, source: std::io::Error) -> Self {
         GrainpackError::Io { path: path.display().to_string(), source }
@@ -42,7 +50,7 @@ impl GrainpackError {
     /// Whether the error is the user's input (exit code 2) rather than a failure.
     pub fn is_input_error(&self) -> bool {
         match self {
-            GrainpackError::Scenario(_) | GrainpackError::Unsupported { .. } => true,
+            GrainpackError::Scenario(_) | GrainpackError::Unsupported { .. } | GrainpackError::InputData { .. } => true,
             GrainpackError::Core { source, .. } => matches!(source, CoreError::InvalidParameter { .. } | CoreError::Domain(_)),
             _ => false,
         }

@@ -2,9 +2,11 @@
 //!
 //! * [`scenario`]: reading, overriding and validating scenario files (`SCENARIOS.md`);
 //! * [`writers`]: particles/contacts CSV, VTK, LIGGGHTS, YADE and JSON output;
-//! * [`atomic`]: all-or-nothing file writes.
+//! * [`atomic`]: all-or-nothing file writes;
+//! * [`readers`]: polygon files and images to outlines.
 
 pub mod atomic;
+pub mod readers;
 pub mod scenario;
 pub mod writers;
 

@@ -12,6 +12,8 @@
 use crate::geometry::{Aabb2, DVec2};
 use std::fmt;
 
+mod check;
+
 /// One connected region: an outer ring and the holes inside it.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct PolygonWithHoles {
@@ -124,7 +126,13 @@ impl Outline {
     }
 
     /// Refuse outlines that cannot be packed: no part, a ring with fewer than 3 distinct
-    /// points, non-finite coordinates or zero area. Call after [`Outline::normalize`].
+    /// points, non-finite coordinates or zero area, a ring that crosses or touches itself,
+    /// rings that cross or overlap one another (touching at single points is allowed
+    /// between different rings), a hole outside its outer ring or inside another hole, and
+    /// parts that overlap. Call after [`Outline::normalize`].
+    ///
+    /// Segment contacts are found with a uniform grid (see the `check` submodule), so
+    /// the cost grows about linearly with the number of segments.
     pub fn validate(&self) -> Result<(), OutlineError> {
         if self.parts.is_empty() {
             return Err(OutlineError { part: 0, ring: 0, message: "the outline has no polygon".into() });
@@ -143,7 +151,8 @@ impl Outline {
                 }
             }
         }
-        Ok(())
+        check::check_contacts(self)?;
+        check::check_nesting(self)
     }
 }
 
