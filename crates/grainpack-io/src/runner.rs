@@ -4,9 +4,9 @@
 //! the same scenario and seed.
 
 use crate::error::GrainpackError;
-use crate::scenario::{DomainSpec, Format, MethodSpec, PolygonSource, Scenario};
+use crate::scenario::{DomainSpec, Format, MethodSpec, Scenario};
 use crate::writers::{self, PackingView};
-use grainpack_core::domain::{Box2, Circle, Domain2, Outline, PolygonDomain};
+use grainpack_core::domain::{Box2, Circle, Domain2, PolygonDomain};
 use grainpack_core::pack2d::{pack_components, AfStats, ComponentResult, Packing2, MIN_COMPONENT_PARTICLES};
 use grainpack_core::progress::Progress;
 use grainpack_core::psd::{fidelity, Psd};
@@ -118,25 +118,7 @@ fn smallest_radius(scenario: &Scenario, psd: &Psd) -> f64 {
 /// The polygon or image container of a scenario, with its distance field.
 pub fn build_polygon_domain(scenario: &Scenario) -> Result<PolygonDomain, GrainpackError> {
     let file = scenario.display_file();
-    let outline = match &scenario.domain.spec {
-        DomainSpec::Polygon { source: PolygonSource::Rings(rings), scale } => {
-            let pts = |r: &Vec<[f64; 2]>| r.iter().map(|p| DVec2::new(p[0], p[1]) * *scale).collect::<Vec<_>>();
-            let mut o = Outline::single(pts(&rings[0]), rings[1..].iter().map(pts).collect());
-            o.normalize();
-            o.validate().map_err(|e| GrainpackError::unsupported(&file, "domain.rings", e.to_string()))?;
-            o
-        }
-        DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => {
-            return Err(GrainpackError::unsupported(
-                &file,
-                "domain.file",
-                "polygon and image files are not readable in this version of grainpack yet (give domain.rings)".into(),
-            ))
-        }
-        other => {
-            return Err(GrainpackError::unsupported(&file, "domain.type", format!("'{}' is not a polygon", other.type_name())))
-        }
-    };
+    let outline = crate::readers::load_outline(&scenario.domain.spec, Path::new(&file))?;
     let psd = Psd::new(scenario.radii.clone(), 2).map_err(|e| GrainpackError::core(&file, e))?;
     PolygonDomain::new(outline, smallest_radius(scenario, &psd), psd.r_max()).map_err(|e| GrainpackError::core(&file, e))
 }
