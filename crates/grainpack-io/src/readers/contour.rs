@@ -8,9 +8,11 @@
 //! (crossings towards them are placed halfway, on the image's edge), so every loop closes.
 //!
 //! Saddle cells (two solid corners on one diagonal, two pore corners on the other) are
-//! resolved by [`Connectivity`]; [`DEFAULT_CONNECTIVITY`] joins diagonal solid pixels
-//! (8-connected solid, 4-connected pore), and the component labelling used to group loops
-//! into parts uses the same connectivity, so contour topology and components agree.
+//! resolved by [`Connectivity`]; [`DEFAULT_CONNECTIVITY`] keeps diagonal solid pixels
+//! apart (4-connected solid, 8-connected pore), and the component labelling used to group
+//! loops into parts uses the same connectivity, so contour topology and components agree.
+//! Concave corners of the solid pass through the pixels' common corner, so that the
+//! contour never enters a pore pixel (see [`trace_with`]).
 //!
 //! Each loop runs with the solid on its left: shells counter-clockwise, holes clockwise
 //! (y up). A component of the solid phase has exactly one shell; its holes are the
@@ -35,8 +37,9 @@ pub enum Connectivity {
     SolidFour,
 }
 
-/// The connectivity [`trace`] uses.
-pub const DEFAULT_CONNECTIVITY: Connectivity = Connectivity::SolidEight;
+/// The connectivity [`trace`] uses: diagonal solid pixels stay apart, so that no contour
+/// crosses a pore pixel (see [`trace_with`]).
+pub const DEFAULT_CONNECTIVITY: Connectivity = Connectivity::SolidFour;
 
 /// A crossing is kept at least this fraction of the cell edge away from a pixel centre, so
 /// that distinct edges never give the same point (only matters for float images whose
@@ -139,9 +142,19 @@ struct Seg {
     to: EdgeKey,
     from_px: [(isize, isize); 2],
     solid_px: (isize, isize),
+    /// A point the contour passes through after `from` (the cell centre of a concave
+    /// corner, see [`trace_with`]).
+    via: Option<DVec2>,
 }
 
 /// Contours with the given saddle rule.
+///
+/// Where three corners of a cell are solid, the contour between the two crossings goes
+/// through the cell centre (the common corner of the four pixels) when the bilinear field
+/// is solid there, instead of the straight cut across the pore pixel's corner. With
+/// [`Connectivity::SolidFour`] the contour then never enters a pore pixel: no packed disk
+/// is centred in the pore phase, which the independent checker (an EDT of the pixels)
+/// demands, and a binary image loses only the convex corners' eighth of a pixel.
 pub fn trace_with(field: &SolidField, pixel_size: f64, conn: Connectivity) -> Outline {
     let g = Grid { f: field, ps: pixel_size };
     let (w, h) = (field.width as isize, field.height as isize);
@@ -169,11 +182,22 @@ pub fn trace_with(field: &SolidField, pixel_size: f64, conn: Connectivity) -> Ou
                     (x + 3) % 4
                 };
                 debug_assert!(entries.contains(&n));
+                // a concave corner of the solid (three solid corners): pass through the
+                // cell centre, which the bilinear field puts on the solid side, rather
+                // than cut across the pore pixel's corner
+                let via = if s.iter().filter(|&&x| x).count() == 3 {
+                    let mid = 0.25 * c.iter().map(|&(i, j)| g.value(i, j).unwrap_or(0.0) as f64).sum::<f64>();
+                    let centre = 0.25 * c.iter().map(|&(i, j)| g.centre(i, j)).sum::<DVec2>();
+                    (mid > 0.0).then_some(centre)
+                } else {
+                    None
+                };
                 segs.push(Seg {
                     from: g.key(c[x], c[(x + 1) % 4]),
                     to: g.key(c[n], c[(n + 1) % 4]),
                     from_px: [c[x], c[(x + 1) % 4]],
                     solid_px: c[x],
+                    via,
                 });
             }
         }
@@ -194,6 +218,9 @@ pub fn trace_with(field: &SolidField, pixel_size: f64, conn: Connectivity) -> Ou
             visited[k] = true;
             let [a, b] = segs[k].from_px;
             ring.push(g.crossing(a, b));
+            if let Some(v) = segs[k].via {
+                ring.push(v);
+            }
             match by_from.get(&segs[k].to) {
                 Some(&n) => k = n,
                 None => break, // cannot happen: every crossing is an exit of one cell

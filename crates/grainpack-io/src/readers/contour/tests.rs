@@ -13,8 +13,9 @@ fn binary(width: usize, bits: &[bool]) -> SolidField {
     SolidField { width, height, values: bits.iter().map(|&b| if b { 127.5 } else { -127.5 }).collect() }
 }
 
-/// The area marching squares implies for a binary image (crossings at edge midpoints),
-/// cell by cell from the corner pattern, independent of the tracing.
+/// The area marching squares implies for a binary image (crossings at edge midpoints,
+/// concave corners through the cell centre), cell by cell from the corner pattern,
+/// independent of the tracing.
 fn implied_area(f: &SolidField, conn: Connectivity) -> f64 {
     let (w, h) = (f.width as isize, f.height as isize);
     let s = |i: isize, j: isize| i >= 0 && j >= 0 && i < w && j < h && f.values[(j * w + i) as usize] > 0.0;
@@ -26,7 +27,7 @@ fn implied_area(f: &SolidField, conn: Connectivity) -> f64 {
             a += match n {
                 0 => 0.0,
                 1 => 0.125,
-                3 => 0.875,
+                3 => 0.75,
                 4 => 1.0,
                 _ if c[0] == c[2] => {
                     if conn == Connectivity::SolidEight {
