@@ -6,6 +6,7 @@
 use crate::error::GrainpackError;
 use crate::scenario::{DomainSpec, Format, MethodSpec, Scenario};
 use crate::writers::{self, PackingView};
+use grainpack_core::domain::adf::AdfStats;
 use grainpack_core::domain::{Box2, Circle, Domain2, PolygonDomain};
 use grainpack_core::pack2d::{pack_components, AfStats, ComponentResult, Packing2, MIN_COMPONENT_PARTICLES};
 use grainpack_core::progress::Progress;
@@ -115,12 +116,20 @@ fn smallest_radius(scenario: &Scenario, psd: &Psd) -> f64 {
     r
 }
 
-/// The polygon or image container of a scenario, with its distance field.
-pub fn build_polygon_domain(scenario: &Scenario) -> Result<PolygonDomain, GrainpackError> {
+/// The normalised, validated outline of a polygon or image scenario and the radius range
+/// its distance field must serve.
+fn polygon_outline(scenario: &Scenario) -> Result<(grainpack_core::domain::Outline, f64, f64), GrainpackError> {
     let file = scenario.display_file();
     let outline = crate::readers::load_outline(&scenario.domain.spec, Path::new(&file))?;
     let psd = Psd::new(scenario.radii.clone(), 2).map_err(|e| GrainpackError::core(&file, e))?;
-    PolygonDomain::new(outline, smallest_radius(scenario, &psd), psd.r_max()).map_err(|e| GrainpackError::core(&file, e))
+    Ok((outline, smallest_radius(scenario, &psd), psd.r_max()))
+}
+
+/// The polygon or image container of a scenario, with its distance field.
+pub fn build_polygon_domain(scenario: &Scenario) -> Result<PolygonDomain, GrainpackError> {
+    let file = scenario.display_file();
+    let (outline, r_lo, r_hi) = polygon_outline(scenario)?;
+    PolygonDomain::new(outline, r_lo, r_hi).map_err(|e| GrainpackError::core(&file, e))
 }
 
 /// Run a scenario: pack, measure, and return everything (nothing is written here).
@@ -142,22 +151,21 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
                 return Err(GrainpackError::unsupported(&file, "method.algorithm", "advancing-front packs disks (dimension = 2)".into()));
             }
             let t_setup = Instant::now();
-            let (whole, field): (Box<dyn Domain2>, Option<PolygonDomain>) = match &scenario.domain.spec {
+            // polygons and images: one domain per connected component
+            let mut outline_info = None;
+            let components: Vec<Box<dyn Domain2>> = match &scenario.domain.spec {
                 DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => {
-                    let pd = build_polygon_domain(scenario)?;
-                    (Box::new(pd.clone()), Some(pd))
+                    let (outline, r_lo, r_hi) = polygon_outline(scenario)?;
+                    let parts = PolygonDomain::split(&outline, r_lo, r_hi).map_err(|e| GrainpackError::core(&file, e))?;
+                    outline_info = Some((outline.area(), outline.bounding_box(), parts.iter().map(|d| d.hole_count()).sum::<usize>()));
+                    parts.into_iter().map(|c| Box::new(c) as Box<dyn Domain2>).collect()
                 }
-                _ => (build_domain_2d(scenario)?, None),
+                _ => vec![build_domain_2d(scenario)?],
             };
-            let components: Vec<Box<dyn Domain2>> = match &field {
-                Some(pd) => pd
-                    .components()
-                    .map_err(|e| GrainpackError::core(&file, e))?
-                    .into_iter()
-                    .map(|c| Box::new(c) as Box<dyn Domain2>)
-                    .collect(),
-                None => vec![build_domain_2d(scenario)?],
-            };
+            let field_stats: Vec<(AdfStats, usize, usize)> = components
+                .iter()
+                .filter_map(|c| c.as_polygon().map(|p| (*p.field_stats(), p.memory_bytes(), p.segments().len())))
+                .collect();
             let setup_s = t_setup.elapsed().as_secs_f64();
             // a seed position belongs to the component that contains it
             let mut per_params = vec![params.clone(); components.len()];
@@ -197,28 +205,38 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
                 ));
             }
             let t_metrics = Instant::now();
-            let mut out = measure_2d(scenario, whole.as_ref(), &psd, &packed, params.contact_tolerance);
+            let (area, bb) = match outline_info {
+                Some((a, bb, _)) => (a, bb.unwrap_or(refs[0].bounding_box())),
+                None => (refs[0].area(), refs[0].bounding_box()),
+            };
+            let mut out = measure_2d(scenario, area, bb, &psd, &packed, params.contact_tolerance);
             let metrics_s = t_metrics.elapsed().as_secs_f64();
             let mut stats = AfStats::default();
             for (_, p) in &packed {
                 stats.accumulate(&p.stats);
             }
-            if let Some(pd) = &field {
-                let fs = pd.field_stats();
+            if let Some((_, _, holes)) = outline_info {
+                let sum = |f: &dyn Fn(&AdfStats) -> usize| field_stats.iter().map(|(s, _, _)| f(s)).sum::<usize>();
                 out.metrics["domain"]["components"] = json!(refs.len());
                 out.metrics["domain"]["components_packed"] = json!(packed.len());
                 out.metrics["domain"]["components_too_small"] = json!(too_small.len());
-                out.metrics["domain"]["holes"] = json!(pd.hole_count());
-                out.metrics["domain"]["segments"] = json!(pd.segments().len());
+                out.metrics["domain"]["component_particles"] = json!(packed.iter().map(|(k, p)| (k, p.centers.len())).collect::<Vec<_>>());
+                out.metrics["domain"]["component_time_s"] = json!(packed.iter().map(|(k, p)| (k, p.stats.generation_s + p.stats.boundary_s + p.stats.densify_s)).collect::<Vec<_>>());
+                out.metrics["domain"]["holes"] = json!(holes);
+                out.metrics["domain"]["segments"] = json!(field_stats.iter().map(|(_, _, n)| n).sum::<usize>());
                 out.metrics["distance_field"] = json!({
-                    "nodes": fs.nodes,
-                    "leaves": { "outer": fs.leaves_outer, "far": fs.leaves_far, "affine": fs.leaves_affine, "exact": fs.leaves_exact },
-                    "candidates": fs.candidates,
-                    "depth": fs.depth,
-                    "max_level": fs.max_level,
-                    "exact_samples": fs.exact_samples,
-                    "build_s": fs.build_s,
-                    "memory_bytes": pd.memory_bytes(),
+                    "nodes": sum(&|s| s.nodes),
+                    "leaves": {
+                        "outer": sum(&|s| s.leaves_outer),
+                        "far": sum(&|s| s.leaves_far),
+                        "affine": sum(&|s| s.leaves_affine),
+                        "exact": sum(&|s| s.leaves_exact),
+                    },
+                    "candidates": sum(&|s| s.candidates),
+                    "depth": field_stats.iter().map(|(s, _, _)| s.depth).max().unwrap_or(0),
+                    "exact_samples": sum(&|s| s.exact_samples),
+                    "build_s_sum": field_stats.iter().map(|(s, _, _)| s.build_s).sum::<f64>(),
+                    "memory_bytes": field_stats.iter().map(|(_, m, _)| m).sum::<usize>(),
                     "exact_band": grainpack_core::domain::EXACT_BAND_RADII * psd.r_max(),
                 });
             }
@@ -243,7 +261,7 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
     }
 }
 
-fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, parts: &[(u32, Packing2)], contact_rel: f64) -> RunOutput {
+fn measure_2d(scenario: &Scenario, area: f64, bb: grainpack_core::Aabb2, psd: &Psd, parts: &[(u32, Packing2)], contact_rel: f64) -> RunOutput {
     let n: usize = parts.iter().map(|(_, p)| p.centers.len()).sum();
     let mut centers = Vec::with_capacity(n);
     let mut radii = Vec::with_capacity(n);
@@ -281,7 +299,6 @@ fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, parts: &[(u3
     let fabric = metrics::fabric_eigenvalues_2d(&centers, &contacts);
     let angles = metrics::contact_angle_histogram_2d(&centers, &contacts, 36);
     let overlap = metrics::overlap_stats_2d(&centers, &radii);
-    let area = domain.area();
     let density = metrics::density_2d(&radii, area);
     let fid = fidelity(psd, &radii);
     let mut sides = Map::new();
@@ -345,7 +362,6 @@ fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, parts: &[(u3
         },
         "memory_bytes": { "mesh": mesh_bytes },
     });
-    let bb = domain.bounding_box();
     let several = parts.len() > 1 || parts.first().is_some_and(|(k, _)| *k != 0);
     RunOutput {
         dimension: 2,

@@ -43,6 +43,8 @@ use std::time::Instant;
 pub const MAX_LEAF_CANDIDATES: usize = 6;
 /// Relative interpolation threshold of rule 3: `eps = r_min * INTERPOLATION_REL`.
 pub const INTERPOLATION_REL: f64 = 1e-10;
+/// Deepest level of the jump table (4^8 = 65,536 entries at most).
+const JUMP_LEVEL_CAP: u32 = 8;
 /// Deepest level the tree may reach.
 pub const MAX_LEVEL_CAP: u32 = 20;
 const NO_CHILD: u32 = u32::MAX;
@@ -111,6 +113,10 @@ pub struct Adf {
     cand: Vec<u32>,
     /// Corner distances of affine leaves: (lower-left, lower-right, upper-left, upper-right).
     corners: Vec<[f64; 4]>,
+    /// Shortcut into the tree: for each cell of a uniform `2^jump_level` grid over the
+    /// root, the deepest node that contains it (queries start there, not at the root).
+    jump: Vec<u32>,
+    jump_level: u32,
     stats: AdfStats,
 }
 
@@ -174,7 +180,15 @@ impl Adf {
             cache: FxHashMap::default(),
             samples: 0,
         };
-        let mut adf = Adf { root, nodes: Vec::new(), cand: Vec::new(), corners: Vec::new(), stats: AdfStats::default() };
+        let mut adf = Adf {
+            root,
+            nodes: Vec::new(),
+            cand: Vec::new(),
+            corners: Vec::new(),
+            jump: Vec::new(),
+            jump_level: 0,
+            stats: AdfStats::default(),
+        };
         adf.stats.max_level = max_level;
         adf.nodes.push(Node { center: c, half: 0.5 * side, ed0: 0.0, first_child: NO_CHILD, leaf: Leaf::Inner });
         let mut queue = std::collections::VecDeque::new();
@@ -254,12 +268,40 @@ impl Adf {
         }
         adf.nodes.shrink_to_fit();
         adf.cand.shrink_to_fit();
+        adf.build_jump();
         adf.stats.nodes = adf.nodes.len();
         adf.stats.candidates = adf.cand.len();
         adf.stats.exact_samples = b.samples;
-        adf.stats.memory_bytes = adf.nodes.len() * std::mem::size_of::<Node>() + adf.cand.len() * 4 + adf.corners.len() * 32;
+        adf.stats.memory_bytes =
+            adf.nodes.len() * std::mem::size_of::<Node>() + adf.cand.len() * 4 + adf.corners.len() * 32 + adf.jump.len() * 4;
         adf.stats.build_s = t0.elapsed().as_secs_f64();
         adf
+    }
+
+    /// Fill the jump table: a level deep enough to skip most of the descent, capped so
+    /// that the table stays small against the tree.
+    fn build_jump(&mut self) {
+        let level = self.stats.depth.min(JUMP_LEVEL_CAP);
+        let n = 1usize << level;
+        let cell = self.root.size().x / n as f64;
+        let mut jump = Vec::with_capacity(n * n);
+        for j in 0..n {
+            for i in 0..n {
+                let p = self.root.min + DVec2::new((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
+                let mut k = 0u32;
+                for _ in 0..level {
+                    let node = &self.nodes[k as usize];
+                    if node.leaf != Leaf::Inner {
+                        break;
+                    }
+                    let q = (p.x >= node.center.x) as u32 | (((p.y >= node.center.y) as u32) << 1);
+                    k = node.first_child + q;
+                }
+                jump.push(k);
+            }
+        }
+        self.jump = jump;
+        self.jump_level = level;
     }
 
     /// Statistics of the build.
@@ -282,7 +324,10 @@ impl Adf {
             let q = p.clamp(self.root.min, self.root.max);
             return -(p - q).length().max(f64::MIN_POSITIVE);
         }
-        let mut node = &self.nodes[0];
+        let n = 1usize << self.jump_level;
+        let rel = (p - self.root.min) / self.root.size().x * n as f64;
+        let (i, j) = ((rel.x as usize).min(n - 1), (rel.y as usize).min(n - 1));
+        let mut node = &self.nodes[self.jump[j * n + i] as usize];
         loop {
             match node.leaf {
                 Leaf::Inner => {

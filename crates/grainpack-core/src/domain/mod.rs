@@ -40,9 +40,14 @@ pub trait Domain2: Send + Sync {
     }
     /// Short description for reports ("box", "circle", ...).
     fn kind(&self) -> &'static str;
-    /// One point inside each hole of the domain (none for simply connected domains):
-    /// packers use them to tell a void polygon around a hole from a fillable one.
-    fn hole_points(&self) -> Vec<DVec2> {
+    /// One point inside each hole of the domain, with the hole's area (none for simply
+    /// connected domains): packers use them to tell a void polygon around a hole from a
+    /// fillable one.
+    fn hole_points(&self) -> Vec<(DVec2, f64)> {
         Vec::new()
+    }
+    /// The polygon domain behind this one, if it is one (for reports).
+    fn as_polygon(&self) -> Option<&PolygonDomain> {
+        None
     }
 }

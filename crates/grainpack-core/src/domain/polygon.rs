@@ -73,10 +73,26 @@ impl PolygonDomain {
         if self.outline.parts.len() == 1 {
             return Ok(vec![self.clone()]);
         }
-        self.outline
+        Self::split_params(&self.outline, self.params)
+    }
+
+    /// The parts of a normalised, validated outline as domains of their own, without
+    /// building the whole outline's field; the fields are built in parallel.
+    pub fn split(outline: &Outline, r_min: f64, r_max: f64) -> Result<Vec<PolygonDomain>, CoreError> {
+        if !(r_min > 0.0 && r_max >= r_min && r_max.is_finite()) {
+            return Err(CoreError::param("radii", format!("need 0 < r_min <= r_max, got {r_min} and {r_max}")));
+        }
+        outline.validate().map_err(|e| CoreError::Domain(e.to_string()))?;
+        Self::split_params(outline, AdfParams { r_min, band: EXACT_BAND_RADII * r_max, max_level: None })
+    }
+
+    fn split_params(outline: &Outline, params: AdfParams) -> Result<Vec<PolygonDomain>, CoreError> {
+        use rayon::prelude::*;
+        outline
             .parts
-            .iter()
-            .map(|p| PolygonDomain::with_params(Outline { parts: vec![p.clone()] }, self.params))
+            .par_iter()
+            .with_max_len(1)
+            .map(|p| PolygonDomain::with_params(Outline { parts: vec![p.clone()] }, params))
             .collect()
     }
 
@@ -107,12 +123,12 @@ impl PolygonDomain {
 
     /// A point inside each hole of the domain (one per hole), for packers that must
     /// not treat a void around a hole as fillable.
-    pub fn hole_points(&self) -> Vec<DVec2> {
+    pub fn hole_points(&self) -> Vec<(DVec2, f64)> {
         let mut pts = Vec::new();
         for part in &self.outline.parts {
             for hole in &part.holes {
                 if let Some(p) = point_inside_ring(hole) {
-                    pts.push(p);
+                    pts.push((p, ring_signed_area(hole).abs()));
                 }
             }
         }
@@ -167,8 +183,11 @@ impl Domain2 for PolygonDomain {
     fn kind(&self) -> &'static str {
         "polygon"
     }
-    fn hole_points(&self) -> Vec<DVec2> {
+    fn hole_points(&self) -> Vec<(DVec2, f64)> {
         PolygonDomain::hole_points(self)
+    }
+    fn as_polygon(&self) -> Option<&PolygonDomain> {
+        Some(self)
     }
 }
 
@@ -195,8 +214,9 @@ mod tests {
         assert_eq!(d.hole_count(), 2);
         let hp = d.hole_points();
         assert_eq!(hp.len(), 2);
-        for p in hp {
+        for (p, a) in hp {
             assert!(d.signed_distance(p) < 0.0);
+            assert!(a == 100.0 || a == 105.0);
         }
         assert!((d.signed_distance(DVec2::new(5.0, 5.0)) - 5.0).abs() < 1e-12 || d.signed_distance(DVec2::new(5.0, 5.0)) >= 1.35);
         assert!((d.signed_distance(DVec2::new(9.5, 15.0)) - 0.5).abs() < 1e-12);

@@ -159,7 +159,8 @@ pub(crate) struct AfState<'a> {
     scratch_star: Vec<u32>,
     scratch_valid: Vec<Candidate>,
     /// One point inside each hole of the domain: polygons around them are not voids.
-    pub(crate) domain_holes: Vec<DVec2>,
+    /// (point inside, area) of each hole, by increasing area.
+    pub(crate) domain_holes: Vec<(DVec2, f64)>,
 }
 
 /// The smallest disk any strategy of `params` may add: the PSD's minimum, or less for BS
@@ -219,7 +220,11 @@ impl<'a> AfState<'a> {
             scratch_partners: Vec::new(),
             scratch_star: Vec::new(),
             scratch_valid: Vec::new(),
-            domain_holes: domain.hole_points(),
+            domain_holes: {
+                let mut h = domain.hole_points();
+                h.sort_by(|a, b| a.1.total_cmp(&b.1));
+                h
+            },
         }
     }
 
@@ -304,8 +309,13 @@ impl<'a> AfState<'a> {
             return false;
         }
         let Some(face) = self.mesh.face(f) else { return false };
+        // the polygon joins touching disks, which lie in the domain: it contains the whole
+        // hole, so it is larger than the hole (most polygons are smaller than any hole)
+        if face.area <= self.domain_holes[0].1 {
+            return false;
+        }
         let poly: SmallVec<[DVec2; 32]> = face.verts.iter().map(|&v| self.centers[v as usize]).collect();
-        self.domain_holes.iter().any(|&h| point_in_polygon(h, &poly))
+        self.domain_holes.iter().take_while(|h| h.1 < face.area).any(|&(h, _)| point_in_polygon(h, &poly))
     }
 
     /// The polygons that enclose a hole of the domain, sorted.
