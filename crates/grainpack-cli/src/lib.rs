@@ -3,6 +3,7 @@
 //! ```text
 //! grainpack run SCENARIO.toml --out DIR [--set key=value ...]
 //! grainpack run --out DIR                 # the built-in default scenario
+//! grainpack report DIR [--out PICS]       # pictures of a finished run
 //! grainpack default-scenario              # print the built-in default
 //! ```
 //! Exit codes: 0 success, 1 failure while running, 2 bad input (nothing was packed),
@@ -10,6 +11,7 @@
 
 use clap::{Parser, Subcommand};
 use grainpack_core::progress::{CancelFlag, Progress};
+use grainpack_io::report::write_report;
 use grainpack_io::runner::{run_scenario, write_outputs, DEFAULT_SCENARIO};
 use grainpack_io::scenario::{load_scenario, parse_scenario};
 use grainpack_io::GrainpackError;
@@ -40,6 +42,18 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
         /// No progress bar or summary.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Pictures of a finished run: packing.png (2D) or slice.png (3D), psd.png (size
+    /// distribution over the target) and rose.png (contact orientations).
+    Report {
+        /// The run's output folder (with particles.csv and metrics.json).
+        dir: PathBuf,
+        /// Where to write the pictures (default: DIR).
+        #[arg(long, short)]
+        out: Option<PathBuf>,
+        /// Do not list the files written.
         #[arg(long, short)]
         quiet: bool,
     },
@@ -136,16 +150,29 @@ where
             print!("{DEFAULT_SCENARIO}");
             ExitCode::SUCCESS
         }
-        Command::Run { scenario, out, set, quiet } => match run(scenario.as_deref(), &out, &set, quiet) {
-            Ok(code) => code,
-            Err(e) => {
-                eprintln!("grainpack: error: {e}");
-                if e.is_input_error() {
-                    ExitCode::from(2)
-                } else {
-                    ExitCode::from(1)
+        Command::Run { scenario, out, set, quiet } => finish(run(scenario.as_deref(), &out, &set, quiet)),
+        Command::Report { dir, out, quiet } => finish(write_report(&dir, out.as_deref()).map(|written| {
+            if !quiet {
+                for w in &written {
+                    eprintln!("  wrote {}", w.display());
                 }
             }
-        },
+            ExitCode::SUCCESS
+        })),
+    }
+}
+
+/// The exit code of a command's result; errors are printed (2 for bad input, else 1).
+fn finish(result: Result<ExitCode, GrainpackError>) -> ExitCode {
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("grainpack: error: {e}");
+            if e.is_input_error() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
     }
 }

@@ -125,11 +125,11 @@ fn bad_scenario_is_refused_before_work() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("method.variant") && err.contains("AFMesh"), "{err}");
-    // an output format this version cannot write is refused before packing
-    let o = grainpack(&["run", scen.to_str().unwrap(), "--out", out.to_str().unwrap(), "--set", r#"output.formats=["csv","png"]"#]);
+    // an unknown output format is refused before packing
+    let o = grainpack(&["run", scen.to_str().unwrap(), "--out", out.to_str().unwrap(), "--set", r#"output.formats=["csv","gif"]"#]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("output.formats") && err.contains("png"), "{err}");
+    assert!(err.contains("output.formats") && err.contains("gif"), "{err}");
     assert!(!out.exists(), "output written for a refused format");
     // a missing file
     let o = grainpack(&["run", tmp.path().join("nope.toml").to_str().unwrap(), "--out", out.to_str().unwrap()]);
@@ -172,4 +172,52 @@ fn sigint_stops_at_a_consistent_state_and_marks_the_output_partial() {
         let name = e.unwrap().file_name().into_string().unwrap();
         assert!(!name.starts_with('.'), "leftover {name}");
     }
+}
+
+/// Width, height and file size of a PNG.
+fn png_stats(path: &Path) -> (u32, u32, usize) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{} is a PNG", path.display());
+    // IHDR: width and height as big-endian u32 at bytes 16..24
+    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    (w, h, bytes.len())
+}
+
+#[test]
+fn png_format_and_report_make_pictures() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scen = write_scenario(tmp.path(), SMALL);
+    let out = tmp.path().join("out");
+    let o = grainpack(&[
+        "run", scen.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet",
+        "--set", r#"output.formats=["csv","json","png","vtk","contacts"]"#,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (w, h, len) = png_stats(&out.join("small.png"));
+    assert!(w >= 1600 && h >= 1000 && len > 20_000, "{w} x {h}, {len} bytes");
+
+    let o = grainpack(&["report", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let said = String::from_utf8_lossy(&o.stderr);
+    for name in ["packing.png", "psd.png", "rose.png"] {
+        assert!(said.contains(name), "{said}");
+        let (w, h, len) = png_stats(&out.join(name));
+        assert!(w >= 900 && h >= 600 && len > 10_000, "{name}: {w} x {h}, {len} bytes");
+    }
+    // --out puts them elsewhere
+    let pics = tmp.path().join("pics");
+    let o = grainpack(&["report", out.to_str().unwrap(), "--out", pics.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success());
+    assert!(o.stderr.is_empty());
+    assert!(pics.join("rose.png").is_file());
+}
+
+#[test]
+fn report_of_a_folder_that_is_no_run_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = grainpack(&["report", tmp.path().to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("metrics.json") && !err.contains("panicked"), "{err}");
 }

@@ -2,9 +2,13 @@
 //!
 //! * [`scenario`]: reading, overriding and validating scenario files (`SCENARIOS.md`);
 //! * [`writers`]: particles/contacts CSV, VTK, LIGGGHTS, YADE and JSON output;
+//! * [`pictures`]: PNG pictures of packings, size distributions and contact roses;
+//! * [`report`]: `grainpack report DIR`, the pictures of a finished run;
 //! * [`atomic`]: all-or-nothing file writes.
 
 pub mod atomic;
+pub mod pictures;
+pub mod report;
 pub mod scenario;
 pub mod writers;
 

@@ -102,14 +102,6 @@ pub fn build_domain_2d(scenario: &Scenario) -> Result<Box<dyn Domain2>, Grainpac
 pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunOutput, GrainpackError> {
     let t_total = Instant::now();
     let file = scenario.display_file();
-    // refuse what cannot be written before any packing starts
-    if scenario.output.formats.contains(&Format::Png) {
-        return Err(GrainpackError::unsupported(
-            &file,
-            "output.formats",
-            "format 'png' is not available in this version of grainpack yet (use 'svg' for a picture)".into(),
-        ));
-    }
     let psd = Psd::new(scenario.radii.clone(), scenario.dimension).map_err(|e| GrainpackError::core(&file, e))?;
     match &scenario.method {
         MethodSpec::AdvancingFront(params) => {
@@ -236,6 +228,25 @@ fn measure_2d(scenario: &Scenario, domain: &dyn Domain2, psd: &Psd, p: &Packing2
     }
 }
 
+/// The PNG picture's title and container outline (box and circle domains).
+fn picture_options(scenario: &Scenario, out: &RunOutput) -> crate::pictures::PictureOptions {
+    use crate::pictures::Outline;
+    let outline = match &scenario.domain.spec {
+        DomainSpec::Box { min, max } if min.len() == 2 => Some(Outline::Rect { min: [min[0], min[1]], max: [max[0], max[1]] }),
+        DomainSpec::Circle { center, radius } => Some(Outline::Circle { center: *center, radius: *radius }),
+        _ => None,
+    };
+    let things = if out.dimension == 2 { "disks" } else { "spheres" };
+    let title = format!(
+        "{}: {} {things}, density {:.4}{}",
+        scenario.name,
+        out.radii.len(),
+        out.metrics["density"].as_f64().unwrap_or(f64::NAN),
+        if out.partial { " (partial)" } else { "" }
+    );
+    crate::pictures::PictureOptions { title: Some(title), outline, ..Default::default() }
+}
+
 fn radius_summary(r: &[f64]) -> (f64, f64, f64) {
     if r.is_empty() {
         return (0.0, 0.0, 0.0);
@@ -268,13 +279,7 @@ pub fn write_outputs(scenario: &Scenario, out: &RunOutput, dir: &Path) -> Result
             Format::Liggghts => dir.join(format!("{}.data", scenario.name)),
             Format::Yade => dir.join(format!("{}.yade.txt", scenario.name)),
             Format::Svg => dir.join(format!("{}.svg", scenario.name)),
-            Format::Png => {
-                return Err(GrainpackError::unsupported(
-                    &scenario.display_file(),
-                    "output.formats",
-                    format!("format '{}' is not available in this version of grainpack yet", f.name()),
-                ))
-            }
+            Format::Png => dir.join(format!("{}.png", scenario.name)),
         };
         let res = match f {
             Format::Csv => writers::write_particles_csv(&path, &view),
@@ -288,7 +293,7 @@ pub fn write_outputs(scenario: &Scenario, out: &RunOutput, dir: &Path) -> Result
             Format::Liggghts => writers::write_liggghts(&path, &view),
             Format::Yade => writers::write_yade(&path, &view),
             Format::Svg => writers::write_svg(&path, &view),
-            Format::Png => unreachable!(),
+            Format::Png => writers::write_png_with(&path, &view, &picture_options(scenario, out)),
         };
         res.map_err(|e| GrainpackError::io(&path, e))?;
         written.push(path);

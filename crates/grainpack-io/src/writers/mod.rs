@@ -1,5 +1,6 @@
 //! Output files: particles and contacts as CSV, legacy VTK for ParaView, LIGGGHTS/LAMMPS
-//! `read_data`, YADE text, JSON metrics, and an SVG picture of 2D packings.
+//! `read_data`, YADE text, JSON metrics, and pictures: SVG (2D) and PNG (2D packing, 3D
+//! sections).
 //!
 //! Every writer goes through [`write_atomic`]: a file is
 //! complete or absent, never partial. Numbers are written with Rust's `{}` formatting of
@@ -12,12 +13,14 @@
 
 mod csv;
 mod liggghts;
+mod png;
 mod svg;
 mod vtk;
 mod yade;
 
 pub use csv::{write_contacts_csv, write_particles_csv};
 pub use liggghts::write_liggghts;
+pub use png::{write_png, write_png_with};
 pub use svg::{radius_colour, write_svg};
 pub use vtk::write_vtk;
 pub use yade::write_yade;

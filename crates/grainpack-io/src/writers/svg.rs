@@ -4,28 +4,15 @@
 //! needed; a vector picture stays sharp at any zoom, which matters for 10^5 disks.
 
 use super::PackingView;
+use crate::pictures::colour::{polygon_fill, viridis};
 use crate::atomic::write_atomic;
 use std::io;
 use std::path::Path;
 
-/// Fill colours of polygons with 3, 4, 5, 6 and 7 or more sides.
-const POLYGON_FILLS: [&str; 5] = ["#bfe3b4", "#a9c8f0", "#f6d98b", "#f4a582", "#d6604d"];
-
-/// A perceptual (viridis-like) colour for `t` in `[0, 1]`, as `#rrggbb`.
+/// A perceptual (viridis-like) colour for `t` in `[0, 1]`, as `#rrggbb` (the scale of
+/// every picture: [`crate::pictures::colour::viridis`]).
 pub fn radius_colour(t: f64) -> String {
-    const STOPS: [[f64; 3]; 5] = [
-        [68.0, 1.0, 84.0],
-        [59.0, 82.0, 139.0],
-        [33.0, 145.0, 140.0],
-        [94.0, 201.0, 98.0],
-        [253.0, 231.0, 37.0],
-    ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
-    let x = t * (STOPS.len() - 1) as f64;
-    let i = (x.floor() as usize).min(STOPS.len() - 2);
-    let f = x - i as f64;
-    let c: Vec<u8> = (0..3).map(|k| (STOPS[i][k] + f * (STOPS[i + 1][k] - STOPS[i][k])).round() as u8).collect();
-    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
+    viridis(t).hex()
 }
 
 /// Write `view` (2D) as an SVG picture 1000 px wide; y grows upward as in the packing.
@@ -54,7 +41,7 @@ pub fn write_svg(path: &Path, view: &PackingView<'_>) -> io::Result<()> {
         if let Some(polys) = view.polygons {
             writeln!(w, r#"<g id="polygons" stroke="none">"#)?;
             for poly in polys {
-                let fill = POLYGON_FILLS[poly.len().clamp(3, 7) - 3];
+                let fill = polygon_fill(poly.len()).hex();
                 write!(w, r#"<polygon fill="{fill}" points=""#)?;
                 for &v in poly {
                     let c = view.centers[v as usize];
@@ -90,7 +77,7 @@ mod tests {
         assert_eq!(text.matches("<circle ").count(), 4);
         assert_eq!(text.matches("<polygon ").count(), 1);
         // the quad is drawn in the quad colour
-        assert!(text.contains(POLYGON_FILLS[1]));
+        assert!(text.contains(&polygon_fill(4).hex()));
         // disk 0 at y = 0.5 in bounds [0, 2] is drawn at y = 1.5 (y grows upward)
         assert!(text.contains(r#"cx="0.5" cy="1.5""#), "{text}");
         // smallest radius darkest, largest brightest
