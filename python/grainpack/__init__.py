@@ -37,16 +37,23 @@ from ._grainpack import (
     __version__,
 )
 from ._grainpack import pack as _pack
+from ._grainpack import report as _report
+from .scenario import Distribution, Domain, Method, Scenario
 
 __all__ = [
     "DEFAULT_SCENARIO",
+    "Distribution",
+    "Domain",
     "GrainpackError",
+    "Method",
     "Packing",
     "PackingError",
     "PackingInterrupted",
+    "Scenario",
     "ScenarioError",
     "__version__",
     "pack",
+    "report",
     "toml_value",
 ]
 
@@ -70,10 +77,12 @@ def pack(
 
     Parameters
     ----------
-    scenario : str, os.PathLike, dict or None
+    scenario : str, os.PathLike, dict, Scenario or None
         A TOML scenario file; or a dict with the same structure (nested dicts for the
         ``[domain]``, ``[radii]``, ... tables; values bool, int, float, str, lists,
-        numpy arrays); or None for the built-in default (:data:`DEFAULT_SCENARIO`).
+        numpy arrays), such as a :class:`Scenario` built from :class:`Domain` and
+        :class:`Distribution`; or None for the built-in default
+        (:data:`DEFAULT_SCENARIO`).
     overrides : dict or list of str, optional
         Scenario keys to change, as ``{"method.variant": "AF16"}`` (values converted
         with :func:`toml_value`) or as ``["method.variant=AF16"]`` strings written like
@@ -91,7 +100,9 @@ def pack(
     Packing
         ``centers`` (n, d) float64, ``radii`` (n,) float64, ``contacts`` (m, 2) int64,
         ``coordination`` (n,) int64, ``polygons``, ``metrics`` (dict), ``partial``,
-        ``dimension``; ``write(out_dir)`` writes the scenario's output files.
+        ``dimension``; ``write(out_dir)`` writes the scenario's output files and
+        ``to_csv``, ``to_contacts``, ``to_vtk``, ``to_liggghts``, ``to_yade``,
+        ``to_json``, ``to_svg``, ``to_png`` write one file each.
 
     Raises
     ------
@@ -119,6 +130,16 @@ def pack(
     >>> bool((q.centers == p.centers).all() and (q.radii == p.radii).all())
     True
 
+    Files for other programs, one method each:
+
+    >>> import os, tempfile
+    >>> folder = tempfile.mkdtemp()
+    >>> path = p.to_liggghts(os.path.join(folder, "box.data"), density=2650.0)
+    >>> open(path).readline().startswith("LIGGGHTS data file")
+    True
+    >>> os.path.basename(p.to_vtk(os.path.join(folder, "box.vtk")))
+    'box.vtk'
+
     Mistakes are reported with the key at fault:
 
     >>> grainpack.pack(box, radii__max=-1.0)
@@ -128,6 +149,43 @@ def pack(
     """
     strings = _override_strings(overrides, settings)
     return _pack(scenario, strings, base_dir=base_dir)
+
+
+def report(run_dir: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathLike[str]", None] = None) -> list:
+    """Make the pictures of a finished run, as ``grainpack report DIR`` does.
+
+    Parameters
+    ----------
+    run_dir : str or os.PathLike
+        The output folder of a run (``particles.csv`` and ``metrics.json``; also read
+        when present: ``contacts.csv`` and the run's ``.vtk`` file, for the contact
+        polygons).
+    out : str or os.PathLike, optional
+        Where to write the pictures; default `run_dir`.
+
+    Returns
+    -------
+    list of pathlib.Path
+        ``packing.png`` (2D) or ``slice.png`` (3D: sections through the middle),
+        ``psd.png`` (the size distribution over the target: histogram and cumulative)
+        and ``rose.png`` (contact orientations).
+
+    Raises
+    ------
+    ScenarioError
+        `run_dir` is not a run's output folder (a file is missing or malformed).
+
+    Examples
+    --------
+    >>> import tempfile, grainpack
+    >>> folder = tempfile.mkdtemp()
+    >>> box = {"domain": {"type": "box", "min": [0, 0], "max": [8, 8]},
+    ...        "radii": {"type": "uniform", "min": 0.2, "max": 0.4}}
+    >>> _ = grainpack.pack(box).write(folder)
+    >>> [p.name for p in grainpack.report(folder)]
+    ['packing.png', 'psd.png', 'rose.png']
+    """
+    return _report(run_dir, out)
 
 
 def toml_value(value: Any) -> str:

@@ -1,7 +1,8 @@
 """Type stubs of the ``grainpack`` package."""
 
 import os
-from typing import Any, Iterable, Mapping, Union
+from pathlib import Path
+from typing import Any, Iterable, List, Mapping, Union
 
 from ._grainpack import DEFAULT_SCENARIO as DEFAULT_SCENARIO
 from ._grainpack import GrainpackError as GrainpackError
@@ -10,6 +11,10 @@ from ._grainpack import PackingError as PackingError
 from ._grainpack import PackingInterrupted as PackingInterrupted
 from ._grainpack import ScenarioError as ScenarioError
 from ._grainpack import __version__ as __version__
+from .scenario import Distribution as Distribution
+from .scenario import Domain as Domain
+from .scenario import Method as Method
+from .scenario import Scenario as Scenario
 
 ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any], None]
 
@@ -28,3 +33,6 @@ def pack(
 
 def toml_value(value: Any) -> str:
     """A Python value as TOML text (strings quoted, lists as arrays, dicts inline)."""
+
+def report(run_dir: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathLike[str]", None] = None) -> List[Path]:
+    """The pictures of a finished run folder (``grainpack report DIR``); their paths."""

@@ -69,6 +69,22 @@ class Packing:
     def write(self, out_dir: Union[str, "os.PathLike[str]"]) -> List[Path]:
         """Write ``particles.csv``, ``metrics.json`` and the scenario's formats into
         ``out_dir``, exactly as ``grainpack run``; returns the paths written."""
+    def to_csv(self, path: Union[str, "os.PathLike[str]"]) -> Path:
+        """Particles as CSV (``x,y,r`` or ``x,y,z,r``); returns the path."""
+    def to_contacts(self, path: Union[str, "os.PathLike[str]"]) -> Path:
+        """Contacts as CSV with branch vectors, distance and gap."""
+    def to_vtk(self, path: Union[str, "os.PathLike[str]"]) -> Path:
+        """Legacy VTK polydata for ParaView (radius, id, coordination point data)."""
+    def to_liggghts(self, path: Union[str, "os.PathLike[str]"], density: float = 2500.0) -> Path:
+        """LIGGGHTS / LAMMPS ``read_data`` file, ``atom_style sphere``."""
+    def to_yade(self, path: Union[str, "os.PathLike[str]"]) -> Path:
+        """YADE text, ``x y z r`` a line, for ``ymport.text``."""
+    def to_json(self, path: Union[str, "os.PathLike[str]"]) -> Path:
+        """The metrics and the scenario as JSON (``metrics.json``)."""
+    def to_svg(self, path: Union[str, "os.PathLike[str]"]) -> Path:
+        """SVG picture of a 2D packing."""
+    def to_png(self, path: Union[str, "os.PathLike[str]"], *, polygons: bool = True, size: int = 1600) -> Path:
+        """PNG picture: the 2D packing, or sections through a 3D one."""
     def __len__(self) -> int: ...
 
 def pack(
@@ -78,6 +94,9 @@ def pack(
     base_dir: Union[str, "os.PathLike[str]", None] = None,
 ) -> Packing:
     """Pack a scenario (path, dict or None for the default) with ``KEY=VALUE`` overrides."""
+
+def report(run_dir: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathLike[str]", None] = None) -> List[Path]:
+    """The pictures of a finished run folder; their paths."""
 
 def cli_main(argv: Sequence[str]) -> int:
     """Run the ``grainpack`` command line (``argv[0]`` is the program name); the exit code."""

@@ -124,13 +124,26 @@ fn cli_main(py: Python<'_>, argv: Vec<OsString>) -> i32 {
     exit_status(code)
 }
 
+/// The pictures of a finished run folder (``grainpack report DIR``): ``packing.png``
+/// (2D) or ``slice.png`` (3D), ``psd.png`` and ``rose.png``, written into `out` (default
+/// `run_dir`); returns the paths.
+#[pyfunction]
+#[pyo3(signature = (run_dir, out = None))]
+fn report(py: Python<'_>, run_dir: PathBuf, out: Option<PathBuf>) -> PyResult<Vec<PathBuf>> {
+    match py.detach(|| errors::catch_panic(|| grainpack_io::report::write_report(&run_dir, out.as_deref()))) {
+        Ok(Ok(paths)) => Ok(paths),
+        Ok(Err(e)) => Err(errors::to_pyerr(py, e)),
+        Err(panic) => Err(errors::internal(py, &panic)),
+    }
+}
+
 /// The compiled part of grainpack: dense random disk and sphere packings for DEM.
 #[pymodule]
 mod _grainpack {
     use super::*;
 
     #[pymodule_export]
-    use super::{cli_main, pack, GrainpackError, Packing};
+    use super::{cli_main, pack, report, GrainpackError, Packing};
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {

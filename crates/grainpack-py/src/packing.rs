@@ -4,11 +4,14 @@ use crate::convert::{json_to_py, table_to_py};
 use crate::errors::{catch_panic, internal, to_pyerr};
 use grainpack_io::runner::{write_outputs, RunOutput};
 use grainpack_io::scenario::Scenario;
+use grainpack_io::writers::{self, PackingView};
+use grainpack_io::GrainpackError as RustError;
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
-use std::path::PathBuf;
+use std::io;
+use std::path::{Path, PathBuf};
 
 /// The result of :func:`grainpack.pack`: particles, contacts and metrics of one packing.
 ///
@@ -55,6 +58,27 @@ impl Packing {
     /// Number of particles.
     fn count(&self) -> usize {
         self.out.radii.len()
+    }
+
+    /// Writes one file with `write` (GIL released), returning its path. A view the
+    /// writer cannot take (an SVG of a 3D packing, a bad density) is a `ScenarioError`;
+    /// a failing disk a `PackingError`.
+    fn write_one(
+        &self,
+        py: Python<'_>,
+        method: &str,
+        path: PathBuf,
+        write: impl FnOnce(&Path, &PackingView<'_>) -> io::Result<()> + Send,
+    ) -> PyResult<PathBuf> {
+        let done = py.detach(|| catch_panic(|| write(&path, &self.out.view())));
+        match done {
+            Ok(Ok(())) => Ok(path),
+            Ok(Err(e)) if e.kind() == io::ErrorKind::InvalidInput => {
+                Err(to_pyerr(py, RustError::unsupported(&path.display().to_string(), method, e.to_string())))
+            }
+            Ok(Err(e)) => Err(to_pyerr(py, RustError::io(&path, e))),
+            Err(panic) => Err(internal(py, &panic)),
+        }
     }
 }
 
@@ -152,6 +176,58 @@ impl Packing {
             Ok(Err(e)) => Err(to_pyerr(py, e)),
             Err(panic) => Err(internal(py, &panic)),
         }
+    }
+
+    /// Write ``particles.csv``-style CSV (``x,y,r`` or ``x,y,z,r``, full precision) to
+    /// `path`; returns the path.
+    fn to_csv(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
+        self.write_one(py, "to_csv", path, |p, v| writers::write_particles_csv(p, v))
+    }
+
+    /// Write the contact network as CSV: ``i,j,branch_x,branch_y[,branch_z],distance,gap``
+    /// (0-based rows; the branch vector runs from ``i`` to ``j``).
+    fn to_contacts(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
+        self.write_one(py, "to_contacts", path, |p, v| writers::write_contacts_csv(p, v))
+    }
+
+    /// Write legacy VTK polydata for ParaView: points with ``radius``, ``id``,
+    /// ``coordination`` (and ``component``) point data; 2D contact polygons as cells.
+    fn to_vtk(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
+        self.write_one(py, "to_vtk", path, |p, v| writers::write_vtk(p, v))
+    }
+
+    /// Write a LIGGGHTS / LAMMPS ``read_data`` file (``atom_style sphere``: ids from 1,
+    /// diameter, `density`); a 2D packing is a single layer at ``z = 0``.
+    #[pyo3(signature = (path, density = writers::DEFAULT_DENSITY))]
+    fn to_liggghts(&self, py: Python<'_>, path: PathBuf, density: f64) -> PyResult<PathBuf> {
+        self.write_one(py, "to_liggghts", path, move |p, v| writers::write_liggghts(p, &PackingView { density, ..*v }))
+    }
+
+    /// Write YADE text (``x y z r`` a line, loadable with ``yade.ymport.text``); a 2D
+    /// packing is a single layer of spheres at ``z = 0``.
+    fn to_yade(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
+        self.write_one(py, "to_yade", path, |p, v| writers::write_yade(p, v))
+    }
+
+    /// Write ``metrics.json``-style JSON: the metrics with the run's ``scenario``.
+    fn to_json(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
+        let mut m = self.out.metrics.clone();
+        m["scenario"] = serde_json::to_value(&self.scenario.effective).unwrap_or(serde_json::Value::Null);
+        self.write_one(py, "to_json", path, move |p, _| writers::write_json(p, &m))
+    }
+
+    /// Write an SVG picture (2D): disks coloured by radius over the contact polygons.
+    fn to_svg(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
+        self.write_one(py, "to_svg", path, |p, v| writers::write_svg(p, v))
+    }
+
+    /// Write a PNG picture: the 2D packing (disks coloured by radius, over the contact
+    /// polygons coloured by number of sides unless `polygons` is False), or in 3D
+    /// sections through the middle; `size` is the drawing's longer side in pixels.
+    #[pyo3(signature = (path, *, polygons = true, size = 1600))]
+    fn to_png(&self, py: Python<'_>, path: PathBuf, polygons: bool, size: u32) -> PyResult<PathBuf> {
+        let opts = grainpack_io::pictures::PictureOptions { polygons, size, ..Default::default() };
+        self.write_one(py, "to_png", path, move |p, v| writers::write_png_with(p, v, &opts))
     }
 
     fn __len__(&self) -> usize {
