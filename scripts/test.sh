@@ -1,20 +1,47 @@
 #!/usr/bin/env bash
 # Build grainpack and run every test: Rust unit, property and CLI tests, the Python API
-# tests and doctests, and the acceptance tests over ../shared (skipped, with a note, where
-# ../shared is absent). Installs what it needs: a Python virtual environment in .venv with
-# the test and checker packages.
+# tests and doctests, the real-client tests (LIGGGHTS, YADE and Box2D read grainpack's
+# files and simulate), and the acceptance tests over ../shared (skipped, with a note,
+# where ../shared is absent). Installs what it needs: the Debian packages liggghts and
+# yade (when missing; as root or through sudo) and a Python virtual environment in .venv
+# with the test and checker packages (box2d and meshio among them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 
 step() { printf '\n==> %s\n' "$*"; }
 
+step "DEM clients (Debian packages liggghts, yade)"
+# Idempotent: installs only what is missing. Without root or sudo the client tests
+# skip with the reason instead of failing.
+missing=()
+command -v liggghts >/dev/null 2>&1 || missing+=(liggghts)
+command -v yade >/dev/null 2>&1 || missing+=(yade)
+require_clients=1
+if [ ${#missing[@]} -gt 0 ]; then
+    if [ "$(id -u)" -eq 0 ]; then
+        as_root=()
+    elif command -v sudo >/dev/null 2>&1 && sudo -n true 2>/dev/null; then
+        as_root=(sudo -n)
+    else
+        as_root=(none)
+    fi
+    if [ "${as_root[*]-}" = none ]; then
+        echo "cannot install ${missing[*]} (not root, no sudo): the client tests will skip" >&2
+        require_clients=0
+    else
+        echo "installing ${missing[*]}"
+        ${as_root[@]+"${as_root[@]}"} apt-get update -qq
+        ${as_root[@]+"${as_root[@]}"} env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+    fi
+fi
+
 step "Python environment (.venv)"
 if [ ! -x .venv/bin/python ]; then
     python3 -m venv .venv
 fi
 .venv/bin/python -m pip install --quiet --upgrade pip
-.venv/bin/python -m pip install --quiet "maturin>=1.9.4,<2" numpy pytest hypothesis scipy shapely trimesh rtree pillow
+.venv/bin/python -m pip install --quiet "maturin>=1.9.4,<2" numpy pytest hypothesis scipy shapely trimesh rtree pillow box2d meshio
 
 step "cargo build --release"
 cargo build --release --locked
@@ -29,5 +56,7 @@ export GRAINPACK_BIN="$ROOT/target/release/grainpack"
 # two runs: each suite has its own conftest module
 step "pytest: Python API and doctests"
 .venv/bin/python -m pytest -q -rs python/tests --doctest-modules python/grainpack "$@"
+step "pytest: real DEM clients (LIGGGHTS, YADE, Box2D) and report pictures"
+GRAINPACK_REQUIRE_CLIENTS=$require_clients .venv/bin/python -m pytest -q -rs tests/clients "$@"
 step "pytest: acceptance over ../shared (skipped where ../shared is absent)"
 .venv/bin/python -m pytest -q -rs tests/acceptance "$@"

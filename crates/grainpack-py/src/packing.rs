@@ -181,19 +181,19 @@ impl Packing {
     /// Write ``particles.csv``-style CSV (``x,y,r`` or ``x,y,z,r``, full precision) to
     /// `path`; returns the path.
     fn to_csv(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
-        self.write_one(py, "to_csv", path, |p, v| writers::write_particles_csv(p, v))
+        self.write_one(py, "to_csv", path, writers::write_particles_csv)
     }
 
     /// Write the contact network as CSV: ``i,j,branch_x,branch_y[,branch_z],distance,gap``
     /// (0-based rows; the branch vector runs from ``i`` to ``j``).
     fn to_contacts(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
-        self.write_one(py, "to_contacts", path, |p, v| writers::write_contacts_csv(p, v))
+        self.write_one(py, "to_contacts", path, writers::write_contacts_csv)
     }
 
     /// Write legacy VTK polydata for ParaView: points with ``radius``, ``id``,
     /// ``coordination`` (and ``component``) point data; 2D contact polygons as cells.
     fn to_vtk(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
-        self.write_one(py, "to_vtk", path, |p, v| writers::write_vtk(p, v))
+        self.write_one(py, "to_vtk", path, writers::write_vtk)
     }
 
     /// Write a LIGGGHTS / LAMMPS ``read_data`` file (``atom_style sphere``: ids from 1,
@@ -206,7 +206,7 @@ impl Packing {
     /// Write YADE text (``x y z r`` a line, loadable with ``yade.ymport.text``); a 2D
     /// packing is a single layer of spheres at ``z = 0``.
     fn to_yade(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
-        self.write_one(py, "to_yade", path, |p, v| writers::write_yade(p, v))
+        self.write_one(py, "to_yade", path, writers::write_yade)
     }
 
     /// Write ``metrics.json``-style JSON: the metrics with the run's ``scenario``.
@@ -218,7 +218,7 @@ impl Packing {
 
     /// Write an SVG picture (2D): disks coloured by radius over the contact polygons.
     fn to_svg(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
-        self.write_one(py, "to_svg", path, |p, v| writers::write_svg(p, v))
+        self.write_one(py, "to_svg", path, writers::write_svg)
     }
 
     /// Write a PNG picture: the 2D packing (disks coloured by radius, over the contact

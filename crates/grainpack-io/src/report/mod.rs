@@ -12,7 +12,7 @@ mod neighbours;
 mod run_folder;
 
 pub use neighbours::find_contacts;
-pub use run_folder::{read_contacts, read_particles, read_vtk_polygons, RunFolder, DEFAULT_CONTACT_THRESHOLD};
+pub use run_folder::{read_contacts, read_particles, read_vtk_polygons, Particles, RunFolder, DEFAULT_CONTACT_THRESHOLD};
 
 use crate::pictures::{packing_picture, psd_chart, rose_chart, slice_picture, PictureOptions};
 use crate::writers::PackingView;

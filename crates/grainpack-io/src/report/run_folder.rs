@@ -44,9 +44,20 @@ fn read_text(path: &Path) -> Result<String, GrainpackError> {
     std::fs::read_to_string(path).map_err(|e| bad(path, "", format!("cannot read it: {e} (is this the output folder of a grainpack run?)")))
 }
 
+/// The particles of a `particles.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Particles {
+    /// 2 (`x,y,r`) or 3 (`x,y,z,r`).
+    pub dimension: u8,
+    /// Centres, `z = 0` in 2D.
+    pub centers: Vec<[f64; 3]>,
+    /// Radii.
+    pub radii: Vec<f64>,
+}
+
 /// Reads `particles.csv`: header `x,y,r` (2D) or `x,y,z,r` (3D), then finite numbers
 /// with non-negative radii.
-pub fn read_particles(path: &Path) -> Result<(u8, Vec<[f64; 3]>, Vec<f64>), GrainpackError> {
+pub fn read_particles(path: &Path) -> Result<Particles, GrainpackError> {
     let text = read_text(path)?;
     let mut lines = text.lines().enumerate();
     let header = lines.next().map(|(_, l)| l.trim()).unwrap_or("");
@@ -77,7 +88,7 @@ pub fn read_particles(path: &Path) -> Result<(u8, Vec<[f64; 3]>, Vec<f64>), Grai
         centers.push([vals[0], vals[1], z]);
         radii.push(vals[cols - 1]);
     }
-    Ok((dimension, centers, radii))
+    Ok(Particles { dimension, centers, radii })
 }
 
 /// Reads the pairs of `contacts.csv` (`i,j,...`), checking indices against `n`.
@@ -104,32 +115,56 @@ pub fn read_contacts(path: &Path, n: usize) -> Result<Vec<(u32, u32)>, Grainpack
     Ok(out)
 }
 
-/// The `POLYGONS` cells of a legacy VTK file written by grainpack (None when it has none).
+/// The polygon cells (`VTK_POLYGON`) of a legacy VTK file written by grainpack: its
+/// contact polygons (None when it has none).
 pub fn read_vtk_polygons(path: &Path, n: usize) -> Result<Option<Vec<Vec<u32>>>, GrainpackError> {
+    use crate::writers::VTK_POLYGON;
     let text = read_text(path)?;
     let mut lines = text.lines().enumerate();
+    let count_after = |f: &[&str], what: &str| -> Result<usize, GrainpackError> {
+        f.get(1).and_then(|s| s.parse().ok()).ok_or_else(|| bad(path, what, format!("a count must follow {what}")))
+    };
+    let mut cells: Vec<Vec<u32>> = Vec::new();
     while let Some((_, line)) = lines.next() {
         let f: Vec<&str> = line.split_whitespace().collect();
-        if f.first() != Some(&"POLYGONS") {
-            continue;
-        }
-        let count: usize = f.get(1).and_then(|s| s.parse().ok()).ok_or_else(|| bad(path, "POLYGONS", "a count must follow POLYGONS"))?;
-        let mut polys = Vec::with_capacity(count);
-        for _ in 0..count {
-            let (k, line) = lines.next().ok_or_else(|| bad(path, "POLYGONS", "the file ends inside the POLYGONS section"))?;
-            let key = format!("line {}", k + 1);
-            let ids: Vec<u32> = line
-                .split_whitespace()
-                .map(|s| s.parse::<u32>())
-                .collect::<Result<_, _>>()
-                .map_err(|_| bad(path, &key, "expected a polygon's vertex count and indices"))?;
-            let Some((&m, verts)) = ids.split_first() else { return Err(bad(path, &key, "empty polygon line")) };
-            if m as usize != verts.len() || verts.len() < 3 || verts.iter().any(|&v| v as usize >= n) {
-                return Err(bad(path, &key, format!("a polygon must list at least 3 of the {n} particles after its size")));
+        match f.first() {
+            Some(&"CELLS") => {
+                let count = count_after(&f, "CELLS")?;
+                for _ in 0..count {
+                    let (k, line) = lines.next().ok_or_else(|| bad(path, "CELLS", "the file ends inside the CELLS section"))?;
+                    let key = format!("line {}", k + 1);
+                    let ids: Vec<u32> = line
+                        .split_whitespace()
+                        .map(|s| s.parse::<u32>())
+                        .collect::<Result<_, _>>()
+                        .map_err(|_| bad(path, &key, "expected a cell's vertex count and indices"))?;
+                    let Some((&m, verts)) = ids.split_first() else { return Err(bad(path, &key, "empty cell line")) };
+                    if m as usize != verts.len() || verts.iter().any(|&v| v as usize >= n) {
+                        return Err(bad(path, &key, format!("a cell must list its size and then indices of the {n} particles")));
+                    }
+                    cells.push(verts.to_vec());
+                }
             }
-            polys.push(verts.to_vec());
+            Some(&"CELL_TYPES") => {
+                let count = count_after(&f, "CELL_TYPES")?;
+                if count != cells.len() {
+                    return Err(bad(path, "CELL_TYPES", format!("{count} types for {} cells", cells.len())));
+                }
+                let mut polys = Vec::new();
+                for cell in cells.drain(..) {
+                    let (k, line) = lines.next().ok_or_else(|| bad(path, "CELL_TYPES", "the file ends inside the CELL_TYPES section"))?;
+                    let t: u8 = line.trim().parse().map_err(|_| bad(path, &format!("line {}", k + 1), "expected a cell type"))?;
+                    if t == VTK_POLYGON {
+                        if cell.len() < 3 {
+                            return Err(bad(path, &format!("line {}", k + 1), "a polygon needs 3 vertices"));
+                        }
+                        polys.push(cell);
+                    }
+                }
+                return Ok((!polys.is_empty()).then_some(polys));
+            }
+            _ => {}
         }
-        return Ok(Some(polys));
     }
     Ok(None)
 }
@@ -143,7 +178,7 @@ impl RunFolder {
         if !metrics.is_object() {
             return Err(bad(&metrics_path, "", "expected a JSON object"));
         }
-        let (dimension, centers, radii) = read_particles(&dir.join("particles.csv"))?;
+        let Particles { dimension, centers, radii } = read_particles(&dir.join("particles.csv"))?;
         if let Some(d) = metrics["dimension"].as_u64() {
             if d != u64::from(dimension) {
                 return Err(bad(&metrics_path, "dimension", format!("says {d} but particles.csv has dimension {dimension}")));

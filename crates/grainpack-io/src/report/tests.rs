@@ -97,7 +97,7 @@ fn report_2d_writes_three_real_pictures() {
 fn report_reads_contacts_and_polygons_when_present() {
     let tmp = tempfile::tempdir().unwrap();
     run_2d(tmp.path(), true);
-    fs::write(tmp.path().join("lattice.vtk"), "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 0 double\nPOLYGONS 1 5\n4 0 1 21 20\n").unwrap();
+    fs::write(tmp.path().join("lattice.vtk"), "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 0 double\nCELLS 2 7\n1 0\n4 0 1 21 20\nCELL_TYPES 2\n1\n7\n").unwrap();
     let run = RunFolder::read(tmp.path()).unwrap();
     assert!(run.contacts_from_file);
     assert_eq!(run.contacts, vec![(0, 1), (0, 20)]);

@@ -22,7 +22,7 @@ pub use csv::{write_contacts_csv, write_particles_csv};
 pub use liggghts::write_liggghts;
 pub use png::{write_png, write_png_with};
 pub use svg::{radius_colour, write_svg};
-pub use vtk::write_vtk;
+pub use vtk::{write_vtk, VTK_POLYGON, VTK_VERTEX};
 pub use yade::write_yade;
 
 use crate::atomic::write_atomic;

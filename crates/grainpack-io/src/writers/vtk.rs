@@ -1,16 +1,23 @@
-//! Legacy VTK (ASCII POLYDATA), readable by ParaView and VisIt.
+//! Legacy VTK (ASCII unstructured grid), readable by ParaView, VisIt and meshio.
 
 use super::PackingView;
 use crate::atomic::write_atomic;
 use std::io;
 use std::path::Path;
 
-/// Writes a legacy ASCII `.vtk` file: the centres as `POINTS` with one `VERTICES` cell
-/// each, the 2D contact polygons (when given) as `POLYGONS` cells, and `POINT_DATA`
-/// scalars `radius` (double), `id` (0-based row of `particles.csv`), `coordination`
-/// (when given) and `component` (when given). In ParaView, a Glyph filter with a sphere
-/// source scaled by `radius` (scale factor 2, since sphere glyphs have unit diameter)
-/// draws the particles at their true size.
+/// VTK cell type of a single point.
+pub const VTK_VERTEX: u8 = 1;
+/// VTK cell type of a polygon.
+pub const VTK_POLYGON: u8 = 7;
+
+/// Writes a legacy ASCII `.vtk` file (`DATASET UNSTRUCTURED_GRID`): the centres as
+/// `POINTS`, one `VTK_VERTEX` cell per particle followed by the 2D contact polygons
+/// (when given) as `VTK_POLYGON` cells; `POINT_DATA` scalars `radius` (double), `id`
+/// (0-based row of `particles.csv`), `coordination` (when given) and `component` (when
+/// given); `CELL_DATA` scalars `sides` (1 for a particle's vertex cell, the number of
+/// sides for a polygon, to colour the polygons by it as in the seed thesis's figures).
+/// In ParaView, a Glyph filter with a sphere source scaled by `radius` (scale factor 2,
+/// since sphere glyphs have unit diameter) draws the particles at their true size.
 ///
 /// The title line reads `grainpack packing: N particles, dimension D`.
 pub fn write_vtk(path: &Path, view: &PackingView<'_>) -> io::Result<()> {
@@ -20,7 +27,7 @@ pub fn write_vtk(path: &Path, view: &PackingView<'_>) -> io::Result<()> {
         let n = view.len();
         writeln!(w, "# vtk DataFile Version 3.0")?;
         writeln!(w, "grainpack packing: {n} particles, dimension {}", view.dimension)?;
-        writeln!(w, "ASCII\nDATASET POLYDATA")?;
+        writeln!(w, "ASCII\nDATASET UNSTRUCTURED_GRID")?;
         writeln!(w, "POINTS {n} double")?;
         for i in 0..n {
             let c = view.centers[i];
@@ -29,20 +36,34 @@ pub fn write_vtk(path: &Path, view: &PackingView<'_>) -> io::Result<()> {
         if n == 0 {
             return Ok(());
         }
-        writeln!(w, "VERTICES {n} {}", 2 * n)?;
+        let polys: &[Vec<u32>] = view.polygons.unwrap_or(&[]);
+        let cells = n + polys.len();
+        let size = 2 * n + polys.iter().map(|p| p.len() + 1).sum::<usize>();
+        writeln!(w, "CELLS {cells} {size}")?;
         for i in 0..n {
             writeln!(w, "1 {i}")?;
         }
-        if let Some(polys) = view.polygons.filter(|p| !p.is_empty()) {
-            let size: usize = polys.iter().map(|p| p.len() + 1).sum();
-            writeln!(w, "POLYGONS {} {size}", polys.len())?;
-            for poly in polys {
-                write!(w, "{}", poly.len())?;
-                for v in poly {
-                    write!(w, " {v}")?;
-                }
-                writeln!(w)?;
+        for poly in polys {
+            write!(w, "{}", poly.len())?;
+            for v in poly {
+                write!(w, " {v}")?;
             }
+            writeln!(w)?;
+        }
+        writeln!(w, "CELL_TYPES {cells}")?;
+        for _ in 0..n {
+            writeln!(w, "{VTK_VERTEX}")?;
+        }
+        for _ in polys {
+            writeln!(w, "{VTK_POLYGON}")?;
+        }
+        writeln!(w, "CELL_DATA {cells}")?;
+        writeln!(w, "SCALARS sides int 1\nLOOKUP_TABLE default")?;
+        for _ in 0..n {
+            writeln!(w, "1")?;
+        }
+        for poly in polys {
+            writeln!(w, "{}", poly.len())?;
         }
         writeln!(w, "POINT_DATA {n}")?;
         writeln!(w, "SCALARS radius double 1\nLOOKUP_TABLE default")?;
@@ -75,12 +96,21 @@ mod tests {
     use super::*;
     use std::collections::HashMap;
 
-    /// A minimal reader of what `write_vtk` writes: points, cells by section, scalars by name.
+    /// A minimal reader of what `write_vtk` writes: points, cells with their types,
+    /// point and cell scalars by name.
     struct Vtk {
         title: String,
         points: Vec<[f64; 3]>,
-        cells: HashMap<String, Vec<Vec<usize>>>,
+        cells: Vec<Vec<usize>>,
+        types: Vec<u8>,
         scalars: HashMap<String, Vec<f64>>,
+        cell_scalars: HashMap<String, Vec<f64>>,
+    }
+
+    impl Vtk {
+        fn cells_of(&self, kind: u8) -> Vec<Vec<usize>> {
+            self.cells.iter().zip(&self.types).filter(|(_, &t)| t == kind).map(|(c, _)| c.clone()).collect()
+        }
     }
 
     fn read(path: &Path) -> Vtk {
@@ -89,9 +119,9 @@ mod tests {
         assert_eq!(it.next(), Some("# vtk DataFile Version 3.0"));
         let title = it.next().unwrap().to_string();
         assert_eq!(it.next(), Some("ASCII"));
-        assert_eq!(it.next(), Some("DATASET POLYDATA"));
-        let mut v = Vtk { title, points: vec![], cells: HashMap::new(), scalars: HashMap::new() };
-        let mut npoint_data = 0;
+        assert_eq!(it.next(), Some("DATASET UNSTRUCTURED_GRID"));
+        let mut v = Vtk { title, points: vec![], cells: vec![], types: vec![], scalars: HashMap::new(), cell_scalars: HashMap::new() };
+        let (mut section, mut count) = ("", 0usize);
         while let Some(line) = it.next() {
             let f: Vec<&str> = line.split_whitespace().collect();
             match f[0] {
@@ -102,24 +132,31 @@ mod tests {
                         v.points.push([xs[0], xs[1], xs[2]]);
                     }
                 }
-                "VERTICES" | "POLYGONS" => {
+                "CELLS" => {
                     let (m, size): (usize, usize) = (f[1].parse().unwrap(), f[2].parse().unwrap());
-                    let mut cells = vec![];
                     let mut total = 0;
                     for _ in 0..m {
                         let ids: Vec<usize> = it.next().unwrap().split(' ').map(|x| x.parse().unwrap()).collect();
                         assert_eq!(ids[0], ids.len() - 1, "cell size prefix");
                         total += ids.len();
-                        cells.push(ids[1..].to_vec());
+                        v.cells.push(ids[1..].to_vec());
                     }
-                    assert_eq!(total, size, "{} size", f[0]);
-                    v.cells.insert(f[0].to_string(), cells);
+                    assert_eq!(total, size, "CELLS size");
                 }
-                "POINT_DATA" => npoint_data = f[1].parse().unwrap(),
+                "CELL_TYPES" => {
+                    let m: usize = f[1].parse().unwrap();
+                    assert_eq!(m, v.cells.len());
+                    v.types = (0..m).map(|_| it.next().unwrap().parse().unwrap()).collect();
+                }
+                "POINT_DATA" | "CELL_DATA" => {
+                    section = f[0];
+                    count = f[1].parse().unwrap();
+                }
                 "SCALARS" => {
                     assert_eq!(it.next(), Some("LOOKUP_TABLE default"));
-                    let vals = (0..npoint_data).map(|_| it.next().unwrap().parse().unwrap()).collect();
-                    v.scalars.insert(f[1].to_string(), vals);
+                    let vals = (0..count).map(|_| it.next().unwrap().parse().unwrap()).collect();
+                    let map = if section == "CELL_DATA" { &mut v.cell_scalars } else { &mut v.scalars };
+                    map.insert(f[1].to_string(), vals);
                 }
                 other => panic!("unexpected line {other:?}"),
             }
@@ -137,8 +174,9 @@ mod tests {
         assert_eq!(v.title, "grainpack packing: 4 particles, dimension 2");
         assert_eq!(v.points.len(), 4);
         assert_eq!(v.points[3][0], 0.1 + 0.2);
-        assert_eq!(v.cells["VERTICES"], vec![vec![0], vec![1], vec![2], vec![3]]);
-        assert_eq!(v.cells["POLYGONS"], vec![vec![0, 1, 2, 3]]);
+        assert_eq!(v.cells_of(VTK_VERTEX), vec![vec![0], vec![1], vec![2], vec![3]]);
+        assert_eq!(v.cells_of(VTK_POLYGON), vec![vec![0, 1, 2, 3]]);
+        assert_eq!(v.cell_scalars["sides"], vec![1.0, 1.0, 1.0, 1.0, 4.0]);
         assert_eq!(v.scalars["radius"][3], 1.0 / 3.0);
         assert_eq!(v.scalars["id"], vec![0.0, 1.0, 2.0, 3.0]);
         assert_eq!(v.scalars["coordination"], vec![2.0; 4]);
@@ -155,7 +193,8 @@ mod tests {
         let v = read(&path);
         assert_eq!(v.title, "grainpack packing: 4 particles, dimension 3");
         assert_eq!(v.points[0], [0.5, 0.5, 0.25]);
-        assert!(!v.cells.contains_key("POLYGONS"));
+        assert!(v.cells_of(VTK_POLYGON).is_empty());
+        assert_eq!(v.cells.len(), 4);
         assert_eq!(v.scalars.len(), 2, "only radius and id");
     }
 
