@@ -69,9 +69,19 @@ impl Axes {
 
     /// A legend box in the top-left corner of the axes: one swatch and label per entry.
     pub fn legend(&self, c: &mut Canvas, entries: &[(Rgb, &str)]) {
-        let (l, t, _, _) = self.px;
+        self.legend_at(c, entries, false);
+    }
+
+    /// A legend box in the top-left corner, or the bottom-right one when
+    /// `bottom_right` (where rising cumulative curves leave room).
+    pub fn legend_at(&self, c: &mut Canvas, entries: &[(Rgb, &str)], bottom_right: bool) {
         let width = entries.iter().map(|(_, s)| Canvas::text_width(s, LABEL_SCALE)).fold(0.0, f32::max) + 56.0;
         let height = entries.len() as f32 * 24.0 + 12.0;
+        let (l, t) = if bottom_right {
+            (self.px.0 + self.px.2 - width - 24.0, self.px.1 + self.px.3 - height - 24.0)
+        } else {
+            (self.px.0, self.px.1)
+        };
         c.fill_rect(l + 12.0, t + 12.0, width, height, Rgb(255, 255, 255));
         c.stroke_rect(l + 12.0, t + 12.0, width, height, GREY, 1.0);
         for (k, (colour, label)) in entries.iter().enumerate() {

@@ -90,7 +90,15 @@ pub fn psd_chart(radii: &[f64], dimension: u8, target: Option<&TargetBins>, titl
             (v.clone(), vec![w; v.len()], None)
         }
     };
-    let xr = centres.iter().zip(&widths).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (&m, &w)| (a.min(m - w), b.max(m + w)));
+    // the radius axis spans the bins and every achieved radius (radii outside the
+    // target's range count in its end bins, as in the fidelity measures, but the
+    // cumulative curve shows where they lie)
+    let xr = centres
+        .iter()
+        .zip(&widths)
+        .map(|(&m, &w)| (m - w, m + w))
+        .chain(radii.iter().filter(|r| r.is_finite()).map(|&r| (r, r)))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (lo, hi)| (a.min(lo), b.max(hi)));
     // headroom above the tallest bar for the legend
     let ymax = obs.iter().chain(bins.expected.iter()).copied().fold(0.0, f64::max) * 1.3;
 
@@ -170,7 +178,7 @@ pub fn psd_chart(radii: &[f64], dimension: u8, target: Option<&TargetBins>, titl
             }
         };
         c.polyline(&pts, TARGET, 2.0, false);
-        cu.legend(&mut c, &[(ACHIEVED, "achieved"), (TARGET, "target")]);
+        cu.legend_at(&mut c, &[(ACHIEVED, "achieved"), (TARGET, "target")], true);
     }
     Ok(c)
 }

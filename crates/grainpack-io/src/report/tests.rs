@@ -156,3 +156,19 @@ fn bad_folders_are_input_errors_naming_the_file() {
     // no picture is left behind by a failed report
     assert!(!tmp.path().join("packing.png").exists());
 }
+
+#[test]
+fn report_without_a_scenario_still_draws_the_achieved_distribution() {
+    let tmp = tempfile::tempdir().unwrap();
+    run_2d(tmp.path(), false);
+    let m = serde_json::json!({ "name": "lattice", "dimension": 2 });
+    fs::write(tmp.path().join("metrics.json"), m.to_string()).unwrap();
+    let run = RunFolder::read(tmp.path()).unwrap();
+    assert!(run.target().unwrap_err().contains("no \"scenario\""));
+    assert!(run.outline().is_none());
+    let written = write_report(tmp.path(), None).unwrap();
+    let psd = load(&written[1]);
+    let (a, t) = (crate::pictures::colour::ACHIEVED, crate::pictures::colour::TARGET);
+    assert!(count(&psd, (a.0, a.1, a.2)) > 5_000);
+    assert_eq!(count(&psd, (t.0, t.1, t.2)), 0, "no target line without a target");
+}
