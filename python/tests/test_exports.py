@@ -200,8 +200,7 @@ def test_builders_round_trip_through_toml(tmp_path):
         name="built", seed=2, formats=["csv", "json", "vtk"],
     )
     path = sc.write(tmp_path / "built.toml")
-    import tomllib
-
+    tomllib = pytest.importorskip("tomllib", reason="tomllib is in Python 3.11 and later")
     assert tomllib.loads(Path(path).read_text()) == sc.to_dict()
     p, q = grainpack.pack(sc), grainpack.pack(path)
     assert p.name == q.name == "built"
