@@ -2,11 +2,15 @@
 //!
 //! * [`scenario`]: reading, overriding and validating scenario files (`SCENARIOS.md`);
 //! * [`writers`]: particles/contacts CSV, VTK, LIGGGHTS, YADE and JSON output;
+//! * [`pictures`]: PNG pictures of packings, size distributions and contact roses;
+//! * [`report`]: `grainpack report DIR`, the pictures of a finished run;
 //! * [`atomic`]: all-or-nothing file writes;
 //! * [`readers`]: polygon files and images to outlines.
 
 pub mod atomic;
+pub mod pictures;
 pub mod readers;
+pub mod report;
 pub mod scenario;
 pub mod writers;
 
