@@ -8,6 +8,10 @@ use std::f64::consts::TAU;
 /// Face id of the unbounded region outside the pack.
 pub const OUTER: u32 = u32::MAX;
 
+/// Polygons with more sides than this contribute to a vertex star only their vertices
+/// within half this many steps along the polygon (see [`ContactMesh::vertex_star`]).
+pub const STAR_FACE_SIDES: usize = 16;
+
 /// A directed edge `owner -> to`, stored at its owner vertex.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HalfEdge {
@@ -189,9 +193,22 @@ impl ContactMesh {
                 out.push(e.to);
             }
             if let Some(f) = self.face(e.face) {
-                for &u in &f.verts {
-                    if u != v && !out[start..].contains(&u) {
-                        out.push(u);
+                let n = f.verts.len();
+                if n <= STAR_FACE_SIDES {
+                    for &u in &f.verts {
+                        if u != v && !out[start..].contains(&u) {
+                            out.push(u);
+                        }
+                    }
+                } else if let Some(i) = f.verts.iter().position(|&u| u == v) {
+                    // a large polygon (a void along a wall, or around a domain hole): only
+                    // the vertices near `v` along it can be within a disk's reach
+                    for d in 1..=STAR_FACE_SIDES / 2 {
+                        for u in [f.verts[(i + d) % n], f.verts[(i + n - d % n) % n]] {
+                            if u != v && !out[start..].contains(&u) {
+                                out.push(u);
+                            }
+                        }
                     }
                 }
             }

@@ -315,7 +315,11 @@ impl<'a> AfState<'a> {
             return false;
         }
         let poly: SmallVec<[DVec2; 32]> = face.verts.iter().map(|&v| self.centers[v as usize]).collect();
-        self.domain_holes.iter().take_while(|h| h.1 < face.area).any(|&(h, _)| point_in_polygon(h, &poly))
+        let (lo, hi) = poly.iter().fold((poly[0], poly[0]), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+        self.domain_holes
+            .iter()
+            .take_while(|h| h.1 < face.area)
+            .any(|&(h, _)| h.cmpge(lo).all() && h.cmple(hi).all() && point_in_polygon(h, &poly))
     }
 
     /// The polygons that enclose a hole of the domain, sorted.
