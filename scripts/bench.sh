@@ -52,3 +52,9 @@ done
 for side in 59.4 188 594; do
     case_ "square ${side} AFMesh" $S/ratio-1-2-strip.toml --set "domain.max=[$side, $side]" --set method.variant=AFMesh
 done
+# complex containers (polygons with holes, silhouettes, the Berea micro-CT slice)
+RUNS=${1:-5}
+case_ "af-holes-2d AFMeshOLSISBS" $S/af-holes-2d.toml
+case_ "af-dragon-2d AFMeshOLSISBS" $S/af-dragon-2d.toml
+RUNS=${BEREA_RUNS:-3}
+case_ "af-berea-slice AFMeshOLSIS" $S/af-berea-slice.toml

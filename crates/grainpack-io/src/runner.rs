@@ -104,6 +104,11 @@ pub fn build_domain_2d(scenario: &Scenario) -> Result<Box<dyn Domain2>, Grainpac
     }
 }
 
+/// A container whose centre is farther from the origin than this many smallest radii is
+/// packed in a frame centred on it: beyond about 2.8e4 radii the spacing of doubles
+/// exceeds the collision tolerance `r_min * 1e-10`.
+pub const LOCAL_FRAME_RADII: f64 = 1.0e4;
+
 /// The smallest radius any 2D packer of the scenario may place (BS and densification
 /// may go below the distribution's minimum).
 fn smallest_radius(scenario: &Scenario, psd: &Psd) -> f64 {
@@ -143,14 +148,35 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
                 return Err(GrainpackError::unsupported(&file, "method.algorithm", "advancing-front packs disks (dimension = 2)".into()));
             }
             let t_setup = Instant::now();
+            // Far from the origin the spacing of doubles exceeds the collision tolerance
+            // (r_min * 1e-10): pack in a frame centred on the container, shift back after.
+            let r_lo = smallest_radius(scenario, &psd);
+            let far = |c: DVec2| c.abs().max_element() > LOCAL_FRAME_RADII * r_lo;
+            let mut offset = DVec2::ZERO;
             // polygons and images: one domain per connected component
             let mut outline_info = None;
             let components: Vec<Box<dyn Domain2>> = match &scenario.domain.spec {
                 DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => {
-                    let (outline, r_lo, r_hi) = polygon_outline(scenario)?;
+                    let (mut outline, r_lo, r_hi) = polygon_outline(scenario)?;
+                    outline_info = Some((outline.area(), outline.bounding_box(), 0usize));
+                    if let Some(bb) = outline.bounding_box().filter(|bb| far(bb.center())) {
+                        offset = bb.center();
+                        outline.translate(-offset);
+                    }
                     let parts = PolygonDomain::split(&outline, r_lo, r_hi).map_err(|e| GrainpackError::core(&file, e))?;
-                    outline_info = Some((outline.area(), outline.bounding_box(), parts.iter().map(|d| d.hole_count()).sum::<usize>()));
+                    if let Some(info) = outline_info.as_mut() {
+                        info.2 = parts.iter().map(|d| d.hole_count()).sum::<usize>();
+                    }
                     parts.into_iter().map(|c| Box::new(c) as Box<dyn Domain2>).collect()
+                }
+                DomainSpec::Box { min, max } if far(0.5 * DVec2::new(min[0] + max[0], min[1] + max[1])) => {
+                    offset = 0.5 * DVec2::new(min[0] + max[0], min[1] + max[1]);
+                    let (lo, hi) = (DVec2::new(min[0], min[1]) - offset, DVec2::new(max[0], max[1]) - offset);
+                    vec![Box::new(Box2::new(lo, hi).map_err(|e| GrainpackError::core(&file, e))?)]
+                }
+                DomainSpec::Circle { center, radius } if far(DVec2::new(center[0], center[1])) => {
+                    offset = DVec2::new(center[0], center[1]);
+                    vec![Box::new(Circle::new(DVec2::ZERO, *radius).map_err(|e| GrainpackError::core(&file, e))?)]
                 }
                 _ => vec![build_domain_2d(scenario)?],
             };
@@ -160,10 +186,14 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
                 .collect();
             let setup_s = t_setup.elapsed().as_secs_f64();
             // a seed position belongs to the component that contains it
+            let mut params = params.clone();
+            if let Some(sp) = params.seed_position.as_mut() {
+                *sp -= offset;
+            }
             let mut per_params = vec![params.clone(); components.len()];
             if let Some(sp) = params.seed_position {
                 let home = components.iter().position(|c| c.signed_distance(sp) > 0.0).ok_or_else(|| {
-                    GrainpackError::unsupported(&file, "domain.seed_position", format!("[{}, {}] is outside the container", sp.x, sp.y))
+                    GrainpackError::unsupported(&file, "domain.seed_position", format!("[{}, {}] is outside the container", sp.x + offset.x, sp.y + offset.y))
                 })?;
                 for (k, p) in per_params.iter_mut().enumerate() {
                     if k != home {
@@ -196,10 +226,20 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
                     )),
                 ));
             }
+            if offset != DVec2::ZERO {
+                for (_, p) in packed.iter_mut() {
+                    for c in p.centers.iter_mut() {
+                        *c += offset;
+                    }
+                }
+            }
             let t_metrics = Instant::now();
             let (area, bb) = match outline_info {
-                Some((a, bb, _)) => (a, bb.unwrap_or(refs[0].bounding_box())),
-                None => (refs[0].area(), refs[0].bounding_box()),
+                Some((a, Some(bb), _)) => (a, bb),
+                _ => {
+                    let bb = refs[0].bounding_box();
+                    (refs[0].area(), grainpack_core::Aabb2::new(bb.min + offset, bb.max + offset))
+                }
             };
             let mut out = measure_2d(scenario, area, bb, &psd, &packed, params.contact_tolerance);
             let metrics_s = t_metrics.elapsed().as_secs_f64();

@@ -96,6 +96,15 @@ impl Outline {
         }
     }
 
+    /// Move every point by `d`.
+    pub fn translate(&mut self, d: DVec2) {
+        for part in &mut self.parts {
+            for p in part.outer.iter_mut().chain(part.holes.iter_mut().flatten()) {
+                *p += d;
+            }
+        }
+    }
+
     /// Bounding box of every ring (`None` when there is no point).
     pub fn bounding_box(&self) -> Option<Aabb2> {
         let mut it = self.parts.iter().flat_map(|p| p.rings()).flatten();
