@@ -42,6 +42,9 @@ enum Command {
         /// No progress bar or summary.
         #[arg(long, short)]
         quiet: bool,
+        /// Refuse (exit code 2) a scenario expected to pack more than N particles.
+        #[arg(long, value_name = "N")]
+        max_particles: Option<u64>,
     },
     /// Print the built-in default scenario.
     DefaultScenario,
@@ -65,11 +68,14 @@ impl Progress for Bar {
     }
 }
 
-fn run(scenario: Option<&Path>, out: &Path, set: &[String], quiet: bool) -> Result<ExitCode, GrainpackError> {
+fn run(scenario: Option<&Path>, out: &Path, set: &[String], quiet: bool, max_particles: Option<u64>) -> Result<ExitCode, GrainpackError> {
     let scen = match scenario {
         Some(p) => load_scenario(p, set)?,
         None => parse_scenario(DEFAULT_SCENARIO, None, Path::new("."), set)?,
     };
+    if max_particles.is_some() {
+        grainpack_io::estimate::check_resources(&scen, max_particles)?;
+    }
     let cancel = Arc::new(CancelFlag::default());
     {
         let c = cancel.clone();
@@ -136,7 +142,7 @@ where
             print!("{DEFAULT_SCENARIO}");
             ExitCode::SUCCESS
         }
-        Command::Run { scenario, out, set, quiet } => match run(scenario.as_deref(), &out, &set, quiet) {
+        Command::Run { scenario, out, set, quiet, max_particles } => match run(scenario.as_deref(), &out, &set, quiet, max_particles) {
             Ok(code) => code,
             Err(e) => {
                 eprintln!("grainpack: error: {e}");

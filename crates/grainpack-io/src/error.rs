@@ -22,6 +22,10 @@ pub enum GrainpackError {
     /// names the data file and where in it the problem is.
     #[error("{file}: {key}: {message}")]
     InputData { file: String, key: String, message: String },
+    /// The run would need more memory than is available, or more particles than the
+    /// caller allows (`--max-particles`); `message` gives the estimate.
+    #[error("{file}: {key}: {message}")]
+    Resources { file: String, key: String, message: String },
     /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     Io { path: String, source: std::io::Error },
@@ -43,6 +47,10 @@ impl GrainpackError {
     pub fn input_data(file: &str, key: &str, message: String) -> Self {
         GrainpackError::InputData { file: file.to_string(), key: key.to_string(), message }
     }
+    /// A refusal on resources (see [`crate::estimate`]).
+    pub fn resources(file: &str, key: &str, message: String) -> Self {
+        GrainpackError::Resources { file: file.to_string(), key: key.to_string(), message }
+    }
     /// An I/O error on `path`.
     pub fn io(path: &Path, source: std::io::Error) -> Self {
         GrainpackError::Io { path: path.display().to_string(), source }
@@ -50,7 +58,8 @@ impl GrainpackError {
     /// Whether the error is the user's input (exit code 2) rather than a failure.
     pub fn is_input_error(&self) -> bool {
         match self {
-            GrainpackError::Scenario(_) | GrainpackError::Unsupported { .. } | GrainpackError::InputData { .. } => true,
+            GrainpackError::Scenario(_) | GrainpackError::Unsupported { .. } | GrainpackError::InputData { .. }
+            | GrainpackError::Resources { .. } => true,
             GrainpackError::Core { source, .. } => matches!(source, CoreError::InvalidParameter { .. } | CoreError::Domain(_)),
             _ => false,
         }

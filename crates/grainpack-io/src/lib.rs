@@ -3,9 +3,11 @@
 //! * [`scenario`]: reading, overriding and validating scenario files (`SCENARIOS.md`);
 //! * [`writers`]: particles/contacts CSV, VTK, LIGGGHTS, YADE and JSON output;
 //! * [`atomic`]: all-or-nothing file writes;
-//! * [`readers`]: polygon files and images to outlines.
+//! * [`readers`]: polygon files and images to outlines;
+//! * [`estimate`]: particle count and memory estimates, refused before packing.
 
 pub mod atomic;
+pub mod estimate;
 pub mod readers;
 pub mod scenario;
 pub mod writers;

@@ -102,6 +102,7 @@ pub fn build_domain_2d(scenario: &Scenario) -> Result<Box<dyn Domain2>, Grainpac
 pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunOutput, GrainpackError> {
     let t_total = Instant::now();
     let file = scenario.display_file();
+    crate::estimate::check_resources(scenario, None)?; // too many particles for the memory: refuse now
     // refuse what cannot be written before any packing starts
     if scenario.output.formats.contains(&Format::Png) {
         return Err(GrainpackError::unsupported(

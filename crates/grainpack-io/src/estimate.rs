@@ -1,0 +1,239 @@
+//! Resource sanity: how many particles a scenario asks for and how much memory the run
+//! would need, checked before any packing so that an absurd scenario (a huge box with tiny
+//! radii) is refused at once instead of exhausting the machine.
+//!
+//! particles ~ density x domain measure / mean particle measure (the PSD's `E[pi r^2]` or
+//! `E[4/3 pi r^3]`), with the densities the packers reach ([`DENSITY_2D`], [`DENSITY_3D`]);
+//! peak memory ~ particles x [`BYTES_PER_DISK`] or [`BYTES_PER_SPHERE`].
+//!
+//! The domain measure is exact for boxes, circles, spheres and cylinders; polygons use the
+//! loaded outline's area, images the solid pixel count; meshes are not estimated here (no
+//! measure without reading the mesh). When a file cannot be read the estimate is skipped:
+//! the loader reports the problem with its own message.
+
+use crate::readers;
+use crate::scenario::{DomainSpec, Scenario};
+use crate::GrainpackError;
+use grainpack_core::psd::Psd;
+use std::f64::consts::PI;
+use std::path::Path;
+
+/// Packing density assumed in 2D (the advancing front reaches 0.83-0.90).
+pub const DENSITY_2D: f64 = 0.9;
+/// Packing density assumed in 3D (random close packing is about 0.64; 0.7 errs high).
+pub const DENSITY_3D: f64 = 0.7;
+/// Peak bytes per disk of the 2D advancing front, measured at 1M disks (particles, grid,
+/// contact mesh, queues, metrics), about 350 B.
+pub const BYTES_PER_DISK: f64 = 350.0;
+/// Peak bytes per sphere assumed for 3D: a conservative figure (centres, radii, grid,
+/// neighbour lists, relaxation state) pending a measurement of the 3D packer.
+pub const BYTES_PER_SPHERE: f64 = 600.0;
+
+/// What a scenario is expected to need.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    pub dimension: u8,
+    /// Area (2D) or volume (3D) to fill.
+    pub measure: f64,
+    /// Where `measure` came from ("box", "outline area", "solid pixels", ...).
+    pub measure_source: &'static str,
+    /// Mean particle area or volume of the size distribution.
+    pub mean_particle: f64,
+    /// Expected number of particles.
+    pub particles: f64,
+    /// Expected peak memory in bytes.
+    pub bytes: f64,
+}
+
+impl Estimate {
+    /// From a measure and a mean particle measure.
+    pub fn new(dimension: u8, measure: f64, measure_source: &'static str, mean_particle: f64) -> Self {
+        let (density, per) = if dimension == 2 { (DENSITY_2D, BYTES_PER_DISK) } else { (DENSITY_3D, BYTES_PER_SPHERE) };
+        let particles = density * measure / mean_particle;
+        Estimate { dimension, measure, measure_source, mean_particle, particles, bytes: particles * per }
+    }
+
+    /// "about 2.9e15 particles (box area 1e12 / mean disk area 3.1e-4 at density 0.9)".
+    pub fn describe(&self) -> String {
+        let (m, p, d) = if self.dimension == 2 { ("area", "disk area", DENSITY_2D) } else { ("volume", "sphere volume", DENSITY_3D) };
+        format!(
+            "about {} particles ({} {m} {} / mean {p} {} at density {d})",
+            count(self.particles),
+            self.measure_source,
+            num(self.measure),
+            num(self.mean_particle)
+        )
+    }
+}
+
+fn count(x: f64) -> String {
+    if x < 1e7 {
+        format!("{}", x.round())
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+fn num(x: f64) -> String {
+    if (1e-3..1e7).contains(&x.abs()) {
+        format!("{}", (x * 1e4).round() / 1e4)
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// Bytes in words: "1.5 GiB", "300 MiB".
+pub fn bytes(b: f64) -> String {
+    const GIB: f64 = (1u64 << 30) as f64;
+    if b >= 1e6 * GIB {
+        format!("{:.2e} GiB", b / GIB)
+    } else if b >= GIB {
+        format!("{:.1} GiB", b / GIB)
+    } else {
+        format!("{:.0} MiB", b / (1u64 << 20) as f64)
+    }
+}
+
+/// The scenario's estimate, or `None` when it cannot be told cheaply (meshes, unreadable
+/// files, a size distribution the packer will refuse anyway).
+pub fn estimate(scenario: &Scenario) -> Option<Estimate> {
+    let psd = Psd::new(scenario.radii.clone(), scenario.dimension).ok()?;
+    let mean = psd.mean_measure();
+    if !(mean > 0.0 && mean.is_finite()) {
+        return None;
+    }
+    let (measure, source) = domain_measure(&scenario.domain.spec, scenario.file.as_deref())?;
+    Some(Estimate::new(scenario.dimension, measure, source, mean))
+}
+
+/// The domain's area or volume, when cheap to tell.
+fn domain_measure(spec: &DomainSpec, file: Option<&Path>) -> Option<(f64, &'static str)> {
+    Some(match spec {
+        DomainSpec::Box { min, max } => (min.iter().zip(max).map(|(a, b)| b - a).product(), "box"),
+        DomainSpec::Circle { radius, .. } => (PI * radius * radius, "circle"),
+        DomainSpec::Sphere { radius, .. } => (4.0 / 3.0 * PI * radius.powi(3), "sphere"),
+        DomainSpec::Cylinder { radius, height, .. } => (PI * radius * radius * height, "cylinder"),
+        DomainSpec::Polygon { .. } => {
+            let o = readers::load_outline(spec, file.unwrap_or(Path::new("<inline>"))).ok()?;
+            (o.area(), "polygon")
+        }
+        DomainSpec::Image { file, solid, pixel_size, raw } => {
+            let grey = match raw {
+                Some(layout) => readers::raw::read(file, layout),
+                None => readers::image::read(file),
+            }
+            .ok()?;
+            let field = grey.solid_field(*solid).ok()?;
+            let n = field.values.iter().filter(|&&v| v > 0.0).count();
+            (n as f64 * pixel_size * pixel_size, "image solid")
+        }
+        DomainSpec::Mesh { .. } => return None,
+    })
+}
+
+/// `MemAvailable` from /proc/meminfo in bytes (`None` where it cannot be read).
+pub fn mem_available() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    kb.checked_mul(1024)
+}
+
+/// Refuses `est` when it needs more memory than `available` or more particles than
+/// `max_particles`.
+pub fn check_estimate(
+    file: &str,
+    est: &Estimate,
+    available: Option<u64>,
+    max_particles: Option<u64>,
+) -> Result<(), GrainpackError> {
+    if let Some(max) = max_particles {
+        if est.particles > max as f64 {
+            return Err(GrainpackError::resources(
+                file,
+                "--max-particles",
+                format!("the run would pack {}, more than the limit of {max}", est.describe()),
+            ));
+        }
+    }
+    if let Some(avail) = available {
+        if est.bytes > avail as f64 {
+            return Err(GrainpackError::resources(
+                file,
+                "domain",
+                format!(
+                    "the run would pack {} and need about {} of memory (~{} B per particle), but only {} is available; \
+                     use a smaller domain or larger radii",
+                    est.describe(),
+                    bytes(est.bytes),
+                    if est.dimension == 2 { BYTES_PER_DISK } else { BYTES_PER_SPHERE },
+                    bytes(avail as f64)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a scenario that would need more memory than is available, or more particles
+/// than `max_particles`; does nothing when no estimate can be made.
+pub fn check_resources(scenario: &Scenario, max_particles: Option<u64>) -> Result<(), GrainpackError> {
+    match estimate(scenario) {
+        Some(est) => check_estimate(&scenario.display_file(), &est, mem_available(), max_particles),
+        None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::parse_scenario;
+
+    fn scenario(domain: &str, radii: &str) -> Scenario {
+        let text = format!("dimension = 2\n[domain]\n{domain}\n[radii]\n{radii}\n[method]\nalgorithm = \"advancing-front\"\n");
+        parse_scenario(&text, None, Path::new("."), &[]).unwrap()
+    }
+
+    #[test]
+    fn estimate_of_a_box() {
+        let s = scenario("type = \"box\"\nmin = [0.0, 0.0]\nmax = [100.0, 100.0]", "type = \"constant\"\nvalue = 0.5");
+        let e = estimate(&s).unwrap();
+        let want = 0.9 * 1e4 / (PI * 0.25);
+        assert!((e.particles - want).abs() < 1e-6 * want);
+        assert!((e.bytes - want * BYTES_PER_DISK).abs() < 1e-3 * want);
+        assert!(e.describe().contains("box area 10000"), "{}", e.describe());
+    }
+
+    #[test]
+    fn polygon_estimate_uses_the_outline_area() {
+        let s = scenario(
+            "type = \"polygon\"\nrings = [[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]], [[2.0, 2.0], [4.0, 2.0], [4.0, 4.0], [2.0, 4.0]]]",
+            "type = \"constant\"\nvalue = 0.5",
+        );
+        assert_eq!(estimate(&s).unwrap().measure, 96.0);
+    }
+
+    #[test]
+    fn huge_runs_are_refused_with_the_estimate() {
+        let s = scenario("type = \"box\"\nmin = [0.0, 0.0]\nmax = [1e6, 1e6]", "type = \"uniform\"\nmin = 0.01\nmax = 0.02");
+        let e = estimate(&s).unwrap();
+        let err = check_estimate("big.toml", &e, Some(8 << 30), None).unwrap_err();
+        assert!(err.is_input_error());
+        let m = err.to_string();
+        assert!(m.starts_with("big.toml: domain: the run would pack about ") && m.contains("8.0 GiB is available"), "{m}");
+        let err = check_estimate("big.toml", &e, None, Some(1000)).unwrap_err();
+        assert!(err.to_string().contains("--max-particles") && err.to_string().contains("limit of 1000"), "{err}");
+        // A normal run passes, with or without a memory figure.
+        let small = scenario("type = \"circle\"\ncenter = [0.0, 0.0]\nradius = 10.0", "type = \"constant\"\nvalue = 0.5");
+        let e = estimate(&small).unwrap();
+        assert!(check_estimate("s.toml", &e, Some(1 << 30), Some(10_000)).is_ok());
+        assert!(check_estimate("s.toml", &e, None, None).is_ok());
+    }
+
+    #[test]
+    fn meminfo_is_read_on_linux() {
+        if cfg!(target_os = "linux") {
+            assert!(mem_available().is_some_and(|b| b > 0));
+        }
+    }
+}
