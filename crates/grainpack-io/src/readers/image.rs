@@ -140,7 +140,17 @@ pub fn read(path: &Path) -> Result<GreyImage, ReadError> {
 
 /// Decodes an in-memory PNG or TIFF (the format is guessed from the bytes).
 pub fn decode(bytes: &[u8]) -> Result<GreyImage, ReadError> {
-    let img = ::image::load_from_memory(bytes).map_err(|e| ReadError::new(format!("cannot decode the image: {e}")))?;
+    decode_with_limits(bytes, ::image::Limits::default())
+}
+
+/// [`decode`] with the decoder's size and allocation limits set (the fuzz targets use
+/// small ones).
+pub fn decode_with_limits(bytes: &[u8], limits: ::image::Limits) -> Result<GreyImage, ReadError> {
+    let mut reader = ::image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| ReadError::new(format!("cannot read the image: {e}")))?;
+    reader.limits(limits);
+    let img = reader.decode().map_err(|e| ReadError::new(format!("cannot decode the image: {e}")))?;
     Ok(from_dynamic(img))
 }
 
