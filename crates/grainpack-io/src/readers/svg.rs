@@ -241,7 +241,45 @@ fn element_subpaths(node: &roxmltree::Node<'_, '_>, name: &str) -> Result<Vec<Su
     }
 }
 
+/// Arcs whose radii or end points may exceed this many user units are refused: svgtypes
+/// turns arcs into cubic curves with an absolute tolerance (0.1 units), so the number of
+/// curves grows without bound with the arc's size (a radius of 1e57 exhausts memory).
+pub const MAX_ARC_EXTENT: f64 = 1e9;
+
+/// Refuses path data with an arc that [`MAX_ARC_EXTENT`] rules out. The current point is
+/// bounded by three times the sum of the magnitudes of all coordinates so far (relative
+/// moves add up; smooth curves reflect control points), which needs no path state.
+fn check_arcs(d: &str) -> Result<(), String> {
+    let mut bound = 0.0f64;
+    for seg in svgtypes::PathParser::from(d) {
+        let Ok(seg) = seg else { return Ok(()) }; // reported by the main parse
+        use svgtypes::PathSegment as P;
+        bound += match seg {
+            P::MoveTo { x, y, .. } | P::LineTo { x, y, .. } | P::SmoothQuadratic { x, y, .. } => x.abs() + y.abs(),
+            P::HorizontalLineTo { x, .. } => x.abs(),
+            P::VerticalLineTo { y, .. } => y.abs(),
+            P::CurveTo { x1, y1, x2, y2, x, y, .. } => x1.abs() + y1.abs() + x2.abs() + y2.abs() + x.abs() + y.abs(),
+            P::SmoothCurveTo { x2, y2, x, y, .. } | P::Quadratic { x1: x2, y1: y2, x, y, .. } => {
+                x2.abs() + y2.abs() + x.abs() + y.abs()
+            }
+            P::EllipticalArc { rx, ry, x, y, .. } => {
+                let extent = rx.abs().max(ry.abs()).max(3.0 * (bound + x.abs() + y.abs()));
+                if !(extent <= MAX_ARC_EXTENT) {
+                    return Err(format!(
+                        "an arc (A) spans more than {MAX_ARC_EXTENT:e} units (radius {rx}, {ry}, end point ({x}, {y})); \
+                         such arcs are not supported: scale the drawing down and use domain.scale"
+                    ));
+                }
+                x.abs() + y.abs()
+            }
+            P::ClosePath { .. } => 0.0,
+        };
+    }
+    Ok(())
+}
+
 fn path_subpaths(d: &str) -> Result<Vec<Subpath>, String> {
+    check_arcs(d)?;
     let mut out: Vec<Subpath> = Vec::new();
     let mut cur: Option<Subpath> = None;
     for seg in svgtypes::SimplifyingPathParser::from(d) {
@@ -374,5 +412,18 @@ mod tests {
         assert!(parse("<svg><path d=\"M0 0 L1 1\"/></svg>").unwrap_err().message.contains("degenerate"));
         let e = parse("<svg><rect width=\"x\" height=\"1\"/></svg>").unwrap_err();
         assert!(e.message.contains("width"), "{e}");
+    }
+
+    /// Fuzzing found it (fuzz/artifacts/svg/oom-11ef00...): an arc to x = 162e55 made
+    /// svgtypes emit cubic curves until memory ran out.
+    #[test]
+    fn huge_arcs_are_refused_not_expanded() {
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" height="100"><defs><rect width="9" height="9"/></defs><g transform="heidthtranslate(100 0) rot" ry="3"/><path d="M 10 80 Q 52.5 1 50 60 A 30 50 50 0 0,1 162e55 162.45 s 10 10  2 50z"/></svg>"#;
+        let e = parse(svg).unwrap_err();
+        assert!(e.message.contains("arc") && e.to_string().contains("<path> at line 1"), "{e}");
+        // Relative arcs far from the origin too; an ordinary arc passes.
+        assert!(parse("<svg><path d='M 1e10 0 a 5 5 0 0 1 10 0 z'/></svg>").is_err());
+        let o = parse("<svg><path d='M 0 0 L 10 0 A 5 5 0 0 1 0 0 Z'/></svg>").unwrap();
+        assert_eq!(o.parts.len(), 1);
     }
 }
