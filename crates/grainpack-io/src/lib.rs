@@ -5,9 +5,11 @@
 //! * [`pictures`]: PNG pictures of packings, size distributions and contact roses;
 //! * [`report`]: `grainpack report DIR`, the pictures of a finished run;
 //! * [`atomic`]: all-or-nothing file writes;
-//! * [`readers`]: polygon files and images to outlines.
+//! * [`readers`]: polygon files and images to outlines;
+//! * [`estimate`]: particle count and memory estimates, refused before packing.
 
 pub mod atomic;
+pub mod estimate;
 pub mod pictures;
 pub mod readers;
 pub mod report;

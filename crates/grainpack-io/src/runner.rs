@@ -141,6 +141,7 @@ pub fn build_polygon_domain(scenario: &Scenario) -> Result<PolygonDomain, Grainp
 pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunOutput, GrainpackError> {
     let t_total = Instant::now();
     let file = scenario.display_file();
+    crate::estimate::check_resources(scenario, None)?; // too many particles for the memory: refuse now
     let psd = Psd::new(scenario.radii.clone(), scenario.dimension).map_err(|e| GrainpackError::core(&file, e))?;
     match &scenario.method {
         MethodSpec::AdvancingFront(params) => {
