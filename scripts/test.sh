@@ -60,3 +60,9 @@ step "pytest: real DEM clients (LIGGGHTS, YADE, Box2D) and report pictures"
 GRAINPACK_REQUIRE_CLIENTS=$require_clients .venv/bin/python -m pytest -q -rs tests/clients "$@"
 step "pytest: acceptance over ../shared (skipped where ../shared is absent)"
 .venv/bin/python -m pytest -q -rs tests/acceptance "$@"
+step "fuzz: every loader and the scenario parser, ${FUZZ_SECONDS:-15} s each (cargo-fuzz; GRAINPACK_SKIP_FUZZ=1 skips)"
+if [ "${GRAINPACK_SKIP_FUZZ:-0}" = 1 ]; then
+    echo "skipped (GRAINPACK_SKIP_FUZZ=1)"
+else
+    scripts/fuzz.sh --all "${FUZZ_SECONDS:-15}"
+fi

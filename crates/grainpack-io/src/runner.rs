@@ -130,11 +130,13 @@ fn polygon_outline(scenario: &Scenario) -> Result<(grainpack_core::domain::Outli
     Ok((outline, smallest_radius(scenario, &psd), psd.r_max()))
 }
 
-/// The polygon or image container of a scenario, with its distance field.
+/// The polygon or image container of a scenario, with distances exact everywhere (not
+/// only near the boundary, as the advancing front needs): packers that follow the field
+/// deep inside the container (XProtoSphere) need the true distance.
 pub fn build_polygon_domain(scenario: &Scenario) -> Result<PolygonDomain, GrainpackError> {
     let file = scenario.display_file();
     let (outline, r_lo, r_hi) = polygon_outline(scenario)?;
-    PolygonDomain::new(outline, r_lo, r_hi).map_err(|e| GrainpackError::core(&file, e))
+    Ok(PolygonDomain::new(outline, r_lo, r_hi).map_err(|e| GrainpackError::core(&file, e))?.exact_everywhere())
 }
 
 /// Run a scenario: pack, measure, and return everything (nothing is written here).

@@ -6,7 +6,7 @@
 
 use super::adf::{Adf, AdfParams, AdfStats};
 use super::outline::{ring_signed_area, Outline, PolygonWithHoles};
-use super::segments::Segments;
+use super::segments::{SegmentTree, Segments};
 use super::Domain2;
 use crate::error::CoreError;
 use crate::geometry::{Aabb2, DVec2};
@@ -25,6 +25,8 @@ pub struct PolygonDomain {
     bbox: Aabb2,
     centroid: DVec2,
     params: AdfParams,
+    /// Exact distances beyond the field's band too ([`PolygonDomain::exact_everywhere`]).
+    far_tree: Option<SegmentTree>,
 }
 
 /// Area-weighted centroid of a part (holes subtracted).
@@ -65,7 +67,15 @@ impl PolygonDomain {
         }
         let (m, a) = outline.parts.iter().map(centroid).fold((DVec2::ZERO, 0.0), |(m, a), (c, ai)| (m + c * ai, a + ai));
         let adf = Adf::build(&segs, params);
-        Ok(PolygonDomain { outline, segs, adf, area, bbox, centroid: m / a, params })
+        Ok(PolygonDomain { outline, segs, adf, area, bbox, centroid: m / a, params, far_tree: None })
+    }
+
+    /// The same domain answering exact distances everywhere: beyond the field's band the
+    /// distance comes from an R*-tree over the segments instead of the field's lower
+    /// bound (for packers that follow the distance deep inside the container).
+    pub fn exact_everywhere(mut self) -> Self {
+        self.far_tree = Some(SegmentTree::new(&self.segs));
+        self
     }
 
     /// Each part as a domain of its own (its distance field built on its own).
@@ -169,7 +179,11 @@ fn point_inside_ring(ring: &[DVec2]) -> Option<DVec2> {
 impl Domain2 for PolygonDomain {
     #[inline]
     fn signed_distance(&self, p: DVec2) -> f64 {
-        self.adf.signed_distance(&self.segs, p)
+        let d = self.adf.signed_distance(&self.segs, p);
+        match &self.far_tree {
+            Some(t) if d >= self.params.band => t.signed_distance(&self.segs, p),
+            _ => d,
+        }
     }
     fn bounding_box(&self) -> Aabb2 {
         self.bbox
@@ -224,6 +238,11 @@ mod tests {
         assert!(d.signed_distance(DVec2::new(-1.0, 15.0)) < 0.0);
         assert!(d.default_seed().is_some());
         assert!(d.field_stats().nodes > 1);
+        // exact everywhere: deep inside too
+        let e = d.clone().exact_everywhere();
+        for p in [DVec2::new(30.0, 15.0), DVec2::new(5.0, 25.0), DVec2::new(55.0, 3.0)] {
+            assert_eq!(e.signed_distance(p), e.segments().brute_force_signed_distance(p));
+        }
     }
 
     #[test]

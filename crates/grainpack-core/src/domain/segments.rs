@@ -177,29 +177,29 @@ impl Segments {
     }
 }
 
-/// An R*-tree over a [`Segments`] set, for the queries made while building a distance
-/// field; dropped afterwards.
-pub struct SegmentIndex<'s> {
-    segs: &'s Segments,
+/// An R*-tree over the segments of a [`Segments`] set (which it does not borrow).
+#[derive(Debug, Clone)]
+pub struct SegmentTree {
     tree: RTree<IndexedLine>,
 }
 
-impl<'s> SegmentIndex<'s> {
+impl SegmentTree {
     /// Bulk-load the tree.
-    pub fn new(segs: &'s Segments) -> Self {
+    pub fn new(segs: &Segments) -> Self {
         let items: Vec<IndexedLine> = (0..segs.len() as u32)
             .map(|i| {
                 let (a, b) = segs.endpoints(i);
                 GeomWithData::new(Line::new([a.x, a.y], [b.x, b.y]), i)
             })
             .collect();
-        SegmentIndex { segs, tree: RTree::bulk_load(items) }
+        SegmentTree { tree: RTree::bulk_load(items) }
     }
 
-    /// The exact signed distance at `p` (`-inf` when there is no segment).
-    pub fn signed_distance(&self, p: DVec2) -> f64 {
+    /// The exact signed distance at `p` to `segs`, the set the tree was built from
+    /// (`-inf` when there is no segment).
+    pub fn signed_distance(&self, segs: &Segments, p: DVec2) -> f64 {
         match self.tree.nearest_neighbor(&[p.x, p.y]) {
-            Some(l) => self.segs.signed_distance_to(l.data, p),
+            Some(l) => segs.signed_distance_to(l.data, p),
             None => f64::NEG_INFINITY,
         }
     }
@@ -209,6 +209,35 @@ impl<'s> SegmentIndex<'s> {
         out.clear();
         out.extend(self.tree.locate_within_distance([p.x, p.y], r * r).map(|l| l.data));
         out.sort_unstable();
+    }
+
+    /// Approximate bytes held.
+    pub fn memory_bytes(&self) -> usize {
+        self.tree.size() * (std::mem::size_of::<IndexedLine>() + 16)
+    }
+}
+
+/// A [`SegmentTree`] with its segments, for the queries made while building a distance
+/// field; dropped afterwards.
+pub struct SegmentIndex<'s> {
+    segs: &'s Segments,
+    tree: SegmentTree,
+}
+
+impl<'s> SegmentIndex<'s> {
+    /// Bulk-load the tree.
+    pub fn new(segs: &'s Segments) -> Self {
+        SegmentIndex { segs, tree: SegmentTree::new(segs) }
+    }
+
+    /// The exact signed distance at `p` (`-inf` when there is no segment).
+    pub fn signed_distance(&self, p: DVec2) -> f64 {
+        self.tree.signed_distance(self.segs, p)
+    }
+
+    /// Indices of the segments within distance `r` of `p`, sorted.
+    pub fn within(&self, p: DVec2, r: f64, out: &mut Vec<u32>) {
+        self.tree.within(p, r, out)
     }
 }
 
