@@ -6,11 +6,17 @@
 //! * [`grid`]: the spatial hash grid used for neighbour search and collision tests;
 //! * [`mesh`]: the polygonal contact mesh built during generation;
 //! * [`pack2d`]: 2D packers (advancing front: AF16, AFMesh and its improvements);
-//! * [`metrics`]: density, coordination, fabric, contact angles, overlaps.
+//! * [`metrics`]: density, coordination, fabric, contact angles, overlaps;
+//! * [`domain3`]: 3D containers (primitives, triangle meshes with a discrete signed
+//!   distance field);
+//! * [`xps`]: XProtoSphere, size-distribution-driven sphere (disk) packing in 3D (2D), with
+//!   the discrete-element relaxation of [`dem`].
 //!
 //! Every random choice draws from a generator passed in explicitly; nothing is global.
 
+pub mod dem;
 pub mod domain;
+pub mod domain3;
 pub mod error;
 pub mod geometry;
 pub mod grid;
@@ -20,6 +26,7 @@ pub mod pack2d;
 pub mod progress;
 pub mod psd;
 pub mod tolerance;
+pub mod xps;
 
 pub use error::CoreError;
 pub use geometry::{Aabb2, DVec2, DVec3};

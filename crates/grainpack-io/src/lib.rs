@@ -12,6 +12,8 @@ pub use scenario::{load_scenario, parse_scenario, scenario_from_table, Scenario,
 pub use writers::PackingView;
 
 pub mod error;
+pub mod readers;
+pub mod run_xps;
 pub mod runner;
 
 pub use error::GrainpackError;

@@ -140,11 +140,7 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
             out.metrics["time_s"] = times;
             Ok(out)
         }
-        MethodSpec::XProtoSphere(_) => Err(GrainpackError::unsupported(
-            &file,
-            "method.algorithm",
-            "the xprotosphere algorithm is not available in this version of grainpack yet".into(),
-        )),
+        MethodSpec::XProtoSphere(spec) => crate::run_xps::run_xps(scenario, spec, &psd, progress),
     }
 }
 

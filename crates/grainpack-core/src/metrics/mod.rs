@@ -16,12 +16,14 @@
 
 mod angles;
 mod contacts;
+mod contacts_nd;
 mod density;
 mod fabric;
 mod overlap;
 
 pub use angles::contact_angle_histogram_2d;
 pub use contacts::{contacts_2d, coordination};
+pub use contacts_nd::{contacts_nd, fabric_eigenvalues_3d, overlap_stats_nd, symmetric_eigenvalues_3};
 pub use density::density_2d;
 pub use fabric::{fabric_eigenvalues_2d, fabric_tensor_2d};
 pub use overlap::{overlap_stats_2d, OverlapStats};

@@ -1,0 +1,76 @@
+//! Verlet neighbour lists in compressed rows: particle `i`'s neighbours are every `j != i`
+//! with `|x_i - x_j| < r_i + r_j + skin`, sorted, found through the multi-level sphere grid.
+
+use crate::xps::sphere_index::SphereIndex;
+use crate::xps::vector::{norm, sub};
+use rayon::prelude::*;
+
+/// Neighbours per particle (symmetric: `j` lists `i` when `i` lists `j`).
+pub struct NeighborList {
+    start: Vec<u32>,
+    ids: Vec<u32>,
+}
+
+impl NeighborList {
+    /// Build the list of spheres `x` with `radii` for the given `skin`.
+    pub fn build<const D: usize>(x: &[[f64; D]], radii: &[f64], skin: f64) -> Self {
+        if x.is_empty() {
+            return NeighborList { start: vec![0], ids: Vec::new() };
+        }
+        let mut lo = [f64::INFINITY; D];
+        let mut hi = [f64::NEG_INFINITY; D];
+        for p in x {
+            for a in 0..D {
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
+            }
+        }
+        let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
+        let r_max = radii.iter().copied().fold(0.0, f64::max);
+        let mut index = SphereIndex::<D>::new(lo, hi, r_min, r_max);
+        for (i, (p, &r)) in x.iter().zip(radii).enumerate() {
+            index.insert(i as u32, p, r);
+        }
+        let rows: Vec<Vec<u32>> = (0..x.len())
+            .into_par_iter()
+            .map(|i| {
+                let mut v = Vec::new();
+                index.for_each_candidate(&x[i], radii[i] + skin, |j| {
+                    if j as usize != i {
+                        let d = norm(&sub(&x[i], &x[j as usize]));
+                        if d < radii[i] + radii[j as usize] + skin {
+                            v.push(j);
+                        }
+                    }
+                    true
+                });
+                v.sort_unstable();
+                v
+            })
+            .collect();
+        let mut start = Vec::with_capacity(x.len() + 1);
+        start.push(0u32);
+        let mut ids = Vec::with_capacity(rows.iter().map(Vec::len).sum());
+        for r in rows {
+            ids.extend_from_slice(&r);
+            start.push(ids.len() as u32);
+        }
+        NeighborList { start, ids }
+    }
+
+    /// Neighbours of particle `i`.
+    #[inline]
+    pub fn neighbors(&self, i: usize) -> &[u32] {
+        &self.ids[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// Number of (directed) entries.
+    pub fn len(&self) -> usize {
+        self.ids.len()
+    }
+
+    /// Whether no particle has a neighbour.
+    pub fn is_empty(&self) -> bool {
+        self.ids.is_empty()
+    }
+}

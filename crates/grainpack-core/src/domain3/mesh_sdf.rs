@@ -1,0 +1,481 @@
+//! The discrete signed distance field of a triangle mesh with closest triangles: the
+//! paper's `D_Ω`. Each node of a regular grid stores its signed distance and, within a
+//! narrow band about the surface, the index of its closest triangle. A query near the
+//! surface evaluates the exact distance to the closest triangles of the eight corners of
+//! its cell (a closest-point transform: exact wherever one of them is the true closest
+//! triangle, which holds in the band) and signs it with the angle-weighted pseudo-normal of
+//! the closest feature; far from the surface it interpolates the nodes trilinearly.
+//!
+//! Build, all in parallel over z-slabs of the grid (rayon; each slab is written by one task
+//! only, triangles are visited in index order, so the field does not depend on the number
+//! of threads):
+//! 1. band: every triangle visits the nodes of its bounding box grown by the band width and
+//!    keeps the nearest triangle per node (exact point-triangle distances);
+//! 2. far field: a two-pass 3x3x3 chamfer propagation of the band distances (about 2% error,
+//!    only used where the surface is farther than the band, i.e. farther than any particle
+//!    radius needs);
+//! 3. sign: closed meshes by the parity of ray crossings along grid rows (x lines, nudged
+//!    off vertices and edges); open meshes (`allow_open`) by the generalized winding number.
+
+use super::{add, cross, dot, norm, normalized, scale, sub, winding_number, Domain3, TriMesh, TriangleFeature};
+use rayon::prelude::*;
+use serde::Serialize;
+
+const NO_TRI: u32 = u32::MAX;
+/// Largest band half-width in cells: beyond it the chamfer distance is used.
+pub const MAX_BAND_CELLS: f64 = 8.0;
+/// Smallest band half-width in cells.
+pub const MIN_BAND_CELLS: f64 = 2.0;
+/// Ray nudges of the parity sign test, in cells (irrational-looking so that a ray meets
+/// no vertex or edge of a mesh built on a lattice).
+const RAY_NUDGE: [f64; 2] = [1.234_567_1e-4, 7.654_321_3e-5];
+
+/// Timings and sizes of a field build.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct SdfBuildStats {
+    pub nodes: [usize; 3],
+    pub cell: f64,
+    pub band: f64,
+    pub band_nodes: usize,
+    pub time_band_s: f64,
+    pub time_far_s: f64,
+    pub time_sign_s: f64,
+}
+
+/// Signed distance field of a closed (or, with `allow_open`, open) triangle mesh.
+pub struct MeshSdf {
+    mesh: TriMesh,
+    origin: [f64; 3],
+    h: f64,
+    n: [usize; 3],
+    sd: Vec<f32>,
+    tri: Vec<u32>,
+    /// Per triangle: unit face normal and the pseudo-normals of its three edges.
+    face_n: Vec<[f64; 3]>,
+    edge_n: Vec<[[f64; 3]; 3]>,
+    vert_n: Vec<[f64; 3]>,
+    closed: bool,
+    volume: f64,
+    max_distance: f64,
+    pub stats: SdfBuildStats,
+}
+
+impl MeshSdf {
+    /// Build the field of `mesh` (already checked and oriented outward) with `cells` grid
+    /// cells along the longest side of its bounding box; `band` is the distance up to which
+    /// closest triangles are kept exactly (clamped to 2-8 cells). `closed` selects the sign
+    /// test (parity for closed meshes, winding number otherwise).
+    pub fn build(mesh: TriMesh, cells: usize, band: f64, closed: bool) -> MeshSdf {
+        let (lo, hi) = mesh.bounds();
+        let ext = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
+        let h = ext / cells.max(4) as f64;
+        let band = band.clamp(MIN_BAND_CELLS * h, MAX_BAND_CELLS * h);
+        let pad = 2;
+        let mut origin = [0.0; 3];
+        let mut n = [0usize; 3];
+        for a in 0..3 {
+            origin[a] = lo[a] - pad as f64 * h;
+            n[a] = ((hi[a] - lo[a]) / h).ceil() as usize + 1 + 2 * pad;
+        }
+        let (face_n, edge_n, vert_n) = pseudo_normals(&mesh);
+        let mut f = MeshSdf {
+            volume: mesh.signed_volume().abs(),
+            mesh,
+            origin,
+            h,
+            n,
+            sd: Vec::new(),
+            tri: Vec::new(),
+            face_n,
+            edge_n,
+            vert_n,
+            closed,
+            max_distance: 0.0,
+            stats: SdfBuildStats { nodes: n, cell: h, band, ..Default::default() },
+        };
+        let t0 = std::time::Instant::now();
+        let (mut dist, tri) = f.band_pass(band);
+        f.stats.band_nodes = tri.iter().filter(|&&t| t != NO_TRI).count();
+        f.stats.time_band_s = t0.elapsed().as_secs_f64();
+        let t1 = std::time::Instant::now();
+        chamfer(&mut dist, n, h);
+        f.stats.time_far_s = t1.elapsed().as_secs_f64();
+        let t2 = std::time::Instant::now();
+        let inside = if closed { f.parity_sign() } else { f.winding_sign() };
+        f.stats.time_sign_s = t2.elapsed().as_secs_f64();
+        f.sd = dist.iter().zip(&inside).map(|(&d, &i)| if i { d } else { -d }).collect();
+        f.max_distance = f.sd.iter().copied().fold(0.0f32, f32::max) as f64;
+        f.tri = tri;
+        f
+    }
+
+    /// The mesh the field was built from.
+    pub fn mesh(&self) -> &TriMesh {
+        &self.mesh
+    }
+    /// Grid spacing.
+    pub fn cell(&self) -> f64 {
+        self.h
+    }
+    /// Largest signed distance on a node (about the radius of the largest inscribed ball).
+    pub fn max_distance(&self) -> f64 {
+        self.max_distance
+    }
+
+    #[inline]
+    fn idx(&self, i: usize, j: usize, k: usize) -> usize {
+        (k * self.n[1] + j) * self.n[0] + i
+    }
+    #[inline]
+    fn node(&self, i: usize, j: usize, k: usize) -> [f64; 3] {
+        [
+            self.origin[0] + i as f64 * self.h,
+            self.origin[1] + j as f64 * self.h,
+            self.origin[2] + k as f64 * self.h,
+        ]
+    }
+    fn tri_verts(&self, t: u32) -> ([f64; 3], [f64; 3], [f64; 3]) {
+        let t = self.mesh.triangles[t as usize];
+        (self.mesh.vertices[t[0] as usize], self.mesh.vertices[t[1] as usize], self.mesh.vertices[t[2] as usize])
+    }
+    /// Grid index range `[lo, hi]` along axis `a` of the nodes in `[x0, x1]`, if any.
+    fn range(&self, a: usize, x0: f64, x1: f64) -> Option<(usize, usize)> {
+        let l = ((x0 - self.origin[a]) / self.h).ceil().max(0.0);
+        let u = ((x1 - self.origin[a]) / self.h).floor().min((self.n[a] - 1) as f64);
+        (l <= u).then_some((l as usize, u as usize))
+    }
+
+    fn band_pass(&self, band: f64) -> (Vec<f32>, Vec<u32>) {
+        let [nx, ny, nz] = self.n;
+        // triangles per z-slab
+        let mut per_k: Vec<Vec<u32>> = vec![Vec::new(); nz];
+        let mut boxes = Vec::with_capacity(self.mesh.triangles.len());
+        for t in 0..self.mesh.triangles.len() as u32 {
+            let (a, b, c) = self.tri_verts(t);
+            let r: [Option<(usize, usize)>; 3] = std::array::from_fn(|ax| {
+                let lo = a[ax].min(b[ax]).min(c[ax]) - band;
+                let hi = a[ax].max(b[ax]).max(c[ax]) + band;
+                self.range(ax, lo, hi)
+            });
+            boxes.push(r);
+            if let (Some(_), Some(_), Some((k0, k1))) = (r[0], r[1], r[2]) {
+                for slab in per_k.iter_mut().take(k1 + 1).skip(k0) {
+                    slab.push(t);
+                }
+            }
+        }
+        let band2 = band * band;
+        let slabs: Vec<(Vec<f32>, Vec<u32>)> = (0..nz)
+            .into_par_iter()
+            .map(|k| {
+                let mut d2 = vec![f64::INFINITY; nx * ny];
+                let mut tri = vec![NO_TRI; nx * ny];
+                for &t in &per_k[k] {
+                    let (a, b, c) = self.tri_verts(t);
+                    let (Some((i0, i1)), Some((j0, j1))) = (boxes[t as usize][0], boxes[t as usize][1]) else { continue };
+                    for j in j0..=j1 {
+                        for i in i0..=i1 {
+                            let p = self.node(i, j, k);
+                            let (q, _) = super::closest_point_on_triangle(p, a, b, c);
+                            let v = sub(p, q);
+                            let dd = dot(v, v);
+                            let id = j * nx + i;
+                            if dd <= band2 && dd < d2[id] {
+                                d2[id] = dd;
+                                tri[id] = t;
+                            }
+                        }
+                    }
+                }
+                (d2.iter().map(|&x| if x.is_finite() { x.sqrt() as f32 } else { f32::INFINITY }).collect(), tri)
+            })
+            .collect();
+        let mut dist = Vec::with_capacity(nx * ny * nz);
+        let mut tri = Vec::with_capacity(nx * ny * nz);
+        for (d, t) in slabs {
+            dist.extend(d);
+            tri.extend(t);
+        }
+        (dist, tri)
+    }
+
+    /// Inside flags by the parity of crossings of the ray along +x through each row.
+    fn parity_sign(&self) -> Vec<bool> {
+        let [nx, ny, nz] = self.n;
+        let dy = RAY_NUDGE[0] * self.h;
+        let dz = RAY_NUDGE[1] * self.h;
+        let mut per_k: Vec<Vec<u32>> = vec![Vec::new(); nz];
+        for t in 0..self.mesh.triangles.len() as u32 {
+            let (a, b, c) = self.tri_verts(t);
+            if let Some((k0, k1)) = self.range(2, a[2].min(b[2]).min(c[2]) - dz, a[2].max(b[2]).max(c[2]) - dz) {
+                for slab in per_k.iter_mut().take(k1 + 1).skip(k0) {
+                    slab.push(t);
+                }
+            }
+        }
+        let slabs: Vec<Vec<bool>> = (0..nz)
+            .into_par_iter()
+            .map(|k| {
+                let z = self.origin[2] + k as f64 * self.h + dz;
+                let mut hits: Vec<Vec<f64>> = vec![Vec::new(); ny];
+                for &t in &per_k[k] {
+                    let (a, b, c) = self.tri_verts(t);
+                    let Some((j0, j1)) = self.range(1, a[1].min(b[1]).min(c[1]) - dy, a[1].max(b[1]).max(c[1]) - dy) else {
+                        continue;
+                    };
+                    for (j, row) in hits.iter_mut().enumerate().take(j1 + 1).skip(j0) {
+                        let y = self.origin[1] + j as f64 * self.h + dy;
+                        if let Some(x) = ray_x_crossing(y, z, a, b, c) {
+                            row.push(x);
+                        }
+                    }
+                }
+                let mut inside = vec![false; nx * ny];
+                for (j, row) in hits.iter_mut().enumerate() {
+                    row.sort_by(f64::total_cmp);
+                    let mut m = 0;
+                    for i in 0..nx {
+                        let x = self.origin[0] + i as f64 * self.h;
+                        while m < row.len() && row[m] < x {
+                            m += 1;
+                        }
+                        inside[j * nx + i] = m % 2 == 1;
+                    }
+                }
+                inside
+            })
+            .collect();
+        slabs.concat()
+    }
+
+    /// Inside flags by the generalized winding number (open meshes; O(nodes x triangles)).
+    fn winding_sign(&self) -> Vec<bool> {
+        let [nx, ny, nz] = self.n;
+        (0..nx * ny * nz)
+            .into_par_iter()
+            .map(|id| {
+                let i = id % nx;
+                let j = (id / nx) % ny;
+                let k = id / (nx * ny);
+                winding_number(self.node(i, j, k), &self.mesh.vertices, &self.mesh.triangles) > 0.5
+            })
+            .collect()
+    }
+
+    /// Trilinear interpolation of the node distances and their gradient.
+    fn trilinear(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
+        let mut c = [0usize; 3];
+        let mut f = [0.0; 3];
+        for a in 0..3 {
+            let x = ((p[a] - self.origin[a]) / self.h).clamp(0.0, (self.n[a] - 1) as f64 - 1e-9);
+            c[a] = x.floor() as usize;
+            f[a] = x - c[a] as f64;
+        }
+        let v = |di: usize, dj: usize, dk: usize| self.sd[self.idx(c[0] + di, c[1] + dj, c[2] + dk)] as f64;
+        let (c000, c100, c010, c110) = (v(0, 0, 0), v(1, 0, 0), v(0, 1, 0), v(1, 1, 0));
+        let (c001, c101, c011, c111) = (v(0, 0, 1), v(1, 0, 1), v(0, 1, 1), v(1, 1, 1));
+        let (fx, fy, fz) = (f[0], f[1], f[2]);
+        let l = |a: f64, b: f64, t: f64| a + (b - a) * t;
+        let x00 = l(c000, c100, fx);
+        let x10 = l(c010, c110, fx);
+        let x01 = l(c001, c101, fx);
+        let x11 = l(c011, c111, fx);
+        let y0 = l(x00, x10, fy);
+        let y1 = l(x01, x11, fy);
+        let d = l(y0, y1, fz);
+        let gx = l(l(c100 - c000, c110 - c010, fy), l(c101 - c001, c111 - c011, fy), fz);
+        let gy = l(x10 - x00, x11 - x01, fz);
+        let gz = y1 - y0;
+        (d, normalized([gx, gy, gz]))
+    }
+
+    /// The sign of `p - q` against the pseudo-normal of feature `feat` of triangle `t`.
+    fn pseudo_sign(&self, t: u32, feat: TriangleFeature, v: [f64; 3]) -> f64 {
+        let n = match feat {
+            TriangleFeature::Face => self.face_n[t as usize],
+            TriangleFeature::Edge(k) => self.edge_n[t as usize][k as usize],
+            TriangleFeature::Vertex(k) => self.vert_n[self.mesh.triangles[t as usize][k as usize] as usize],
+        };
+        // outward normals: inside when p - q points against the normal
+        if dot(v, n) <= 0.0 {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+}
+
+/// `x` where the line `{y, z}` along x crosses triangle `(a, b, c)`, if it does.
+fn ray_x_crossing(y: f64, z: f64, a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Option<f64> {
+    // barycentric coordinates in the yz projection
+    let e = |p: [f64; 3], q: [f64; 3]| (q[1] - p[1]) * (z - p[2]) - (q[2] - p[2]) * (y - p[1]);
+    let w0 = e(b, c);
+    let w1 = e(c, a);
+    let w2 = e(a, b);
+    let pos = w0 > 0.0 && w1 > 0.0 && w2 > 0.0;
+    let neg = w0 < 0.0 && w1 < 0.0 && w2 < 0.0;
+    if !(pos || neg) {
+        return None;
+    }
+    let s = w0 + w1 + w2;
+    Some((w0 * a[0] + w1 * b[0] + w2 * c[0]) / s)
+}
+
+fn pseudo_normals(mesh: &TriMesh) -> (Vec<[f64; 3]>, Vec<[[f64; 3]; 3]>, Vec<[f64; 3]>) {
+    let v = &mesh.vertices;
+    let face_n: Vec<[f64; 3]> = mesh
+        .triangles
+        .iter()
+        .map(|t| normalized(cross(sub(v[t[1] as usize], v[t[0] as usize]), sub(v[t[2] as usize], v[t[0] as usize]))))
+        .collect();
+    let mut vert_n = vec![[0.0; 3]; v.len()];
+    let mut edge_sum: rustc_hash::FxHashMap<(u32, u32), [f64; 3]> = Default::default();
+    for (ti, t) in mesh.triangles.iter().enumerate() {
+        let n = face_n[ti];
+        for k in 0..3 {
+            let (a, b, c) = (t[k] as usize, t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
+            let e1 = normalized(sub(v[b], v[a]));
+            let e2 = normalized(sub(v[c], v[a]));
+            let ang = dot(e1, e2).clamp(-1.0, 1.0).acos();
+            vert_n[a] = add(vert_n[a], scale(n, ang));
+            let key = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
+            let s = edge_sum.entry(key).or_insert([0.0; 3]);
+            *s = add(*s, n);
+        }
+    }
+    let edge_n = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            std::array::from_fn(|k| {
+                let key = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
+                edge_sum.get(&key).copied().unwrap_or([0.0; 3])
+            })
+        })
+        .collect();
+    (face_n, edge_n, vert_n)
+}
+
+/// Two-pass chamfer propagation of distances (weights h, h√2, h√3 over the 26 neighbours).
+fn chamfer(dist: &mut [f32], n: [usize; 3], h: f64) {
+    let [nx, ny, nz] = n;
+    let w = [h as f32, (h * 2f64.sqrt()) as f32, (h * 3f64.sqrt()) as f32];
+    let idx = |i: usize, j: usize, k: usize| (k * ny + j) * nx + i;
+    // forward: neighbours that come before in raster order
+    let fwd: Vec<(isize, isize, isize, f32)> = {
+        let mut v = Vec::new();
+        for dk in -1isize..=1 {
+            for dj in -1isize..=1 {
+                for di in -1isize..=1 {
+                    let before = dk < 0 || (dk == 0 && (dj < 0 || (dj == 0 && di < 0)));
+                    if before {
+                        let m = (di.abs() + dj.abs() + dk.abs()) as usize;
+                        v.push((di, dj, dk, w[m - 1]));
+                    }
+                }
+            }
+        }
+        v
+    };
+    let pass = |dist: &mut [f32], mask: &[(isize, isize, isize, f32)], rev: bool| {
+        for kk in 0..nz {
+            let k = if rev { nz - 1 - kk } else { kk };
+            for jj in 0..ny {
+                let j = if rev { ny - 1 - jj } else { jj };
+                for ii in 0..nx {
+                    let i = if rev { nx - 1 - ii } else { ii };
+                    let mut best = dist[idx(i, j, k)];
+                    for &(di, dj, dk, wt) in mask {
+                        let (a, b, c) = (i as isize + di, j as isize + dj, k as isize + dk);
+                        if a < 0 || b < 0 || c < 0 || a >= nx as isize || b >= ny as isize || c >= nz as isize {
+                            continue;
+                        }
+                        let cand = dist[idx(a as usize, b as usize, c as usize)] + wt;
+                        if cand < best {
+                            best = cand;
+                        }
+                    }
+                    dist[idx(i, j, k)] = best;
+                }
+            }
+        }
+    };
+    pass(dist, &fwd, false);
+    let bwd: Vec<(isize, isize, isize, f32)> = fwd.iter().map(|&(a, b, c, w)| (-a, -b, -c, w)).collect();
+    pass(dist, &bwd, true);
+}
+
+impl Domain3 for MeshSdf {
+    fn signed_distance(&self, p: [f64; 3]) -> f64 {
+        self.distance_gradient(p).0
+    }
+
+    fn distance_gradient(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
+        let mut c = [0usize; 3];
+        for a in 0..3 {
+            let x = (p[a] - self.origin[a]) / self.h;
+            if !(x >= 0.0 && x < (self.n[a] - 1) as f64) {
+                // off the grid: the mesh is far; distance to the grid box, pointing back
+                let (d, g) = self.trilinear(p);
+                let lo = self.origin;
+                let hi = [
+                    lo[0] + (self.n[0] - 1) as f64 * self.h,
+                    lo[1] + (self.n[1] - 1) as f64 * self.h,
+                    lo[2] + (self.n[2] - 1) as f64 * self.h,
+                ];
+                let q = [p[0].clamp(lo[0], hi[0]), p[1].clamp(lo[1], hi[1]), p[2].clamp(lo[2], hi[2])];
+                let off = norm(sub(p, q));
+                return (d.min(0.0) - off, if off > 0.0 { normalized(sub(q, p)) } else { g });
+            }
+            c[a] = x.floor() as usize;
+        }
+        let mut best = f64::INFINITY;
+        let mut best_t = NO_TRI;
+        let mut best_q = p;
+        let mut best_f = TriangleFeature::Face;
+        let mut seen = [NO_TRI; 8];
+        let mut ns = 0;
+        for m in 0..8 {
+            let t = self.tri[self.idx(c[0] + (m & 1), c[1] + ((m >> 1) & 1), c[2] + ((m >> 2) & 1))];
+            if t == NO_TRI || seen[..ns].contains(&t) {
+                continue;
+            }
+            seen[ns] = t;
+            ns += 1;
+            let (a, b, cc) = self.tri_verts(t);
+            let (q, f) = super::closest_point_on_triangle(p, a, b, cc);
+            let v = sub(p, q);
+            let d2 = dot(v, v);
+            if d2 < best || (d2 == best && t < best_t) {
+                best = d2;
+                best_t = t;
+                best_q = q;
+                best_f = f;
+            }
+        }
+        if best_t == NO_TRI {
+            return self.trilinear(p);
+        }
+        let d = best.sqrt();
+        let v = sub(p, best_q);
+        let sign = if self.closed {
+            self.pseudo_sign(best_t, best_f, v)
+        } else if self.trilinear(p).0 >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
+        let g = if d > 1e-12 * self.h { scale(v, sign / d) } else { scale(self.face_n[best_t as usize], -1.0) };
+        (sign * d, g)
+    }
+
+    fn bounding_box(&self) -> ([f64; 3], [f64; 3]) {
+        self.mesh.bounds()
+    }
+    fn volume(&self) -> f64 {
+        self.volume
+    }
+    fn kind(&self) -> &'static str {
+        "mesh"
+    }
+}

@@ -1,0 +1,87 @@
+//! 3D containers for sphere packing (XProtoSphere): boxes, spheres and cylinders as exact
+//! signed-distance functions, and closed triangle meshes through a discrete signed distance
+//! field with closest triangles (the paper's `D_Ω`, [`MeshSdf`]).
+//!
+//! Convention as for [`crate::domain::Domain2`]: the signed distance is positive inside,
+//! zero on the boundary, negative outside; its gradient points inward at the boundary.
+
+mod box3;
+mod cylinder3;
+mod mesh_sdf;
+mod sphere3;
+mod triangle;
+mod trimesh;
+mod winding;
+
+pub use box3::Box3;
+pub use cylinder3::Cylinder3;
+pub use mesh_sdf::{MeshSdf, SdfBuildStats};
+pub use sphere3::Sphere3;
+pub use triangle::{closest_point_on_triangle, TriangleFeature};
+pub use trimesh::{MeshDefect, MeshReport, TriMesh};
+pub use winding::winding_number;
+
+/// Step of the central differences of the default [`Domain3::distance_gradient`], relative
+/// to the bounding-box diagonal.
+pub const GRADIENT_STEP_REL: f64 = 1e-7;
+
+/// A 3D container.
+pub trait Domain3: Send + Sync {
+    /// Signed distance from `p` to the boundary, positive inside.
+    fn signed_distance(&self, p: [f64; 3]) -> f64;
+    /// Signed distance and its unit gradient (the direction in which the distance grows;
+    /// inward at the boundary). The default uses central differences.
+    fn distance_gradient(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
+        let (lo, hi) = self.bounding_box();
+        let diag = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2) + (hi[2] - lo[2]).powi(2)).sqrt();
+        let h = GRADIENT_STEP_REL * diag.max(f64::MIN_POSITIVE);
+        let d = self.signed_distance(p);
+        let mut g = [0.0; 3];
+        for a in 0..3 {
+            let mut pp = p;
+            let mut pm = p;
+            pp[a] += h;
+            pm[a] -= h;
+            g[a] = (self.signed_distance(pp) - self.signed_distance(pm)) / (2.0 * h);
+        }
+        (d, normalized(g))
+    }
+    /// A box `(min, max)` that contains the whole domain.
+    fn bounding_box(&self) -> ([f64; 3], [f64; 3]);
+    /// Volume of the domain.
+    fn volume(&self) -> f64;
+    /// Short description for reports ("box", "sphere", "mesh", ...).
+    fn kind(&self) -> &'static str;
+}
+
+/// `v / |v|`, or the zero vector for a zero `v`.
+pub(crate) fn normalized(v: [f64; 3]) -> [f64; 3] {
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if n > 0.0 {
+        [v[0] / n, v[1] / n, v[2] / n]
+    } else {
+        [0.0; 3]
+    }
+}
+
+pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+pub(crate) fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+pub(crate) fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+pub(crate) fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+#[cfg(test)]
+mod tests;

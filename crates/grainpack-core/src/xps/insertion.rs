@@ -1,0 +1,79 @@
+//! Which converged prototypes become spheres (Algorithm 3 lines 17-19, with the relaxed
+//! condition of section 4.3): sorted by radius, largest first (ties by prototype index),
+//! a prototype is inserted when its radius is within `radius_tolerance` of its target,
+//! inside `[r_min, r_max]`, inside the exact container, and it overlaps no sphere accepted
+//! before it in the same round by more than `overlap_tolerance` times its own radius
+//! (0 without relaxation: no overlap at all).
+//!
+//! The inserted radius is `min(r, r')`: never larger than the free space the walk measured,
+//! and equal to the target whenever the walk overshot it, so the sizes follow the
+//! distribution as closely as the tolerance allows.
+
+use super::field::Field;
+use super::sphere_index::SphereIndex;
+use super::vector::{norm, sub};
+
+/// A converged prototype.
+#[derive(Debug, Clone, Copy)]
+pub struct Candidate<const D: usize> {
+    pub p: [f64; D],
+    /// Radius measured at convergence.
+    pub r: f64,
+    pub target: f64,
+    /// Prototype index (tie-break of the sort).
+    pub id: u32,
+}
+
+/// The filter's parameters.
+#[derive(Debug, Clone, Copy)]
+pub struct InsertionRule {
+    pub radius_tolerance: f64,
+    pub overlap_tolerance: f64,
+    pub r_min: f64,
+    pub r_max: f64,
+    /// Containment slack relative to the radius for the exact check.
+    pub containment_slack: f64,
+}
+
+/// Apply the filter; returns the accepted `(centre, radius)` in insertion order.
+pub fn select<const D: usize, F: Field<D>>(
+    mut cands: Vec<Candidate<D>>,
+    rule: &InsertionRule,
+    field: &F,
+    lo: [f64; D],
+    hi: [f64; D],
+) -> Vec<([f64; D], f64)> {
+    cands.sort_by(|a, b| b.r.total_cmp(&a.r).then(a.id.cmp(&b.id)));
+    let mut index = SphereIndex::<D>::new(lo, hi, rule.r_min, rule.r_max);
+    let mut centers: Vec<[f64; D]> = Vec::new();
+    let mut radii: Vec<f64> = Vec::new();
+    let eps = 1e-9 * rule.r_min;
+    for c in cands {
+        if (c.r / c.target - 1.0).abs() >= rule.radius_tolerance {
+            continue;
+        }
+        let r = c.r.min(c.target);
+        if r < rule.r_min - eps || r > rule.r_max + eps {
+            continue;
+        }
+        if field.exact_distance(&c.p) < r * (1.0 - rule.containment_slack) {
+            continue;
+        }
+        let allowed = rule.overlap_tolerance * r;
+        let mut ok = true;
+        index.for_each_candidate(&c.p, allowed.max(0.0) + r, |j| {
+            let d = norm(&sub(&c.p, &centers[j as usize]));
+            let depth = r + radii[j as usize] - d;
+            if depth > allowed {
+                ok = false;
+            }
+            ok
+        });
+        if ok {
+            index.insert(centers.len() as u32, &c.p, r);
+            centers.push(c.p);
+            radii.push(r);
+        }
+    }
+    centers.into_iter().zip(radii).collect()
+}

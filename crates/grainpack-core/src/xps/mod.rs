@@ -1,0 +1,361 @@
+//! XProtoSphere (Wang, Fujisawa and Mikawa, *The Visual Computer* 2023, sections 4.1-4.4,
+//! Algorithms 2 and 3): size-distribution-driven sphere packing in any container, with a
+//! discrete-element relaxation between insertions. Generic over the dimension: `D = 3`
+//! packs spheres in meshes and primitives, `D = 2` disks in any [`crate::domain::Domain2`]
+//! (the paper's Figure 2).
+//!
+//! One round (an "insertion"):
+//! 1. a prototype in every cell of a grid over the container (`grid` cells along the longest
+//!    side), at a uniformly random point of its cell, with a target radius `r'` drawn from
+//!    the distribution (Algorithm 3 lines 4-5); prototypes outside the container or inside
+//!    a sphere are dropped at once;
+//! 2. every prototype walks by Eq. 4 with the decay of Eq. 5 until its radius is within
+//!    `radius_tolerance` of its target ([`prototype`]), on the first round in the randomly
+//!    offset distance field of Eq. 6; in parallel (rayon), each prototype on its own;
+//! 3. the converged prototypes are filtered and inserted ([`insertion`]): the union
+//!    `Ω ∪ Ω_p` grows incrementally in a multi-level sphere grid ([`sphere_index`]);
+//! 4. with relaxation on, the discrete-element relaxation of [`crate::dem`] runs over all
+//!    spheres (Algorithm 2), and the sphere grid is refreshed with the moved positions.
+//!
+//! Rounds repeat up to `insertions` times, or until [`STALL_ROUNDS`] rounds in a row insert
+//! nothing. A last relaxation then removes what overlap it can; any pair still overlapping
+//! by more than [`FINAL_OVERLAP_MAX`] loses its smaller sphere (counted in the statistics),
+//! so that the packing handed to a DEM code starts without stored elastic energy.
+//!
+//! Randomness: positions, targets and offsets are drawn from the caller's generator in cell
+//! order before the parallel walk; the walk and the relaxation are per-particle
+//! computations collected in index order, so a seed gives the same spheres whatever the
+//! number of threads.
+
+pub mod field;
+pub mod insertion;
+pub mod prototype;
+pub mod sphere_index;
+#[cfg(test)]
+mod tests;
+pub mod vector;
+
+use crate::dem::{DemParams, Relaxation};
+use crate::progress::Progress;
+use crate::psd::Psd;
+use crate::{CoreError, Rng};
+use field::Field;
+use insertion::{Candidate, InsertionRule};
+use prototype::{Prototype, WalkContext};
+use rand::Rng as _;
+use rayon::prelude::*;
+use serde::Serialize;
+use sphere_index::SphereIndex;
+use std::time::Instant;
+use vector::{ball_measure, norm, sub};
+
+/// Rounds in a row without an insertion after which the packing stops.
+pub const STALL_ROUNDS: u32 = 3;
+/// Largest overlap, relative to `r_i + r_j`, that the final clean-up leaves in place.
+pub const FINAL_OVERLAP_MAX: f64 = 1e-4;
+/// Relaxation stops once every overlap is below this (relative to `r_i + r_j`).
+pub const RELAX_STOP_OVERLAP: f64 = 1e-6;
+/// Containment slack of the exact check before an insertion, relative to the radius.
+pub const CONTAINMENT_SLACK: f64 = 1e-6;
+
+/// Parameters (scenario keys of `[method]`, defaults from the paper).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct XpsParams {
+    /// Most insertion rounds (Algorithm 3's "maximum insertion number").
+    pub insertions: u32,
+    /// Prototype cells along the longest side of the container's box.
+    pub grid: u32,
+    /// `k` of Eq. 5.
+    pub cooling_k: f64,
+    /// `ε` of Algorithm 3 line 18: `|r / r' - 1| < ε`.
+    pub radius_tolerance: f64,
+    /// `ξ` of section 4.3: overlap accepted at insertion, relative to the new sphere's
+    /// radius (used only with relaxation; 0 otherwise).
+    pub overlap_tolerance: f64,
+    /// Range of `ρ` in Eq. 6.
+    pub oddf: (f64, f64),
+    /// The relaxation, `None` = off.
+    pub relax: Option<DemParams>,
+}
+
+/// Counters and timings of a run.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct XpsStats {
+    pub rounds: u32,
+    pub prototypes: u64,
+    pub converged: u64,
+    pub inserted_per_round: Vec<u32>,
+    pub relax_steps: u64,
+    pub relax_steps_per_round: Vec<u32>,
+    pub removed_overlapping: u32,
+    pub max_overlap_before_cleanup: f64,
+    pub time_prototypes_s: f64,
+    pub time_insertion_s: f64,
+    pub time_relax_s: f64,
+    pub energy_start_last: f64,
+    pub energy_end_last: f64,
+}
+
+/// A packing.
+#[derive(Debug, Clone)]
+pub struct XpsPacking<const D: usize> {
+    pub centers: Vec<[f64; D]>,
+    pub radii: Vec<f64>,
+    pub partial: bool,
+    pub stats: XpsStats,
+}
+
+/// Check parameters before any work.
+pub fn validate(p: &XpsParams) -> Result<(), CoreError> {
+    if p.grid < 1 {
+        return Err(CoreError::param("method.grid", "must be at least 1"));
+    }
+    if !(p.cooling_k >= 0.0 && p.cooling_k.is_finite()) {
+        return Err(CoreError::param("method.cooling_k", "must be a number >= 0"));
+    }
+    if !(p.radius_tolerance > 0.0 && p.radius_tolerance < 1.0) {
+        return Err(CoreError::param("method.radius_tolerance", "must be in (0, 1)"));
+    }
+    if !(p.overlap_tolerance >= 0.0 && p.overlap_tolerance < 2.0) {
+        return Err(CoreError::param("method.overlap_tolerance", "must be in [0, 2)"));
+    }
+    if !(p.oddf.0 > 0.0 && p.oddf.0 <= p.oddf.1 && p.oddf.1.is_finite()) {
+        return Err(CoreError::param("method.oddf", "needs 0 < min <= max"));
+    }
+    if let Some(r) = &p.relax {
+        if !(r.stiffness > 0.0 && r.stiffness.is_finite()) {
+            return Err(CoreError::param("method.relax.stiffness", "must be a positive number"));
+        }
+        if !(0.0..1.0).contains(&r.damping) {
+            return Err(CoreError::param("method.relax.damping", "must be in [0, 1)"));
+        }
+        if !(0.0..=1.0).contains(&r.restitution) {
+            return Err(CoreError::param("method.relax.restitution", "must be in [0, 1]"));
+        }
+    }
+    Ok(())
+}
+
+/// Pack `field` with radii from `psd` (XProtoSphere, Algorithms 2 and 3).
+pub fn pack<const D: usize, F: Field<D>>(
+    field: &F,
+    psd: &Psd,
+    params: &XpsParams,
+    rng: &mut Rng,
+    progress: &dyn Progress,
+) -> Result<XpsPacking<D>, CoreError> {
+    validate(params)?;
+    let (lo, hi) = field.bounds();
+    let ext = (0..D).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
+    if !(ext > 0.0) {
+        return Err(CoreError::Domain("the container has no extent".into()));
+    }
+    let (r_min, r_max) = (psd.r_min(), psd.r_max());
+    let cell = ext / params.grid as f64;
+    let n: [usize; D] = std::array::from_fn(|a| (((hi[a] - lo[a]) / cell).ceil() as usize).max(1));
+    let total: usize = n.iter().product();
+    // cells that can hold a prototype: the container reaches into them
+    let half_diag = 0.5 * cell * (D as f64).sqrt();
+    let cell_lo = |id: usize| -> [f64; D] {
+        let mut rest = id;
+        std::array::from_fn(|a| {
+            let c = rest % n[a];
+            rest /= n[a];
+            lo[a] + c as f64 * cell
+        })
+    };
+    let (cells, d_max): (Vec<u32>, f64) = {
+        let vals: Vec<(u32, f64)> = (0..total)
+            .into_par_iter()
+            .filter_map(|id| {
+                let c = cell_lo(id);
+                let mid: [f64; D] = std::array::from_fn(|a| c[a] + 0.5 * cell);
+                let d = field.sdf(&mid).0;
+                (d > -half_diag).then_some((id as u32, d))
+            })
+            .collect();
+        let dm = vals.iter().map(|v| v.1).fold(0.0, f64::max);
+        (vals.into_iter().map(|v| v.0).collect(), dm)
+    };
+    if cells.is_empty() {
+        return Err(CoreError::Domain("no prototype cell lies inside the container".into()));
+    }
+    let expected = (field.measure() * 0.64 / psd.mean_measure()).max(1.0) as u64;
+    let mut stats = XpsStats::default();
+    let mut centers: Vec<[f64; D]> = Vec::new();
+    let mut radii: Vec<f64> = Vec::new();
+    let mut index = SphereIndex::<D>::new(lo, hi, r_min, r_max);
+    let rule = InsertionRule {
+        radius_tolerance: params.radius_tolerance,
+        overlap_tolerance: if params.relax.is_some() { params.overlap_tolerance } else { 0.0 },
+        r_min,
+        r_max,
+        containment_slack: CONTAINMENT_SLACK,
+    };
+    let mut partial = false;
+    let mut stall = 0;
+    for round in 0..params.insertions {
+        if progress.cancelled() {
+            partial = true;
+            break;
+        }
+        // 1. prototypes (sequential draws, cell order)
+        let t0 = Instant::now();
+        let protos: Vec<Prototype<D>> = cells
+            .iter()
+            .map(|&id| {
+                let c = cell_lo(id as usize);
+                let p: [f64; D] = std::array::from_fn(|a| c[a] + rng.random::<f64>() * cell);
+                let target = psd.sample(rng);
+                let offset_spacing = if round == 0 {
+                    let rho = params.oddf.0 + (params.oddf.1 - params.oddf.0) * rng.random::<f64>();
+                    Some(rho * d_max)
+                } else {
+                    None
+                };
+                Prototype { p, target, offset_spacing }
+            })
+            .collect();
+        // 2. walks (parallel, per prototype)
+        let ctx = WalkContext {
+            field,
+            index: &index,
+            centers: &centers,
+            radii: &radii,
+            cooling_k: params.cooling_k,
+            radius_tolerance: params.radius_tolerance,
+        };
+        let cands: Vec<Candidate<D>> = protos
+            .par_iter()
+            .enumerate()
+            .filter_map(|(i, pr)| {
+                ctx.walk(pr).map(|(p, r)| Candidate { p, r, target: pr.target, id: i as u32 })
+            })
+            .collect();
+        stats.prototypes += protos.len() as u64;
+        stats.converged += cands.len() as u64;
+        stats.time_prototypes_s += t0.elapsed().as_secs_f64();
+        // 3. insertion
+        let t1 = Instant::now();
+        let accepted = insertion::select(cands, &rule, field, lo, hi);
+        for (c, r) in &accepted {
+            index.insert(centers.len() as u32, c, *r);
+            centers.push(*c);
+            radii.push(*r);
+        }
+        stats.inserted_per_round.push(accepted.len() as u32);
+        stats.time_insertion_s += t1.elapsed().as_secs_f64();
+        stats.rounds = round + 1;
+        // 4. relaxation
+        if let Some(dem) = &params.relax {
+            if !accepted.is_empty() && dem.steps > 0 {
+                let t2 = Instant::now();
+                let st = relax_all(&mut centers, &radii, field, dem, progress);
+                stats.relax_steps += st as u64;
+                stats.relax_steps_per_round.push(st);
+                rebuild_index(&mut index, &centers, &radii);
+                stats.time_relax_s += t2.elapsed().as_secs_f64();
+            }
+        }
+        progress.update("xprotosphere", centers.len() as u64, expected);
+        if accepted.is_empty() {
+            stall += 1;
+            if stall >= STALL_ROUNDS {
+                break;
+            }
+        } else {
+            stall = 0;
+        }
+    }
+    // final relaxation and clean-up
+    if let Some(dem) = &params.relax {
+        if !partial && !centers.is_empty() && dem.steps > 0 {
+            let t2 = Instant::now();
+            let mut r = Relaxation::new(centers.clone(), &radii, field, *dem);
+            let st = r.run(progress);
+            centers = r.x;
+            stats.relax_steps += st.steps as u64;
+            stats.energy_start_last = st.energy_start;
+            stats.energy_end_last = st.energy_end;
+            stats.time_relax_s += t2.elapsed().as_secs_f64();
+        }
+    }
+    let (c2, r2, removed, worst) = remove_overlapping(centers, radii, FINAL_OVERLAP_MAX);
+    stats.removed_overlapping = removed;
+    stats.max_overlap_before_cleanup = worst;
+    Ok(XpsPacking { centers: c2, radii: r2, partial, stats })
+}
+
+fn relax_all<const D: usize, F: Field<D>>(
+    centers: &mut Vec<[f64; D]>,
+    radii: &[f64],
+    field: &F,
+    dem: &DemParams,
+    progress: &dyn Progress,
+) -> u32 {
+    let mut r = Relaxation::new(std::mem::take(centers), radii, field, *dem);
+    let st = r.run(progress);
+    *centers = r.x;
+    st.steps
+}
+
+fn rebuild_index<const D: usize>(index: &mut SphereIndex<D>, centers: &[[f64; D]], radii: &[f64]) {
+    index.clear();
+    for (i, (c, &r)) in centers.iter().zip(radii).enumerate() {
+        index.insert(i as u32, c, r);
+    }
+}
+
+/// Remove the smaller sphere of every pair overlapping by more than `max_rel` (relative to
+/// `r_i + r_j`), largest overlaps first. Returns the kept spheres (in their original order),
+/// the number removed and the largest overlap found.
+pub fn remove_overlapping<const D: usize>(
+    centers: Vec<[f64; D]>,
+    radii: Vec<f64>,
+    max_rel: f64,
+) -> (Vec<[f64; D]>, Vec<f64>, u32, f64) {
+    if centers.is_empty() {
+        return (centers, radii, 0, 0.0);
+    }
+    let list = crate::dem::NeighborList::build(&centers, &radii, 0.0);
+    let mut pairs: Vec<(f64, u32, u32)> = (0..centers.len())
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            let centers = &centers;
+            let radii = &radii;
+            list.neighbors(i).iter().filter(move |&&j| (j as usize) > i).filter_map(move |&j| {
+                let s = radii[i] + radii[j as usize];
+                let d = norm(&sub(&centers[i], &centers[j as usize]));
+                let rel = (s - d) / s;
+                (rel > max_rel).then_some((rel, i as u32, j))
+            })
+        })
+        .collect();
+    let worst = pairs.iter().map(|p| p.0).fold(0.0, f64::max);
+    pairs.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let mut gone = vec![false; centers.len()];
+    let mut removed = 0;
+    for (_, i, j) in pairs {
+        let (i, j) = (i as usize, j as usize);
+        if gone[i] || gone[j] {
+            continue;
+        }
+        let k = if radii[i] < radii[j] || (radii[i] == radii[j] && i > j) { i } else { j };
+        gone[k] = true;
+        removed += 1;
+    }
+    let mut c2 = Vec::with_capacity(centers.len());
+    let mut r2 = Vec::with_capacity(centers.len());
+    for (i, (c, r)) in centers.into_iter().zip(radii).enumerate() {
+        if !gone[i] {
+            c2.push(c);
+            r2.push(r);
+        }
+    }
+    (c2, r2, removed, worst)
+}
+
+/// Solid fraction of spheres (disks) in a container of measure `measure`.
+pub fn solid_fraction<const D: usize>(radii: &[f64], measure: f64) -> f64 {
+    radii.iter().map(|&r| ball_measure::<D>(r)).sum::<f64>() / measure
+}

@@ -1,0 +1,112 @@
+//! One prototype's radius-seeking walk (paper, section 4.1, Algorithm 3 lines 10-16):
+//!
+//! * `r = D(p)`, the distance to the nearest surface of `Ω ∪ spheres` (closest point
+//!   `q_c = p - r ∇D`);
+//! * Eq. 4: `p ← p + ε(t) (r' - r) (p - q_c) / |p - q_c|`, away from `q_c` while the
+//!   prototype is smaller than its target `r'`, towards it while larger;
+//! * Eq. 5: `ε(t) = ε(t-1) / (1 + k t)`, `ε(0) = 1`;
+//! * converged when `|r' - r| < tol r'`; given up when the walk leaves the container or
+//!   enters a sphere, or after [`MAX_ITERATIONS`].
+//!
+//! On the first insertion the distance is the randomly offset field of Eq. 6 (section 4.2):
+//! `D' = min(D, O^u, O^l)` with `O^u = ⌈D / s⌉ s - D`, `O^l = D - ⌊D / s⌋ s` and
+//! `s = ρ d_max`, `ρ` drawn per prototype: the distance to the nearest offset level set,
+//! so that first prototypes settle at random depths rather than along the wall.
+
+use super::field::Field;
+use super::sphere_index::SphereIndex;
+use super::vector::{axpy, scale};
+
+/// Iterations of one walk before it is given up (the reference code uses 200).
+pub const MAX_ITERATIONS: u32 = 200;
+/// A walk whose step factor `ε(t)` has decayed below this cannot move any more.
+pub const MIN_STEP_FACTOR: f64 = 1e-9;
+/// Sphere surfaces are searched up to this multiple of the target radius; beyond it the
+/// prototype is "far from everything" and walks towards the container wall.
+pub const SEARCH_REACH_REL: f64 = 2.0;
+
+/// The inputs every prototype of a round shares.
+pub struct WalkContext<'a, const D: usize, F: Field<D>> {
+    pub field: &'a F,
+    pub index: &'a SphereIndex<D>,
+    pub centers: &'a [[f64; D]],
+    pub radii: &'a [f64],
+    pub cooling_k: f64,
+    pub radius_tolerance: f64,
+}
+
+/// A prototype at the start of its walk.
+#[derive(Debug, Clone, Copy)]
+pub struct Prototype<const D: usize> {
+    pub p: [f64; D],
+    /// Target radius `r'`.
+    pub target: f64,
+    /// Level spacing `s = ρ d_max` of the offset field (Eq. 6), first insertion only.
+    pub offset_spacing: Option<f64>,
+}
+
+/// Eq. 6: the randomly offset distance and its gradient from the container's.
+#[inline]
+pub fn offset_distance<const D: usize>(d: f64, g: [f64; D], s: f64) -> (f64, [f64; D]) {
+    if d <= 0.0 || s <= 0.0 {
+        return (d, g);
+    }
+    let upper = (d / s).ceil() * s - d;
+    let lower = d - (d / s).floor() * s;
+    if d <= upper && d <= lower {
+        (d, g)
+    } else if lower <= upper {
+        // distance grows inward from the lower level set
+        (lower, g)
+    } else {
+        (upper, scale(&g, -1.0))
+    }
+}
+
+impl<const D: usize, F: Field<D>> WalkContext<'_, D, F> {
+    /// Distance from `p` to `Ω ∪ spheres` and its gradient, searched up to `reach`.
+    #[inline]
+    pub fn distance(&self, p: &[f64; D], reach: f64, offset: Option<f64>) -> (f64, [f64; D]) {
+        let (mut d, mut g) = self.field.sdf(p);
+        if let Some(s) = offset {
+            (d, g) = offset_distance(d, g, s);
+        }
+        let limit = d.min(reach);
+        if limit <= 0.0 {
+            return (d, g);
+        }
+        match self.index.nearest_surface(p, limit, self.centers, self.radii) {
+            Some((ds, gs)) => (ds, gs),
+            None if d > reach => (reach, g),
+            None => (d, g),
+        }
+    }
+
+    /// Walk prototype `proto`; `Some((p, r))` when it converged to within tolerance.
+    pub fn walk(&self, proto: &Prototype<D>) -> Option<([f64; D], f64)> {
+        let target = proto.target;
+        let reach = SEARCH_REACH_REL * target;
+        let mut p = proto.p;
+        let mut lr = 1.0f64;
+        for t in 0..MAX_ITERATIONS {
+            let (r, g) = self.distance(&p, reach, proto.offset_spacing);
+            if r <= 0.0 {
+                return None;
+            }
+            if (target - r).abs() < target * self.radius_tolerance {
+                // the offset field never exceeds the real distance, so the sphere fits
+                return Some((p, r));
+            }
+            lr /= 1.0 + self.cooling_k * t as f64;
+            if lr < MIN_STEP_FACTOR {
+                return None;
+            }
+            let step = lr * (target - r);
+            // a step longer than the free radius could jump over a surface
+            if step.abs() <= r {
+                p = axpy(&p, step, &g);
+            }
+        }
+        None
+    }
+}

@@ -1,0 +1,3 @@
+//! Readers of container geometry files.
+
+pub mod mesh;
