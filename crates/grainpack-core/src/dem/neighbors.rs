@@ -27,19 +27,16 @@ impl NeighborList {
         }
         let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
         let r_max = radii.iter().copied().fold(0.0, f64::max);
-        let mut index = SphereIndex::<D>::new(lo, hi, r_min, r_max);
-        for (i, (p, &r)) in x.iter().zip(radii).enumerate() {
-            index.insert(i as u32, p, r);
-        }
+        let index = SphereIndex::<D>::build(lo, hi, r_min, r_max, x, radii);
         let rows: Vec<Vec<u32>> = (0..x.len())
             .into_par_iter()
             .map(|i| {
                 let mut v = Vec::new();
-                index.for_each_candidate(&x[i], radii[i] + skin, |j| {
-                    if j as usize != i {
-                        let d = norm(&sub(&x[i], &x[j as usize]));
-                        if d < radii[i] + radii[j as usize] + skin {
-                            v.push(j);
+                index.for_each_candidate(&x[i], radii[i] + skin, |it| {
+                    if it.id as usize != i {
+                        let d = norm(&sub(&x[i], &it.c));
+                        if d < radii[i] + it.r + skin {
+                            v.push(it.id);
                         }
                     }
                     true

@@ -10,7 +10,7 @@
 //! distribution as closely as the tolerance allows.
 
 use super::field::Field;
-use super::sphere_index::SphereIndex;
+use super::sphere_index::GrowingGrid;
 use super::vector::{norm, sub};
 
 /// A converged prototype.
@@ -35,20 +35,28 @@ pub struct InsertionRule {
     pub containment_slack: f64,
 }
 
-/// Apply the filter; returns the accepted `(centre, radius)` in insertion order.
+/// Per-bin limits on what one round may insert (see [`super::targets`]): `bin(r)` and
+/// the remaining quota of every bin.
+pub struct Quotas<'a> {
+    pub bin: &'a dyn Fn(f64) -> usize,
+    pub left: Vec<i64>,
+}
+
+/// Apply the filter; returns the accepted `(centre, radius)` in insertion order. With
+/// `quotas`, a candidate whose bin has used its quota is skipped (so that the largest
+/// spheres, which come first, do not take the room the distribution gives smaller ones).
 pub fn select<const D: usize, F: Field<D>>(
-    mut cands: Vec<Candidate<D>>,
+    cands: &mut [Candidate<D>],
     rule: &InsertionRule,
     field: &F,
-    lo: [f64; D],
-    hi: [f64; D],
+    mut quotas: Option<Quotas<'_>>,
 ) -> Vec<([f64; D], f64)> {
     cands.sort_by(|a, b| b.r.total_cmp(&a.r).then(a.id.cmp(&b.id)));
-    let mut index = SphereIndex::<D>::new(lo, hi, rule.r_min, rule.r_max);
+    let mut index = GrowingGrid::<D>::new(2.0 * rule.r_max);
     let mut centers: Vec<[f64; D]> = Vec::new();
     let mut radii: Vec<f64> = Vec::new();
     let eps = 1e-9 * rule.r_min;
-    for c in cands {
+    for c in cands.iter() {
         if (c.r / c.target - 1.0).abs() >= rule.radius_tolerance {
             continue;
         }
@@ -56,12 +64,17 @@ pub fn select<const D: usize, F: Field<D>>(
         if r < rule.r_min - eps || r > rule.r_max + eps {
             continue;
         }
+        if let Some(q) = &quotas {
+            if q.left[(q.bin)(r)] <= 0 {
+                continue;
+            }
+        }
         if field.exact_distance(&c.p) < r * (1.0 - rule.containment_slack) {
             continue;
         }
         let allowed = rule.overlap_tolerance * r;
         let mut ok = true;
-        index.for_each_candidate(&c.p, allowed.max(0.0) + r, |j| {
+        index.for_each_near(&c.p, r + rule.r_max, |j| {
             let d = norm(&sub(&c.p, &centers[j as usize]));
             let depth = r + radii[j as usize] - d;
             if depth > allowed {
@@ -70,7 +83,11 @@ pub fn select<const D: usize, F: Field<D>>(
             ok
         });
         if ok {
-            index.insert(centers.len() as u32, &c.p, r);
+            if let Some(q) = &mut quotas {
+                let b = (q.bin)(r);
+                q.left[b] -= 1;
+            }
+            index.insert(centers.len() as u32, &c.p);
             centers.push(c.p);
             radii.push(r);
         }

@@ -31,6 +31,7 @@ pub mod field;
 pub mod insertion;
 pub mod prototype;
 pub mod sphere_index;
+pub mod targets;
 #[cfg(test)]
 mod tests;
 pub mod vector;
@@ -57,6 +58,15 @@ pub const FINAL_OVERLAP_MAX: f64 = 1e-4;
 pub const RELAX_STOP_OVERLAP: f64 = 1e-6;
 /// Containment slack of the exact check before an insertion, relative to the radius.
 pub const CONTAINMENT_SLACK: f64 = 1e-6;
+
+/// Smallest prototype cell relative to the mean radius of the distribution.
+pub const PROTOTYPE_CELL_MIN_REL: f64 = 1.0;
+
+/// Mean radius of the number distribution (by quantiles).
+fn psd_mean_radius(psd: &Psd) -> f64 {
+    const Q: usize = 256;
+    (0..Q).map(|i| psd.quantile((i as f64 + 0.5) / Q as f64)).sum::<f64>() / Q as f64
+}
 
 /// Parameters (scenario keys of `[method]`, defaults from the paper).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -151,7 +161,9 @@ pub fn pack<const D: usize, F: Field<D>>(
         return Err(CoreError::Domain("the container has no extent".into()));
     }
     let (r_min, r_max) = (psd.r_min(), psd.r_max());
-    let cell = ext / params.grid as f64;
+    // a prototype cell is never smaller than the mean radius: more prototypes than spheres
+    // that fit only converge onto the same holes
+    let cell = (ext / params.grid as f64).max(PROTOTYPE_CELL_MIN_REL * psd_mean_radius(psd));
     let n: [usize; D] = std::array::from_fn(|a| (((hi[a] - lo[a]) / cell).ceil() as usize).max(1));
     let total: usize = n.iter().product();
     // cells that can hold a prototype: the container reaches into them
@@ -184,7 +196,8 @@ pub fn pack<const D: usize, F: Field<D>>(
     let mut stats = XpsStats::default();
     let mut centers: Vec<[f64; D]> = Vec::new();
     let mut radii: Vec<f64> = Vec::new();
-    let mut index = SphereIndex::<D>::new(lo, hi, r_min, r_max);
+    let budget = prototype::step_budget(params.cooling_k);
+    let mut targets = targets::TargetSampler::new(psd, true);
     let rule = InsertionRule {
         radius_tolerance: params.radius_tolerance,
         overlap_tolerance: if params.relax.is_some() { params.overlap_tolerance } else { 0.0 },
@@ -206,7 +219,7 @@ pub fn pack<const D: usize, F: Field<D>>(
             .map(|&id| {
                 let c = cell_lo(id as usize);
                 let p: [f64; D] = std::array::from_fn(|a| c[a] + rng.random::<f64>() * cell);
-                let target = psd.sample(rng);
+                let target = targets.sample(rng);
                 let offset_spacing = if round == 0 {
                     let rho = params.oddf.0 + (params.oddf.1 - params.oddf.0) * rng.random::<f64>();
                     Some(rho * d_max)
@@ -216,14 +229,14 @@ pub fn pack<const D: usize, F: Field<D>>(
                 Prototype { p, target, offset_spacing }
             })
             .collect();
-        // 2. walks (parallel, per prototype)
+        // 2. walks (parallel, per prototype) against Ω ∪ spheres
+        let index = SphereIndex::<D>::build(lo, hi, r_min, r_max, &centers, &radii);
         let ctx = WalkContext {
             field,
             index: &index,
-            centers: &centers,
-            radii: &radii,
             cooling_k: params.cooling_k,
             radius_tolerance: params.radius_tolerance,
+            budget: budget.clone(),
         };
         let cands: Vec<Candidate<D>> = protos
             .par_iter()
@@ -237,12 +250,20 @@ pub fn pack<const D: usize, F: Field<D>>(
         stats.time_prototypes_s += t0.elapsed().as_secs_f64();
         // 3. insertion
         let t1 = Instant::now();
-        let accepted = insertion::select(cands, &rule, field, lo, hi);
+        // two passes: the greedy count sets the round's total, the quotas its sizes
+        let mut cands = cands;
+        let greedy = insertion::select(&mut cands, &rule, field, None).len() as u64;
+        let bin = |r: f64| targets.bin_of(r);
+        let accepted = match targets.quotas(targets.count() + greedy) {
+            Some(left) => insertion::select(&mut cands, &rule, field, Some(insertion::Quotas { bin: &bin, left })),
+            None => insertion::select(&mut cands, &rule, field, None),
+        };
         for (c, r) in &accepted {
-            index.insert(centers.len() as u32, c, *r);
             centers.push(*c);
             radii.push(*r);
         }
+        let new_radii: Vec<f64> = accepted.iter().map(|a| a.1).collect();
+        targets.record(&new_radii);
         stats.inserted_per_round.push(accepted.len() as u32);
         stats.time_insertion_s += t1.elapsed().as_secs_f64();
         stats.rounds = round + 1;
@@ -253,7 +274,6 @@ pub fn pack<const D: usize, F: Field<D>>(
                 let st = relax_all(&mut centers, &radii, field, dem, progress);
                 stats.relax_steps += st as u64;
                 stats.relax_steps_per_round.push(st);
-                rebuild_index(&mut index, &centers, &radii);
                 stats.time_relax_s += t2.elapsed().as_secs_f64();
             }
         }
@@ -297,13 +317,6 @@ fn relax_all<const D: usize, F: Field<D>>(
     let st = r.run(progress);
     *centers = r.x;
     st.steps
-}
-
-fn rebuild_index<const D: usize>(index: &mut SphereIndex<D>, centers: &[[f64; D]], radii: &[f64]) {
-    index.clear();
-    for (i, (c, &r)) in centers.iter().zip(radii).enumerate() {
-        index.insert(i as u32, c, r);
-    }
 }
 
 /// Remove the smaller sphere of every pair overlapping by more than `max_rel` (relative to

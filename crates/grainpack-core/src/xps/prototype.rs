@@ -23,16 +23,29 @@ pub const MAX_ITERATIONS: u32 = 200;
 pub const MIN_STEP_FACTOR: f64 = 1e-9;
 /// Sphere surfaces are searched up to this multiple of the target radius; beyond it the
 /// prototype is "far from everything" and walks towards the container wall.
-pub const SEARCH_REACH_REL: f64 = 2.0;
+pub const SEARCH_REACH_REL: f64 = 1.5;
 
 /// The inputs every prototype of a round shares.
 pub struct WalkContext<'a, const D: usize, F: Field<D>> {
     pub field: &'a F,
     pub index: &'a SphereIndex<D>,
-    pub centers: &'a [[f64; D]],
-    pub radii: &'a [f64],
     pub cooling_k: f64,
     pub radius_tolerance: f64,
+    /// `budget[t] = sum over s >= t of prod_{u=t+1..s} 1 / (1 + k u)`: the most the
+    /// remaining steps from iteration `t` can add up to, in units of the current step
+    /// factor times the current radius gap ([`step_budget`]).
+    pub budget: Vec<f64>,
+}
+
+/// The step budget table of [`WalkContext::budget`] for cooling constant `k`.
+pub fn step_budget(k: f64) -> Vec<f64> {
+    let n = MAX_ITERATIONS as usize + 1;
+    let mut b = vec![0.0; n + 1];
+    for t in (0..n).rev() {
+        // budget[t] = 1 + budget[t+1] / (1 + k (t+1))
+        b[t] = 1.0 + b[t + 1] / (1.0 + k * (t + 1) as f64);
+    }
+    b
 }
 
 /// A prototype at the start of its walk.
@@ -75,7 +88,7 @@ impl<const D: usize, F: Field<D>> WalkContext<'_, D, F> {
         if limit <= 0.0 {
             return (d, g);
         }
-        match self.index.nearest_surface(p, limit, self.centers, self.radii) {
+        match self.index.nearest_surface(p, limit) {
             Some((ds, gs)) => (ds, gs),
             None if d > reach => (reach, g),
             None => (d, g),
@@ -99,6 +112,12 @@ impl<const D: usize, F: Field<D>> WalkContext<'_, D, F> {
             }
             lr /= 1.0 + self.cooling_k * t as f64;
             if lr < MIN_STEP_FACTOR {
+                return None;
+            }
+            // the walk moves `r` by at most its step length, and the steps left sum to at most
+            // `budget(t) |r' - r|`: when even that cannot close the gap, give up now
+            let gap = (target - r).abs() - target * self.radius_tolerance;
+            if self.budget[t as usize] * lr * (target - r).abs() < gap {
                 return None;
             }
             let step = lr * (target - r);

@@ -1,114 +1,145 @@
-//! Spatial index of the inserted spheres (disks), with one uniform grid per radius class so
-//! that a query near many small spheres does not scan cells sized for the largest: class
+//! Spatial index of the inserted spheres (disks): one uniform grid per radius class, so
+//! that a query among many small spheres does not scan cells sized for the largest. Class
 //! `c` holds radii up to `R_c = 2^(c+1) r_min` (the last up to `r_max`) in cells of side
-//! `2 R_c`. Insertion is incremental (the union `Ω ∪ Ω_p` grows sphere by sphere).
+//! `R_c`. Each class stores its spheres' centres and radii contiguously in cell order
+//! (compressed rows, cells sorted by a counting sort that keeps id order), which keeps the
+//! scans of the prototype walk and of the neighbour search in cache.
+//!
+//! The index is built once per insertion round (O(n)); the union `Ω ∪ spheres` the walk
+//! sees is `min(D_Ω, nearest sphere surface)`, so adding spheres never touches `D_Ω`.
 
 use super::vector::{norm, scale, sub};
 
 /// Most cells one class grid may have; coarser cells beyond.
-const MAX_CELLS_PER_CLASS: f64 = 4.0e6;
+const MAX_CELLS_PER_CLASS: f64 = 8.0e6;
+
+/// A sphere as the index stores it.
+#[derive(Debug, Clone, Copy)]
+pub struct Item<const D: usize> {
+    pub c: [f64; D],
+    pub r: f64,
+    pub id: u32,
+}
 
 struct Class<const D: usize> {
     r_max: f64,
     cell: f64,
     n: [usize; D],
-    cells: Vec<Vec<u32>>,
+    start: Vec<u32>,
+    items: Vec<Item<D>>,
 }
 
-/// Multi-level grid over sphere ids; positions and radii live with the caller.
+/// Multi-level grid over spheres.
 pub struct SphereIndex<const D: usize> {
     lo: [f64; D],
     classes: Vec<Class<D>>,
 }
 
+/// Upper radius bound of every class for radii in `[r_min, r_max]`.
+fn class_bounds(r_min: f64, r_max: f64) -> Vec<f64> {
+    let mut bounds = Vec::new();
+    let mut r = 2.0 * r_min;
+    while r < r_max && bounds.len() < 30 {
+        bounds.push(r);
+        r *= 2.0;
+    }
+    bounds.push(r_max);
+    bounds
+}
+
 impl<const D: usize> SphereIndex<D> {
-    /// An empty index over the box `[lo, hi]` for radii in `[r_min, r_max]`.
-    pub fn new(lo: [f64; D], hi: [f64; D], r_min: f64, r_max: f64) -> Self {
-        let mut bounds = Vec::new();
-        let mut r = 2.0 * r_min;
-        while r < r_max {
-            bounds.push(r);
-            r *= 2.0;
-        }
-        bounds.push(r_max);
-        let classes = bounds
-            .into_iter()
-            .map(|rc| {
-                let mut cell = 2.0 * rc;
+    /// Index the spheres `centers`/`radii` (radii in `[r_min, r_max]`) over the box
+    /// `[lo, hi]` (positions outside are clamped into the border cells).
+    pub fn build(lo: [f64; D], hi: [f64; D], r_min: f64, r_max: f64, centers: &[[f64; D]], radii: &[f64]) -> Self {
+        let bounds = class_bounds(r_min.max(f64::MIN_POSITIVE), r_max.max(r_min));
+        let mut classes: Vec<Class<D>> = bounds
+            .iter()
+            .map(|&rc| {
+                let mut cell = rc;
                 let count = |cell: f64| (0..D).map(|a| ((hi[a] - lo[a]) / cell).ceil().max(1.0) + 1.0).product::<f64>();
                 while count(cell) > MAX_CELLS_PER_CLASS {
                     cell *= 1.25;
                 }
                 let n = std::array::from_fn(|a| ((hi[a] - lo[a]) / cell).ceil().max(1.0) as usize + 1);
-                let total = n.iter().product();
-                Class { r_max: rc, cell, n, cells: vec![Vec::new(); total] }
+                Class { r_max: rc, cell, n, start: Vec::new(), items: Vec::new() }
             })
             .collect();
+        // class and cell of every sphere
+        let mut keys: Vec<(u32, u32)> = Vec::with_capacity(radii.len());
+        let mut counts: Vec<Vec<u32>> = Vec::with_capacity(classes.len());
+        for cl in &classes {
+            counts.push(vec![0u32; cl.n.iter().product::<usize>() + 1]);
+        }
+        for (c, &r) in centers.iter().zip(radii) {
+            let k = bounds.iter().position(|&b| r <= b).unwrap_or(bounds.len() - 1);
+            let flat = Self::flat(&classes[k], &lo, c);
+            counts[k][flat + 1] += 1;
+            keys.push((k as u32, flat as u32));
+        }
+        for (cl, mut cnt) in classes.iter_mut().zip(counts) {
+            for i in 1..cnt.len() {
+                cnt[i] += cnt[i - 1];
+            }
+            let total = *cnt.last().unwrap_or(&0) as usize;
+            cl.items = vec![Item { c: [0.0; D], r: 0.0, id: 0 }; total];
+            cl.start = cnt;
+        }
+        let mut fill: Vec<Vec<u32>> = classes.iter().map(|cl| cl.start.clone()).collect();
+        for (i, &(k, flat)) in keys.iter().enumerate() {
+            let slot = &mut fill[k as usize][flat as usize];
+            classes[k as usize].items[*slot as usize] = Item { c: centers[i], r: radii[i], id: i as u32 };
+            *slot += 1;
+        }
         SphereIndex { lo, classes }
     }
 
-    fn class_of(&self, r: f64) -> usize {
-        self.classes.iter().position(|c| r <= c.r_max).unwrap_or(self.classes.len() - 1)
+    #[inline]
+    fn coord(cl: &Class<D>, lo: &[f64; D], x: f64, a: usize) -> usize {
+        (((x - lo[a]) / cl.cell).floor()).clamp(0.0, (cl.n[a] - 1) as f64) as usize
     }
 
     #[inline]
-    fn coord(c: &Class<D>, lo: &[f64; D], p: &[f64; D], a: usize) -> isize {
-        let x = ((p[a] - lo[a]) / c.cell).floor();
-        x.clamp(0.0, (c.n[a] - 1) as f64) as isize
-    }
-
-    /// Add sphere `id` (centre `c`, radius `r`).
-    pub fn insert(&mut self, id: u32, c: &[f64; D], r: f64) {
-        let k = self.class_of(r);
-        let lo = self.lo;
-        let cl = &mut self.classes[k];
+    fn flat(cl: &Class<D>, lo: &[f64; D], c: &[f64; D]) -> usize {
         let mut flat = 0usize;
         for a in (0..D).rev() {
-            flat = flat * cl.n[a] + Self::coord(cl, &lo, c, a) as usize;
+            flat = flat * cl.n[a] + Self::coord(cl, lo, c[a], a);
         }
-        cl.cells[flat].push(id);
+        flat
     }
 
-    /// Remove every sphere.
-    pub fn clear(&mut self) {
-        for c in &mut self.classes {
-            for v in &mut c.cells {
-                v.clear();
-            }
-        }
-    }
-
-    /// Call `f(id)` for every sphere that may have `|p - c_j| - r_j < reach`: a superset;
-    /// the caller tests. Ids come class by class, cell by cell, in insertion order.
-    pub fn for_each_candidate(&self, p: &[f64; D], reach: f64, mut f: impl FnMut(u32) -> bool) {
+    /// Call `f(item)` for every sphere that may have `|p - c_j| - r_j < reach` (a
+    /// superset; the caller tests), class by class, cell by cell, in id order within a
+    /// cell. Stops when `f` returns false.
+    #[inline]
+    pub fn for_each_candidate(&self, p: &[f64; D], reach: f64, mut f: impl FnMut(&Item<D>) -> bool) {
         for cl in &self.classes {
-            let ext = reach + cl.r_max;
-            let mut lo = [0isize; D];
-            let mut hi = [0isize; D];
-            for a in 0..D {
-                let mut q = *p;
-                q[a] -= ext;
-                lo[a] = Self::coord(cl, &self.lo, &q, a);
-                q[a] = p[a] + ext;
-                hi[a] = Self::coord(cl, &self.lo, &q, a);
+            if cl.items.is_empty() {
+                continue;
             }
+            let ext = reach + cl.r_max;
+            let mut lo = [0usize; D];
+            let mut hi = [0usize; D];
+            for a in 0..D {
+                lo[a] = Self::coord(cl, &self.lo, p[a] - ext, a);
+                hi[a] = Self::coord(cl, &self.lo, p[a] + ext, a);
+            }
+            // rows along axis 0 are contiguous: one range per row
             let mut cur = lo;
             loop {
-                let mut flat = 0usize;
-                for a in (0..D).rev() {
-                    flat = flat * cl.n[a] + cur[a] as usize;
+                let mut base = 0usize;
+                for a in (1..D).rev() {
+                    base = base * cl.n[a] + cur[a];
                 }
-                for &id in &cl.cells[flat] {
-                    if !f(id) {
+                base *= cl.n[0];
+                let s = cl.start[base + lo[0]] as usize;
+                let e = cl.start[base + hi[0] + 1] as usize;
+                for it in &cl.items[s..e] {
+                    if !f(it) {
                         return;
                     }
                 }
-                // odometer over the cell box
-                let mut a = 0;
-                loop {
-                    if a == D {
-                        break;
-                    }
+                let mut a = 1;
+                while a < D {
                     cur[a] += 1;
                     if cur[a] <= hi[a] {
                         break;
@@ -116,7 +147,7 @@ impl<const D: usize> SphereIndex<D> {
                     cur[a] = lo[a];
                     a += 1;
                 }
-                if a == D {
+                if a >= D {
                     break;
                 }
             }
@@ -126,25 +157,71 @@ impl<const D: usize> SphereIndex<D> {
     /// The nearest sphere surface closer than `limit` to `p`: its signed distance
     /// `|p - c_j| - r_j` and the unit direction `(p - c_j) / |p - c_j|`. Stops at the first
     /// sphere that contains `p` (distance <= 0).
-    pub fn nearest_surface(&self, p: &[f64; D], limit: f64, centers: &[[f64; D]], radii: &[f64]) -> Option<(f64, [f64; D])> {
+    pub fn nearest_surface(&self, p: &[f64; D], limit: f64) -> Option<(f64, [f64; D])> {
         let mut best = limit;
-        let mut best_id = u32::MAX;
-        self.for_each_candidate(p, limit, |id| {
-            let v = sub(p, &centers[id as usize]);
-            let l = norm(&v);
-            let d = l - radii[id as usize];
-            if d < best || (d == best && id < best_id) {
+        let mut best_item: Option<Item<D>> = None;
+        self.for_each_candidate(p, limit, |it| {
+            let v = sub(p, &it.c);
+            let d = norm(&v) - it.r;
+            if d < best || (d == best && best_item.is_some_and(|b| it.id < b.id)) {
                 best = d;
-                best_id = id;
+                best_item = Some(*it);
             }
             d > 0.0
         });
-        if best_id == u32::MAX {
-            return None;
-        }
-        let v = sub(p, &centers[best_id as usize]);
+        let it = best_item?;
+        let v = sub(p, &it.c);
         let l = norm(&v);
         let g = if l > 0.0 { scale(&v, 1.0 / l) } else { [0.0; D] };
         Some((best, g))
+    }
+}
+
+/// A growing hash grid of spheres (the spheres accepted within one round).
+pub struct GrowingGrid<const D: usize> {
+    cell: f64,
+    map: rustc_hash::FxHashMap<[i64; D], Vec<u32>>,
+}
+
+impl<const D: usize> GrowingGrid<D> {
+    /// An empty grid with cells of side `cell`.
+    pub fn new(cell: f64) -> Self {
+        GrowingGrid { cell, map: Default::default() }
+    }
+    fn key(&self, p: &[f64; D]) -> [i64; D] {
+        std::array::from_fn(|a| (p[a] / self.cell).floor() as i64)
+    }
+    /// Add sphere `id` at `p`.
+    pub fn insert(&mut self, id: u32, p: &[f64; D]) {
+        let k = self.key(p);
+        self.map.entry(k).or_default().push(id);
+    }
+    /// Ids of every sphere whose centre may lie within `dist` of `p`; stops when `f`
+    /// returns false.
+    pub fn for_each_near(&self, p: &[f64; D], dist: f64, mut f: impl FnMut(u32) -> bool) {
+        let lo: [i64; D] = std::array::from_fn(|a| ((p[a] - dist) / self.cell).floor() as i64);
+        let hi: [i64; D] = std::array::from_fn(|a| ((p[a] + dist) / self.cell).floor() as i64);
+        let mut cur = lo;
+        loop {
+            if let Some(v) = self.map.get(&cur) {
+                for &id in v {
+                    if !f(id) {
+                        return;
+                    }
+                }
+            }
+            let mut a = 0;
+            while a < D {
+                cur[a] += 1;
+                if cur[a] <= hi[a] {
+                    break;
+                }
+                cur[a] = lo[a];
+                a += 1;
+            }
+            if a >= D {
+                break;
+            }
+        }
     }
 }
