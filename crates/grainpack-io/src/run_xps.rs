@@ -42,6 +42,7 @@ pub fn xps_params(spec: &XpsSpec) -> XpsParams {
             damping: spec.relax.damping,
             restitution: spec.relax.restitution,
             stop_overlap: RELAX_STOP_OVERLAP,
+            stop_free: true,
         }),
     }
 }

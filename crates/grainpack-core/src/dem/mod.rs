@@ -15,7 +15,9 @@
 //! neighbour list (rebuilt when a particle has moved half the skin), in parallel with
 //! rayon; each particle sums its own contacts in a fixed order, so the result does not
 //! depend on the number of threads. A relaxation stops early once the largest relative
-//! overlap is below `stop_overlap`.
+//! overlap is below `stop_overlap`. With `stop_free`, a particle that touches nothing has
+//! its velocity zeroed: without drag (Eq. 8 damps accelerations only) freed particles
+//! would fly across the container and even out every hole.
 
 mod neighbors;
 #[cfg(test)]
@@ -49,6 +51,10 @@ pub struct DemParams {
     pub restitution: f64,
     /// Stop once the largest overlap relative to `r_i + r_j` is below this.
     pub stop_overlap: f64,
+    /// Stop a particle that touches nothing (grainpack's addition to Eqs. 7-9: the
+    /// relaxation removes overlaps by the smallest moves instead of stirring the packing
+    /// into a gas that closes every hole the next insertion could fill).
+    pub stop_free: bool,
 }
 
 /// What a relaxation did.
@@ -174,17 +180,20 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                 let xi = this.x[i];
                 let ri = this.radii[i];
                 let mut f = [0.0; D];
+                let mut touching = false;
                 for &j in this.list.neighbors(i) {
                     let j = j as usize;
                     let dij = sub(&this.x[j], &xi);
                     let d = norm(&dij);
                     let pen = ri + this.radii[j] - d;
                     if pen > 0.0 && d > 0.0 {
+                        touching = true;
                         let k = this.pair_k(i, j);
                         f = axpy(&f, -k * pen / d, &dij);
                     }
                 }
-                let mut v = this.v[i];
+                // no free flight: a particle that touches nothing stops
+                let mut v = if touching || !this.params.stop_free { this.v[i] } else { [0.0; D] };
                 for a in 0..D {
                     let acc = f[a] / this.mass[i];
                     let s = acc * (v[a] + 0.5 * acc * dt);

@@ -56,6 +56,17 @@ pub const STALL_ROUNDS: u32 = 3;
 pub const FINAL_OVERLAP_MAX: f64 = 1e-4;
 /// Relaxation stops once every overlap is below this (relative to `r_i + r_j`).
 pub const RELAX_STOP_OVERLAP: f64 = 1e-6;
+/// A relaxation that ends with an overlap above this (relative to `r_i + r_j`) found the
+/// packing jammed: the round is undone and `ξ` halved for the next rounds.
+pub const JAMMED_OVERLAP: f64 = 1e-2;
+/// Largest growth of the sphere count in one round (relaxation on; after the first).
+pub const GROWTH_START: f64 = 0.25;
+/// Smallest growth before `ξ` itself is halved.
+pub const GROWTH_MIN: f64 = 0.005;
+/// Growth factor after a round the relaxation resolved.
+pub const GROWTH_RECOVERY: f64 = 1.25;
+/// Below this `ξ` insertion stops overlapping at all.
+pub const XI_MIN: f64 = 0.02;
 /// Containment slack of the exact check before an insertion, relative to the radius.
 pub const CONTAINMENT_SLACK: f64 = 1e-6;
 
@@ -97,7 +108,13 @@ pub struct XpsStats {
     pub inserted_per_round: Vec<u32>,
     pub relax_steps: u64,
     pub relax_steps_per_round: Vec<u32>,
+    /// `ξ` in force after each round's relaxation.
+    pub overlap_tolerance_per_round: Vec<f64>,
+    /// Growth cap in force after each round's relaxation.
+    pub growth_per_round: Vec<f64>,
     pub removed_overlapping: u32,
+    /// Rounds undone because their relaxation could not clear the overlaps.
+    pub rolled_back: u32,
     pub max_overlap_before_cleanup: f64,
     pub time_prototypes_s: f64,
     pub time_insertion_s: f64,
@@ -200,13 +217,16 @@ pub fn pack<const D: usize, F: Field<D>>(
     let mut targets = targets::TargetSampler::new(psd, true);
     let rule = InsertionRule {
         radius_tolerance: params.radius_tolerance,
-        overlap_tolerance: if params.relax.is_some() { params.overlap_tolerance } else { 0.0 },
+        overlap_tolerance: 0.0,
         r_min,
         r_max,
         containment_slack: CONTAINMENT_SLACK,
     };
     let mut partial = false;
     let mut stall = 0;
+    // ξ in force: halved whenever a relaxation cannot clear the overlaps (near jamming)
+    let mut xi = params.overlap_tolerance;
+    let mut growth = GROWTH_START;
     for round in 0..params.insertions {
         if progress.cancelled() {
             partial = true;
@@ -236,6 +256,7 @@ pub fn pack<const D: usize, F: Field<D>>(
             index: &index,
             cooling_k: params.cooling_k,
             radius_tolerance: params.radius_tolerance,
+            overlap: if params.relax.is_some() { xi } else { 0.0 },
             budget: budget.clone(),
         };
         let cands: Vec<Candidate<D>> = protos
@@ -252,33 +273,61 @@ pub fn pack<const D: usize, F: Field<D>>(
         let t1 = Instant::now();
         // two passes: the greedy count sets the round's total, the quotas its sizes
         let mut cands = cands;
+        let rule = InsertionRule { overlap_tolerance: if params.relax.is_some() { xi } else { 0.0 }, ..rule };
         let greedy = insertion::select(&mut cands, &rule, field, None).len() as u64;
+        if std::env::var("XPS_DEBUG").is_ok() { eprintln!("round {round}: protos {} cands {} greedy {greedy} xi {xi}", protos.len(), cands.len()); }
         let bin = |r: f64| targets.bin_of(r);
-        let accepted = match targets.quotas(targets.count() + greedy) {
-            Some(left) => insertion::select(&mut cands, &rule, field, Some(insertion::Quotas { bin: &bin, left })),
-            None => insertion::select(&mut cands, &rule, field, None),
+        // a round may add at most `growth` times the spheres present (not the first round)
+        let cap = if round == 0 || params.relax.is_none() {
+            greedy
+        } else {
+            greedy.min(((growth * centers.len() as f64).ceil() as u64).max(1))
         };
+        let accepted = match targets.quotas(targets.count() + cap) {
+            Some(left) => insertion::select(&mut cands, &rule, field, Some(insertion::Quotas { bin: &bin, left })),
+            None => insertion::select(&mut cands, &rule, field, None).into_iter().take(cap as usize).collect(),
+        };
+        let before = centers.len();
+        let saved = if params.relax.is_some() { Some(centers.clone()) } else { None };
         for (c, r) in &accepted {
             centers.push(*c);
             radii.push(*r);
         }
-        let new_radii: Vec<f64> = accepted.iter().map(|a| a.1).collect();
-        targets.record(&new_radii);
-        stats.inserted_per_round.push(accepted.len() as u32);
         stats.time_insertion_s += t1.elapsed().as_secs_f64();
         stats.rounds = round + 1;
-        // 4. relaxation
-        if let Some(dem) = &params.relax {
+        // 4. relaxation; a round it cannot resolve is undone
+        let mut kept = accepted.len();
+        if let (Some(dem), Some(saved)) = (&params.relax, saved) {
             if !accepted.is_empty() && dem.steps > 0 {
                 let t2 = Instant::now();
                 let st = relax_all(&mut centers, &radii, field, dem, progress);
-                stats.relax_steps += st as u64;
-                stats.relax_steps_per_round.push(st);
+                stats.relax_steps += st.steps as u64;
+                stats.relax_steps_per_round.push(st.steps);
+                if st.max_overlap_end > JAMMED_OVERLAP && !progress.cancelled() {
+                    centers = saved;
+                    radii.truncate(before);
+                    kept = 0;
+                    stats.rolled_back += 1;
+                    growth *= 0.5;
+                    if growth < GROWTH_MIN {
+                        growth = GROWTH_MIN;
+                        xi *= 0.5;
+                        if xi < XI_MIN {
+                            xi = 0.0;
+                        }
+                    }
+                } else {
+                    growth = (growth * GROWTH_RECOVERY).min(GROWTH_START);
+                }
+                stats.overlap_tolerance_per_round.push(xi);
+                stats.growth_per_round.push(growth);
                 stats.time_relax_s += t2.elapsed().as_secs_f64();
             }
         }
+        targets.record(&radii[before..]);
+        stats.inserted_per_round.push(kept as u32);
         progress.update("xprotosphere", centers.len() as u64, expected);
-        if accepted.is_empty() {
+        if kept == 0 && (accepted.is_empty() || (xi == 0.0 && growth <= GROWTH_MIN)) {
             stall += 1;
             if stall >= STALL_ROUNDS {
                 break;
@@ -312,11 +361,11 @@ fn relax_all<const D: usize, F: Field<D>>(
     field: &F,
     dem: &DemParams,
     progress: &dyn Progress,
-) -> u32 {
+) -> crate::dem::RelaxStats {
     let mut r = Relaxation::new(std::mem::take(centers), radii, field, *dem);
     let st = r.run(progress);
     *centers = r.x;
-    st.steps
+    st
 }
 
 /// Remove the smaller sphere of every pair overlapping by more than `max_rel` (relative to

@@ -31,6 +31,10 @@ pub struct WalkContext<'a, const D: usize, F: Field<D>> {
     pub index: &'a SphereIndex<D>,
     pub cooling_k: f64,
     pub radius_tolerance: f64,
+    /// Overlap with the spheres already inserted that a prototype may end with, relative
+    /// to its target (`ξ` of section 4.3 while relaxation is on, else 0): the spheres are
+    /// seen shrunk by `overlap × r'`.
+    pub overlap: f64,
     /// `budget[t] = sum over s >= t of prod_{u=t+1..s} 1 / (1 + k u)`: the most the
     /// remaining steps from iteration `t` can add up to, in units of the current step
     /// factor times the current radius gap ([`step_budget`]).
@@ -79,7 +83,7 @@ pub fn offset_distance<const D: usize>(d: f64, g: [f64; D], s: f64) -> (f64, [f6
 impl<const D: usize, F: Field<D>> WalkContext<'_, D, F> {
     /// Distance from `p` to `Ω ∪ spheres` and its gradient, searched up to `reach`.
     #[inline]
-    pub fn distance(&self, p: &[f64; D], reach: f64, offset: Option<f64>) -> (f64, [f64; D]) {
+    pub fn distance(&self, p: &[f64; D], reach: f64, offset: Option<f64>, shrink: f64) -> (f64, [f64; D]) {
         let (mut d, mut g) = self.field.sdf(p);
         if let Some(s) = offset {
             (d, g) = offset_distance(d, g, s);
@@ -88,8 +92,9 @@ impl<const D: usize, F: Field<D>> WalkContext<'_, D, F> {
         if limit <= 0.0 {
             return (d, g);
         }
-        match self.index.nearest_surface(p, limit) {
-            Some((ds, gs)) => (ds, gs),
+        // spheres seen shrunk by `shrink`: true distances below `limit - shrink` matter
+        match self.index.nearest_surface(p, limit - shrink, -shrink) {
+            Some((ds, gs)) => (ds + shrink, gs),
             None if d > reach => (reach, g),
             None => (d, g),
         }
@@ -99,10 +104,12 @@ impl<const D: usize, F: Field<D>> WalkContext<'_, D, F> {
     pub fn walk(&self, proto: &Prototype<D>) -> Option<([f64; D], f64)> {
         let target = proto.target;
         let reach = SEARCH_REACH_REL * target;
+        let shrink = self.overlap * target;
         let mut p = proto.p;
         let mut lr = 1.0f64;
         for t in 0..MAX_ITERATIONS {
-            let (r, g) = self.distance(&p, reach, proto.offset_spacing);
+            let (r, g) = self.distance(&p, reach, proto.offset_spacing, shrink);
+            // outside the container, or inside a (shrunk) sphere: given up
             if r <= 0.0 {
                 return None;
             }

@@ -156,8 +156,8 @@ impl<const D: usize> SphereIndex<D> {
 
     /// The nearest sphere surface closer than `limit` to `p`: its signed distance
     /// `|p - c_j| - r_j` and the unit direction `(p - c_j) / |p - c_j|`. Stops at the first
-    /// sphere that contains `p` (distance <= 0).
-    pub fn nearest_surface(&self, p: &[f64; D], limit: f64) -> Option<(f64, [f64; D])> {
+    /// sphere whose distance is `<= exit_below` (0: a sphere that contains `p`).
+    pub fn nearest_surface(&self, p: &[f64; D], limit: f64, exit_below: f64) -> Option<(f64, [f64; D])> {
         let mut best = limit;
         let mut best_item: Option<Item<D>> = None;
         self.for_each_candidate(p, limit, |it| {
@@ -167,7 +167,7 @@ impl<const D: usize> SphereIndex<D> {
                 best = d;
                 best_item = Some(*it);
             }
-            d > 0.0
+            d > exit_below
         });
         let it = best_item?;
         let v = sub(p, &it.c);
