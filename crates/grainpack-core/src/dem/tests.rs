@@ -1,0 +1,87 @@
+//! Tests of the relaxation: energy decreases, overlaps are resolved where room allows, and
+//! no sphere leaves the container.
+
+use super::*;
+use crate::domain3::{Box3, Domain3, Sphere3};
+use crate::progress::NoProgress;
+use crate::xps::field::Field3;
+
+fn params(steps: u32) -> DemParams {
+    DemParams { steps, stiffness: 1.0, damping: 0.2, restitution: 0.5, stop_overlap: 1e-9, stop_free: true }
+}
+
+/// A cluster of strongly overlapping spheres in a box with room to spare.
+fn cluster(n: usize) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let mut x = Vec::new();
+    let mut r = Vec::new();
+    let mut s = 12345u64;
+    let mut next = || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..n {
+        x.push([0.4 + 0.2 * next(), 0.4 + 0.2 * next(), 0.4 + 0.2 * next()]);
+        r.push(0.04 + 0.03 * next());
+    }
+    (x, r)
+}
+
+#[test]
+fn energy_decreases_and_overlaps_resolve() {
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let f = Field3(&b);
+    let (x, r) = cluster(60);
+    let mut relax = Relaxation::new(x, &r, &f, params(20_000));
+    let e0 = relax.energy();
+    let m0 = relax.max_overlap();
+    let st = relax.run(&NoProgress);
+    assert!(st.energy_end < 1e-3 * e0, "energy {e0} -> {}", st.energy_end);
+    assert!(st.max_overlap_end < 1e-6 * m0.max(1.0), "overlap {m0} -> {}", st.max_overlap_end);
+}
+
+#[test]
+fn no_sphere_leaves_the_container() {
+    let ball = Sphere3::new([0.5; 3], 0.5).unwrap();
+    let f = Field3(&ball);
+    // a crowded ball: overlaps cannot all resolve, walls are pushed hard
+    let (x, r) = cluster(300);
+    let x: Vec<[f64; 3]> = x.iter().map(|p| [p[0] * 1.5 - 0.25, p[1] * 1.5 - 0.25, p[2] * 1.5 - 0.25]).collect();
+    let mut relax = Relaxation::new(x, &r, &f, params(2000));
+    for _ in 0..2000 {
+        relax.step();
+        for (p, &ri) in relax.x.iter().zip(&r) {
+            assert!(ball.signed_distance(*p) >= ri * (1.0 - 1e-6) - 1e-12, "sphere left: d {} r {ri}", ball.signed_distance(*p));
+        }
+    }
+}
+
+#[test]
+fn energy_never_grows_much_step_to_step() {
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let f = Field3(&b);
+    let (x, r) = cluster(40);
+    let mut relax = Relaxation::new(x, &r, &f, params(1));
+    let mut e = relax.energy();
+    let e0 = e;
+    for _ in 0..500 {
+        relax.step();
+        let e2 = relax.energy();
+        assert!(e2 <= e + 0.05 * e0, "energy jumped {e} -> {e2}");
+        e = e2;
+    }
+    assert!(e < e0);
+}
+
+#[test]
+fn two_dimensional_relaxation_works_too() {
+    use crate::domain::Box2;
+    use crate::xps::field::DiscreteField2;
+    use crate::DVec2;
+    let b = Box2::new(DVec2::new(0.0, 0.0), DVec2::new(10.0, 10.0)).unwrap();
+    let f = DiscreteField2::new(&b, 64);
+    let x = vec![[5.0, 5.0], [5.5, 5.0], [5.0, 5.6]];
+    let r = vec![0.5, 0.5, 0.5];
+    let mut relax = Relaxation::new(x, &r, &f, params(20_000));
+    let st = relax.run(&NoProgress);
+    assert!(st.max_overlap_end < 1e-9);
+}

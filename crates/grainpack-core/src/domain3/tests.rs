@@ -1,0 +1,224 @@
+//! Tests of the 3D containers: the mesh's discrete field against brute force on small
+//! meshes built here (cube, icosphere, torus), the mesh checks and repairs, primitives.
+
+use super::*;
+use crate::rng_from_seed;
+use rand::Rng as _;
+
+/// Brute force: exact distance to the nearest triangle, signed by the winding number.
+fn brute(mesh: &TriMesh, p: [f64; 3]) -> f64 {
+    let mut best = f64::INFINITY;
+    for t in &mesh.triangles {
+        let (q, _) = closest_point_on_triangle(p, mesh.vertices[t[0] as usize], mesh.vertices[t[1] as usize], mesh.vertices[t[2] as usize]);
+        best = best.min(norm(sub(p, q)));
+    }
+    if winding_number(p, &mesh.vertices, &mesh.triangles) > 0.5 {
+        best
+    } else {
+        -best
+    }
+}
+
+pub(crate) fn cube_mesh(s: f64) -> TriMesh {
+    let v: Vec<[f64; 3]> = (0..8).map(|i| [s * (i & 1) as f64, s * ((i >> 1) & 1) as f64, s * ((i >> 2) & 1) as f64]).collect();
+    let t = vec![
+        [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], // z = 0 (outward -z), z = s
+        [0, 1, 4], [1, 5, 4], [2, 6, 3], [3, 6, 7], // y = 0, y = s
+        [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5], // x = 0, x = s
+    ];
+    TriMesh { vertices: v, triangles: t }
+}
+
+pub(crate) fn icosphere(r: f64, subdiv: usize) -> TriMesh {
+    let phi = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut v: Vec<[f64; 3]> = vec![
+        [-1.0, phi, 0.0], [1.0, phi, 0.0], [-1.0, -phi, 0.0], [1.0, -phi, 0.0],
+        [0.0, -1.0, phi], [0.0, 1.0, phi], [0.0, -1.0, -phi], [0.0, 1.0, -phi],
+        [phi, 0.0, -1.0], [phi, 0.0, 1.0], [-phi, 0.0, -1.0], [-phi, 0.0, 1.0],
+    ];
+    let mut t: Vec<[u32; 3]> = vec![
+        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
+        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+    ];
+    for _ in 0..subdiv {
+        let mut mid = std::collections::HashMap::new();
+        let mut nt = Vec::new();
+        let mut m = |a: u32, b: u32, v: &mut Vec<[f64; 3]>| -> u32 {
+            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                let p = scale(add(v[a as usize], v[b as usize]), 0.5);
+                v.push(p);
+                (v.len() - 1) as u32
+            })
+        };
+        for tr in &t {
+            let (a, b, c) = (tr[0], tr[1], tr[2]);
+            let ab = m(a, b, &mut v);
+            let bc = m(b, c, &mut v);
+            let ca = m(c, a, &mut v);
+            nt.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        t = nt;
+    }
+    for p in &mut v {
+        *p = scale(normalized(*p), r);
+    }
+    TriMesh { vertices: v, triangles: t }
+}
+
+pub(crate) fn torus(big: f64, small: f64, nu: usize, nv: usize) -> TriMesh {
+    let mut v = Vec::new();
+    for i in 0..nu {
+        let u = i as f64 / nu as f64 * std::f64::consts::TAU;
+        for j in 0..nv {
+            let w = j as f64 / nv as f64 * std::f64::consts::TAU;
+            v.push([(big + small * w.cos()) * u.cos(), (big + small * w.cos()) * u.sin(), small * w.sin()]);
+        }
+    }
+    let id = |i: usize, j: usize| ((i % nu) * nv + (j % nv)) as u32;
+    let mut t = Vec::new();
+    for i in 0..nu {
+        for j in 0..nv {
+            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    TriMesh { vertices: v, triangles: t }
+}
+
+fn check_field(mut mesh: TriMesh, cells: usize, band: f64, samples: usize, seed: u64) {
+    let rep = mesh.check_and_repair(false).expect("test mesh is closed");
+    assert!(rep.closed);
+    let reference = mesh.clone();
+    let sdf = MeshSdf::build(mesh, cells, band, true);
+    let (lo, hi) = reference.bounds();
+    let mut rng = rng_from_seed(seed);
+    let mut worst_band = 0.0f64;
+    let mut exact_count = 0usize;
+    let mut band_count = 0usize;
+    for _ in 0..samples {
+        let p: [f64; 3] = std::array::from_fn(|a| lo[a] - 0.1 * (hi[a] - lo[a]) + rng.random::<f64>() * 1.2 * (hi[a] - lo[a]));
+        let exact = brute(&reference, p);
+        let got = sdf.signed_distance(p);
+        if exact.abs() < 0.5 * sdf.stats.band {
+            worst_band = worst_band.max((got - exact).abs());
+            band_count += 1;
+            exact_count += usize::from((got - exact).abs() < 1e-9);
+        } else {
+            // far field: chamfer distance, same sign, a few per cent
+            assert_eq!(got > 0.0, exact > 0.0, "sign at {p:?}: got {got}, exact {exact}");
+            assert!((got - exact).abs() < 0.1 * exact.abs() + 2.0 * sdf.cell(), "far field at {p:?}: got {got}, exact {exact}");
+        }
+    }
+    assert!(exact_count as f64 >= 0.85 * band_count as f64, "{exact_count} of {band_count} exact");
+    // the closest triangles of the cell's corners contain the true one almost always; at
+    // sharp edges a point may be nearer a triangle none of them holds (error << cell)
+    assert!(worst_band < 0.1 * sdf.cell(), "band error {worst_band} (cell {})", sdf.cell());
+}
+
+#[test]
+fn cube_field_matches_brute_force() {
+    check_field(cube_mesh(1.0), 24, 0.2, 3000, 1);
+}
+
+#[test]
+fn icosphere_field_matches_brute_force() {
+    check_field(icosphere(0.5, 2), 32, 0.15, 2000, 2);
+}
+
+#[test]
+fn torus_field_matches_brute_force() {
+    check_field(torus(1.0, 0.35, 24, 12), 40, 0.3, 2000, 3);
+}
+
+#[test]
+fn gradient_points_inward_at_the_wall() {
+    let mut m = icosphere(1.0, 2);
+    m.check_and_repair(false).unwrap();
+    let sdf = MeshSdf::build(m, 32, 0.3, true);
+    let (d, g) = sdf.distance_gradient([0.9, 0.0, 0.0]);
+    assert!(d > 0.0 && d < 0.15);
+    assert!(g[0] < -0.95, "{g:?}");
+}
+
+#[test]
+fn open_mesh_is_refused_unless_allowed() {
+    let mut m = cube_mesh(1.0);
+    m.triangles.pop();
+    let err = m.clone().check_and_repair(false).unwrap_err();
+    assert!(matches!(err, MeshDefect::NotClosed { boundary_edges: 3, .. }), "{err}");
+    assert!(err.to_string().contains("allow_open"));
+    let rep = m.check_and_repair(true).unwrap();
+    assert!(!rep.closed && rep.boundary_edges == 3);
+}
+
+#[test]
+fn open_mesh_field_uses_the_winding_number() {
+    let mut m = icosphere(1.0, 1);
+    m.triangles.pop();
+    m.check_and_repair(true).unwrap();
+    let sdf = MeshSdf::build(m, 16, 0.3, false);
+    assert!(sdf.signed_distance([0.0, 0.0, 0.0]) > 0.5);
+    assert!(sdf.signed_distance([1.5, 0.0, 0.0]) < 0.0);
+}
+
+#[test]
+fn inward_mesh_is_flipped_and_flaps_dropped() {
+    let mut m = cube_mesh(1.0);
+    for t in &mut m.triangles {
+        t.swap(1, 2);
+    }
+    // a back-to-back flap on an edge
+    m.vertices.push([0.5, -0.5, 0.0]);
+    m.triangles.push([0, 1, 8]);
+    m.triangles.push([0, 8, 1]);
+    let rep = m.check_and_repair(false).unwrap();
+    assert!(rep.flipped);
+    assert_eq!(rep.flaps_dropped, 2);
+    assert!((rep.volume - 1.0).abs() < 1e-12);
+    assert!(m.signed_volume() > 0.0);
+}
+
+#[test]
+fn one_inconsistent_triangle_is_reoriented() {
+    let mut m = icosphere(1.0, 1);
+    m.triangles[3].swap(1, 2);
+    let rep = m.check_and_repair(false).unwrap();
+    assert_eq!(rep.reoriented, 1);
+    assert!(!rep.flipped);
+}
+
+#[test]
+fn welding_merges_duplicate_vertices() {
+    let c = cube_mesh(1.0);
+    // every triangle with its own copies of its vertices
+    let mut v = Vec::new();
+    let mut t = Vec::new();
+    for tr in &c.triangles {
+        let b = v.len() as u32;
+        for &i in tr {
+            v.push(c.vertices[i as usize]);
+        }
+        t.push([b, b + 1, b + 2]);
+    }
+    let (mut m, welded) = TriMesh::new(v, t).unwrap();
+    assert_eq!(m.vertices.len(), 8);
+    assert_eq!(welded, 36 - 8);
+    assert!(m.check_and_repair(false).unwrap().closed);
+}
+
+#[test]
+fn primitives_are_exact() {
+    let b = Box3::new([0.0; 3], [1.0, 2.0, 3.0]).unwrap();
+    assert!((b.signed_distance([0.5, 0.5, 0.5]) - 0.5).abs() < 1e-15);
+    assert!((b.signed_distance([-1.0, 0.5, 0.5]) + 1.0).abs() < 1e-15);
+    assert!((b.volume() - 6.0).abs() < 1e-15);
+    let s = Sphere3::new([0.0; 3], 2.0).unwrap();
+    assert!((s.signed_distance([1.0, 0.0, 0.0]) - 1.0).abs() < 1e-15);
+    let c = Cylinder3::new([0.0; 3], 1.0, 2.0).unwrap();
+    assert!((c.signed_distance([0.0, 0.0, 1.0]) - 1.0).abs() < 1e-15);
+    assert!((c.signed_distance([0.5, 0.0, 0.2]) - 0.2).abs() < 1e-15);
+    assert!((c.signed_distance([2.0, 0.0, 1.0]) + 1.0).abs() < 1e-15);
+    let (_, g) = c.distance_gradient([0.9, 0.0, 1.0]);
+    assert!(g[0] < -0.99);
+    assert!(Box3::new([0.0; 3], [0.0, 1.0, 1.0]).is_err());
+}

@@ -54,6 +54,9 @@ use vector::{ball_measure, norm, sub};
 pub const STALL_ROUNDS: u32 = 3;
 /// Largest overlap, relative to `r_i + r_j`, that the final clean-up leaves in place.
 pub const FINAL_OVERLAP_MAX: f64 = 1e-4;
+/// The relaxation after each round stops once every overlap is below this (relative to
+/// `r_i + r_j`); the final one goes on to [`RELAX_STOP_OVERLAP`].
+pub const ROUND_STOP_OVERLAP: f64 = 1e-3;
 /// Relaxation stops once every overlap is below this (relative to `r_i + r_j`).
 pub const RELAX_STOP_OVERLAP: f64 = 1e-6;
 /// A relaxation that ends with an overlap above this (relative to `r_i + r_j`) found the
@@ -300,7 +303,8 @@ pub fn pack<const D: usize, F: Field<D>>(
         if let (Some(dem), Some(saved)) = (&params.relax, saved) {
             if !accepted.is_empty() && dem.steps > 0 {
                 let t2 = Instant::now();
-                let st = relax_all(&mut centers, &radii, field, dem, progress);
+                let round_dem = DemParams { stop_overlap: dem.stop_overlap.max(ROUND_STOP_OVERLAP), ..*dem };
+                let st = relax_all(&mut centers, &radii, field, &round_dem, progress);
                 stats.relax_steps += st.steps as u64;
                 stats.relax_steps_per_round.push(st.steps);
                 if st.max_overlap_end > JAMMED_OVERLAP && !progress.cancelled() {

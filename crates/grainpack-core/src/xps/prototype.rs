@@ -123,15 +123,16 @@ impl<const D: usize, F: Field<D>> WalkContext<'_, D, F> {
             }
             // the walk moves `r` by at most its step length, and the steps left sum to at most
             // `budget(t) |r' - r|`: when even that cannot close the gap, give up now
+            // (not while the distance is capped at the search reach: it does not move then)
             let gap = (target - r).abs() - target * self.radius_tolerance;
-            if self.budget[t as usize] * lr * (target - r).abs() < gap {
+            if r < reach && self.budget[t as usize] * lr * (target - r).abs() < gap {
                 return None;
             }
             let step = lr * (target - r);
-            // a step longer than the free radius could jump over a surface
-            if step.abs() <= r {
-                p = axpy(&p, step, &g);
-            }
+            // a step longer than the free radius could jump over a surface: it is shortened
+            // to the free radius (the reference code skips it, which stalls walks that start
+            // near a wall)
+            p = axpy(&p, step.clamp(-r, r), &g);
         }
         None
     }

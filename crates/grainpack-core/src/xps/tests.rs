@@ -1,0 +1,196 @@
+//! Tests of the XProtoSphere algorithm: the update rule (Eqs. 4-6), the insertion filter,
+//! whole packings in 2D and 3D (no overlap, containment, determinism).
+
+use super::field::{DiscreteField2, Field, Field3};
+use super::insertion::{select, Candidate, InsertionRule};
+use super::prototype::{offset_distance, step_budget, Prototype, WalkContext};
+use super::sphere_index::SphereIndex;
+use super::*;
+use crate::dem::DemParams;
+use crate::domain::{Box2, Circle};
+use crate::domain3::{Box3, Domain3, Sphere3};
+use crate::progress::NoProgress;
+use crate::psd::{Basis, Psd, PsdSpec, RadiusDistribution};
+use crate::{rng_from_seed, DVec2};
+
+fn uniform(lo: f64, hi: f64, dim: u8) -> Psd {
+    Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: lo, max: hi }, basis: Basis::Number }, dim).unwrap()
+}
+
+fn params(relax: bool) -> XpsParams {
+    XpsParams {
+        insertions: 40,
+        grid: 16,
+        cooling_k: 0.01,
+        radius_tolerance: 0.01,
+        overlap_tolerance: 0.5,
+        oddf: (0.04, 0.2),
+        relax: relax.then_some(DemParams {
+            steps: 300,
+            stiffness: 1.0,
+            damping: 0.2,
+            restitution: 0.5,
+            stop_overlap: RELAX_STOP_OVERLAP,
+            stop_free: true,
+        }),
+    }
+}
+
+#[test]
+fn offset_field_is_the_distance_to_the_nearest_level() {
+    let g = [1.0, 0.0, 0.0];
+    for &(d, s) in &[(0.04, 0.1), (0.37, 0.1), (0.42, 0.1), (0.01, 0.3), (1.0, 0.25)] {
+        let (o, go) = offset_distance(d, g, s);
+        let lower = d - (d / s).floor() * s;
+        let upper = (d / s).ceil() * s - d;
+        assert!((o - d.min(lower).min(upper)).abs() < 1e-12, "d {d} s {s}: {o}");
+        assert!(o <= d + 1e-15);
+        // moving along the returned gradient increases the offset distance
+        let (o2, _) = offset_distance(d + 1e-6 * go[0], g, s);
+        assert!(o2 >= o - 1e-12, "d {d} s {s}");
+    }
+}
+
+#[test]
+fn a_prototype_walks_to_its_target_radius() {
+    // Eq. 4 in an empty ball: the prototype reaches free radius r' (within tolerance)
+    let ball = Sphere3::new([0.0; 3], 1.0).unwrap();
+    let field = Field3(&ball);
+    let index = SphereIndex::<3>::build([-1.0; 3], [1.0; 3], 0.1, 0.5, &[], &[]);
+    let ctx = WalkContext { field: &field, index: &index, cooling_k: 0.01, radius_tolerance: 0.01, overlap: 0.0, budget: step_budget(0.01) };
+    for &(target, start) in &[(0.3, [0.9, 0.0, 0.0]), (0.5, [0.0, 0.6, 0.0]), (0.2, [0.0, 0.0, 0.0])] {
+        let (p, r) = ctx.walk(&Prototype { p: start, target, offset_spacing: None }).unwrap_or_else(|| panic!("{target} from {start:?} does not converge"));
+        assert!((r / target - 1.0).abs() < 0.01, "target {target}: r {r}");
+        assert!((ball.signed_distance(p) - r).abs() < 1e-12);
+    }
+    // a target larger than the container cannot converge
+    assert!(ctx.walk(&Prototype { p: [0.0; 3], target: 1.5, offset_spacing: None }).is_none());
+}
+
+#[test]
+fn a_prototype_keeps_its_distance_to_inserted_spheres() {
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let field = Field3(&b);
+    let centers = [[0.5, 0.5, 0.5]];
+    let radii = [0.2];
+    let index = SphereIndex::<3>::build([0.0; 3], [1.0; 3], 0.05, 0.2, &centers, &radii);
+    let ctx = WalkContext { field: &field, index: &index, cooling_k: 0.01, radius_tolerance: 0.01, overlap: 0.0, budget: step_budget(0.01) };
+    let (p, r) = ctx.walk(&Prototype { p: [0.5, 0.72, 0.5], target: 0.08, offset_spacing: None }).expect("converges");
+    let gap = vector::norm(&vector::sub(&p, &centers[0])) - radii[0];
+    assert!(gap >= r - 1e-12 && b.signed_distance(p) >= r - 1e-12);
+    // with overlap ξ the sphere may end up to ξ r' inside the inserted one, never more
+    let ctx = WalkContext { overlap: 0.5, ..ctx };
+    let (p, r) = ctx.walk(&Prototype { p: [0.5, 0.72, 0.5], target: 0.08, offset_spacing: None }).expect("converges");
+    let gap = vector::norm(&vector::sub(&p, &centers[0])) - radii[0];
+    assert!(gap >= r - 0.5 * 0.08 - 1e-9, "gap {gap} r {r}");
+}
+
+#[test]
+fn insertion_filter_sorts_and_rejects() {
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let field = Field3(&b);
+    let c = |p: [f64; 3], r: f64, t: f64, id| Candidate { p, r, target: t, id };
+    let mut cands = vec![
+        c([0.3, 0.5, 0.5], 0.10, 0.10, 0),
+        c([0.5, 0.5, 0.5], 0.15, 0.15, 1), // largest: first
+        c([0.7, 0.5, 0.5], 0.10, 0.12, 2), // off target by 17%: rejected
+        c([0.5, 0.5, 0.7], 0.10, 0.10, 3), // overlaps 1 by 0.05 = 0.5 r
+        c([0.95, 0.5, 0.5], 0.10, 0.10, 4), // outside the box
+    ];
+    let rule = InsertionRule { radius_tolerance: 0.01, overlap_tolerance: 0.0, r_min: 0.05, r_max: 0.2, containment_slack: 1e-6 };
+    let got = select(&mut cands, &rule, &field, None);
+    assert_eq!(got.len(), 1, "{got:?}"); // 0 touches 1 at gap 0.05? no: |0.3-0.5| = 0.2 < 0.25
+    assert!((got[0].1 - 0.15).abs() < 1e-15);
+    let rule = InsertionRule { overlap_tolerance: 0.6, ..rule };
+    let got = select(&mut cands, &rule, &field, None);
+    let radii: Vec<f64> = got.iter().map(|g| g.1).collect();
+    assert_eq!(radii, vec![0.15, 0.10, 0.10]);
+}
+
+fn assert_valid<const D: usize, F: Field<D>>(p: &XpsPacking<D>, field: &F, max_rel_overlap: f64) {
+    assert!(!p.radii.is_empty());
+    let s = crate::metrics::overlap_stats_nd(&p.centers, &p.radii);
+    assert!(s.max_rel <= max_rel_overlap, "overlap {}", s.max_rel);
+    for (c, &r) in p.centers.iter().zip(&p.radii) {
+        assert!(field.exact_distance(c) >= r * (1.0 - 1e-3), "sphere outside: d {} r {r}", field.exact_distance(c));
+    }
+}
+
+#[test]
+fn packs_a_box_without_overlap_or_relaxation() {
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let field = Field3(&b);
+    let psd = uniform(0.06, 0.1, 3);
+    let p = pack::<3, _>(&field, &psd, &params(false), &mut rng_from_seed(3), &NoProgress).unwrap();
+    assert_valid(&p, &field, 1e-12);
+    assert!(solid_fraction::<3>(&p.radii, 1.0) > 0.3);
+}
+
+#[test]
+fn relaxed_packing_is_denser_and_clean() {
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let field = Field3(&b);
+    let psd = uniform(0.06, 0.1, 3);
+    let plain = pack::<3, _>(&field, &psd, &params(false), &mut rng_from_seed(3), &NoProgress).unwrap();
+    let relaxed = pack::<3, _>(&field, &psd, &params(true), &mut rng_from_seed(3), &NoProgress).unwrap();
+    assert_valid(&relaxed, &field, FINAL_OVERLAP_MAX);
+    assert!(
+        solid_fraction::<3>(&relaxed.radii, 1.0) > solid_fraction::<3>(&plain.radii, 1.0),
+        "relaxation should densify"
+    );
+}
+
+#[test]
+fn same_seed_same_spheres_whatever_the_threads() {
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let field = Field3(&b);
+    let psd = uniform(0.06, 0.1, 3);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| pack::<3, _>(&field, &psd, &params(true), &mut rng_from_seed(11), &NoProgress).unwrap())
+    };
+    let a = run(1);
+    let b2 = run(2);
+    let c = run(2);
+    assert_eq!(a.centers, b2.centers);
+    assert_eq!(a.radii, b2.radii);
+    assert_eq!(b2.centers, c.centers);
+}
+
+#[test]
+fn packs_2d_box_and_circle() {
+    let psd = uniform(1.0, 2.0, 2);
+    let bx = Box2::new(DVec2::new(0.0, 0.0), DVec2::new(40.0, 30.0)).unwrap();
+    let f = DiscreteField2::new(&bx, 160);
+    let p = pack::<2, _>(&f, &psd, &params(true), &mut rng_from_seed(5), &NoProgress).unwrap();
+    assert_valid(&p, &f, FINAL_OVERLAP_MAX);
+    assert!(solid_fraction::<2>(&p.radii, 1200.0) > 0.3, "{}", solid_fraction::<2>(&p.radii, 1200.0));
+    let circle = Circle::new(DVec2::new(0.0, 0.0), 20.0).unwrap();
+    let f = DiscreteField2::new(&circle, 160);
+    let p = pack::<2, _>(&f, &psd, &params(false), &mut rng_from_seed(5), &NoProgress).unwrap();
+    assert_valid(&p, &f, 1e-12);
+}
+
+#[test]
+fn cancelled_run_is_partial_and_consistent() {
+    struct Stop;
+    impl crate::progress::Progress for Stop {
+        fn cancelled(&self) -> bool {
+            true
+        }
+    }
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let field = Field3(&b);
+    let p = pack::<3, _>(&field, &uniform(0.06, 0.1, 3), &params(true), &mut rng_from_seed(1), &Stop).unwrap();
+    assert!(p.partial);
+}
+
+#[test]
+fn bad_parameters_are_refused() {
+    let mut p = params(true);
+    p.radius_tolerance = 0.0;
+    assert!(validate(&p).is_err());
+    let mut p = params(true);
+    p.oddf = (0.3, 0.1);
+    assert!(validate(&p).is_err());
+}
