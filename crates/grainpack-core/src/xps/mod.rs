@@ -56,14 +56,23 @@ pub const STALL_ROUNDS: u32 = 3;
 pub const FINAL_OVERLAP_MAX: f64 = 1e-4;
 /// The relaxation after each round stops once every overlap is below this (relative to
 /// `r_i + r_j`); the final one goes on to [`RELAX_STOP_OVERLAP`].
-pub const ROUND_STOP_OVERLAP: f64 = 1e-3;
+pub const ROUND_STOP_OVERLAP: f64 = 1e-5;
+/// Relax-and-remove passes of the final stage.
+pub const FINAL_PASSES: u32 = 4;
+/// Between final passes, pairs overlapping more than this lose their smaller sphere.
+pub const FINAL_REMOVE_ABOVE: f64 = 2e-3;
 /// Relaxation stops once every overlap is below this (relative to `r_i + r_j`).
 pub const RELAX_STOP_OVERLAP: f64 = 1e-6;
 /// A relaxation that ends with an overlap above this (relative to `r_i + r_j`) found the
 /// packing jammed: the round is undone and `ξ` halved for the next rounds.
-pub const JAMMED_OVERLAP: f64 = 1e-2;
+pub const JAMMED_OVERLAP: f64 = 5e-3;
 /// Largest growth of the sphere count in one round (relaxation on; after the first).
 pub const GROWTH_START: f64 = 0.25;
+/// With relaxation, the first round inserts at most this share of the expected count
+/// (`0.64 measure / E[particle measure]`).
+pub const FIRST_ROUND_SHARE: f64 = 0.5;
+/// Smallest cap of a round, as a share of the expected count.
+pub const MIN_CAP_SHARE: f64 = 0.002;
 /// Smallest growth before `ξ` itself is halved.
 pub const GROWTH_MIN: f64 = 0.005;
 /// Growth factor after a round the relaxation resolved.
@@ -281,10 +290,12 @@ pub fn pack<const D: usize, F: Field<D>>(
         if std::env::var("XPS_DEBUG").is_ok() { eprintln!("round {round}: protos {} cands {} greedy {greedy} xi {xi}", protos.len(), cands.len()); }
         let bin = |r: f64| targets.bin_of(r);
         // a round may add at most `growth` times the spheres present (not the first round)
-        let cap = if round == 0 || params.relax.is_none() {
+        let cap = if params.relax.is_none() {
             greedy
+        } else if centers.is_empty() {
+            greedy.min((FIRST_ROUND_SHARE * expected as f64).ceil() as u64)
         } else {
-            greedy.min(((growth * centers.len() as f64).ceil() as u64).max(1))
+            greedy.min(((growth * centers.len() as f64).max(MIN_CAP_SHARE * expected as f64)).ceil() as u64)
         };
         let accepted = match targets.quotas(targets.count() + cap) {
             Some(left) => insertion::select(&mut cands, &rule, field, Some(insertion::Quotas { bin: &bin, left })),
@@ -340,21 +351,31 @@ pub fn pack<const D: usize, F: Field<D>>(
             stall = 0;
         }
     }
-    // final relaxation and clean-up
+    // final relaxation; where it cannot clear the overlaps (a jammed packing), the spheres
+    // of the worst pairs go and it relaxes again, a few times, before the strict clean-up
     if let Some(dem) = &params.relax {
         if !partial && !centers.is_empty() && dem.steps > 0 {
             let t2 = Instant::now();
-            let mut r = Relaxation::new(centers.clone(), &radii, field, *dem);
-            let st = r.run(progress);
-            centers = r.x;
-            stats.relax_steps += st.steps as u64;
-            stats.energy_start_last = st.energy_start;
-            stats.energy_end_last = st.energy_end;
+            for pass in 0..FINAL_PASSES {
+                let mut r = Relaxation::new(std::mem::take(&mut centers), &radii, field, *dem);
+                let st = r.run(progress);
+                centers = r.x;
+                stats.relax_steps += st.steps as u64;
+                stats.energy_start_last = st.energy_start;
+                stats.energy_end_last = st.energy_end;
+                if st.max_overlap_end <= FINAL_OVERLAP_MAX || pass + 1 == FINAL_PASSES || progress.cancelled() {
+                    break;
+                }
+                let (c2, r2, removed, _) = remove_overlapping(std::mem::take(&mut centers), std::mem::take(&mut radii), FINAL_REMOVE_ABOVE);
+                centers = c2;
+                radii = r2;
+                stats.removed_overlapping += removed;
+            }
             stats.time_relax_s += t2.elapsed().as_secs_f64();
         }
     }
     let (c2, r2, removed, worst) = remove_overlapping(centers, radii, FINAL_OVERLAP_MAX);
-    stats.removed_overlapping = removed;
+    stats.removed_overlapping += removed;
     stats.max_overlap_before_cleanup = worst;
     Ok(XpsPacking { centers: c2, radii: r2, partial, stats })
 }
