@@ -18,11 +18,11 @@ use serde_json::{json, Value};
 use std::time::Instant;
 
 /// Default resolution of the discrete fields: cells along the longest side such that a
-/// cell is `SDF_CELLS_PER_RMIN`-th of the smallest diameter... clamped to these bounds.
+/// cell is `SDF_CELL_PER_RMIN_*` times the smallest radius, clamped to these bounds.
 const SDF_CELLS_3D: (f64, f64) = (32.0, 256.0);
 const SDF_CELLS_2D: (f64, f64) = (64.0, 2048.0);
-/// 3D: cell = diameter of the smallest sphere; 2D: a quarter of it.
-const SDF_CELL_PER_RMIN_3D: f64 = 2.0;
+/// 3D: cell = the smallest radius; 2D: half of it.
+const SDF_CELL_PER_RMIN_3D: f64 = 1.0;
 const SDF_CELL_PER_RMIN_2D: f64 = 0.5;
 /// Exact band of the mesh field: up to this multiple of the largest radius (plus a cell).
 const SDF_BAND_PER_RMAX: f64 = 2.0;

@@ -35,6 +35,13 @@ use serde::Serialize;
 pub const DT_FACTOR: f64 = 0.2;
 /// Verlet skin relative to the smallest radius.
 pub const SKIN_REL: f64 = 0.3;
+/// Within this multiple of the smallest radius of the wall (by the fast field), the
+/// boundary correction asks the container for its exact distance.
+pub const WALL_MARGIN_REL: f64 = 1.0;
+/// Steps between two exact wall queries (the fast field in between).
+pub const EXACT_WALL_EVERY: u32 = 10;
+/// Steps with exact walls at the end of every relaxation.
+pub const EXACT_TAIL_STEPS: u32 = 20;
 /// Steps between two checks of the stopping criterion.
 pub const CHECK_EVERY: u32 = 10;
 
@@ -83,6 +90,10 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     x_at_build: Vec<[f64; D]>,
     skin: f64,
     rebuilds: u32,
+    wall_margin: f64,
+    /// Whether this step asks the container for exact distances near the wall.
+    exact_walls: bool,
+    steps_done: u32,
 }
 
 impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
@@ -113,6 +124,9 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             list,
             skin,
             rebuilds: 1,
+            wall_margin: WALL_MARGIN_REL * if r_min.is_finite() { r_min } else { 0.0 },
+            exact_walls: true,
+            steps_done: 0,
         }
     }
 
@@ -170,6 +184,19 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
 
     /// One step: forces (Eq. 7), damped accelerations (Eq. 8), advance, boundary (Eq. 9).
     pub fn step(&mut self) {
+        self.exact_walls = self.steps_done % EXACT_WALL_EVERY == 0;
+        self.steps_done += 1;
+        self.step_inner();
+    }
+
+    /// One step with exact wall distances.
+    pub fn step_exact(&mut self) {
+        self.exact_walls = true;
+        self.steps_done += 1;
+        self.step_inner();
+    }
+
+    fn step_inner(&mut self) {
         let dt = self.dt;
         let lambda = self.params.damping;
         let e = self.params.restitution;
@@ -201,7 +228,11 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                     v[a] += damped * dt;
                 }
                 let mut x = axpy(&xi, dt, &v);
-                let (sd, g) = this.field.sdf(&x);
+                let (mut sd, mut g) = this.field.sdf(&x);
+                if this.exact_walls && sd < ri + this.wall_margin {
+                    // near the wall: the exact distance (meshes: closest triangle)
+                    (sd, g) = this.field.sdf_within(&x, ri);
+                }
                 if sd < ri {
                     x = axpy(&x, ri - sd, &g);
                     let vn = dot(&v, &g);
@@ -246,6 +277,14 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                     }
                 }
             }
+        }
+        // a last few steps with exact walls, so that nothing is left across a wall that the
+        // fast field misjudged
+        if steps > 0 {
+            for _ in 0..EXACT_TAIL_STEPS {
+                self.step_exact();
+            }
+            steps += EXACT_TAIL_STEPS;
         }
         st.steps = steps;
         st.neighbor_rebuilds = self.rebuilds;

@@ -26,6 +26,9 @@ const NO_TRI: u32 = u32::MAX;
 pub const MAX_BAND_CELLS: f64 = 8.0;
 /// Smallest band half-width in cells.
 pub const MIN_BAND_CELLS: f64 = 2.0;
+/// Within this many cells of the surface a query is signed by the closest feature's
+/// pseudo-normal, beyond by the interpolated node signs.
+pub const PSEUDO_SIGN_CELLS: f64 = 0.5;
 /// Ray nudges of the parity sign test, in cells (irrational-looking so that a ray meets
 /// no vertex or edge of a mesh built on a lattice).
 const RAY_NUDGE: [f64; 2] = [1.234_567_1e-4, 7.654_321_3e-5];
@@ -57,6 +60,11 @@ pub struct MeshSdf {
     closed: bool,
     volume: f64,
     max_distance: f64,
+    /// Triangles by bucket (compressed rows) for exact distances near the surface.
+    bucket: f64,
+    bn: [usize; 3],
+    bstart: Vec<u32>,
+    btris: Vec<u32>,
     pub stats: SdfBuildStats,
 }
 
@@ -91,6 +99,10 @@ impl MeshSdf {
             vert_n,
             closed,
             max_distance: 0.0,
+            bucket: 0.0,
+            bn: [0; 3],
+            bstart: Vec::new(),
+            btris: Vec::new(),
             stats: SdfBuildStats { nodes: n, cell: h, band, ..Default::default() },
         };
         let t0 = std::time::Instant::now();
@@ -106,7 +118,108 @@ impl MeshSdf {
         f.sd = dist.iter().zip(&inside).map(|(&d, &i)| if i { d } else { -d }).collect();
         f.max_distance = f.sd.iter().copied().fold(0.0f32, f32::max) as f64;
         f.tri = tri;
+        f.build_buckets(2.0 * h);
         f
+    }
+
+    /// Bucket every triangle into the cells of side `cell` that its bounding box meets.
+    fn build_buckets(&mut self, cell: f64) {
+        let (lo, hi) = self.mesh.bounds();
+        let bn: [usize; 3] = std::array::from_fn(|a| (((hi[a] - lo[a]) / cell).ceil() as usize).max(1));
+        let key = |x: f64, a: usize| (((x - lo[a]) / cell).floor().max(0.0) as usize).min(bn[a] - 1);
+        let mut pairs: Vec<(u32, u32)> = Vec::new();
+        for (t, tr) in self.mesh.triangles.iter().enumerate() {
+            let v: Vec<[f64; 3]> = tr.iter().map(|&i| self.mesh.vertices[i as usize]).collect();
+            let r: [(usize, usize); 3] = std::array::from_fn(|a| {
+                let mn = v.iter().map(|p| p[a]).fold(f64::INFINITY, f64::min);
+                let mx = v.iter().map(|p| p[a]).fold(f64::NEG_INFINITY, f64::max);
+                (key(mn, a), key(mx, a))
+            });
+            for k in r[2].0..=r[2].1 {
+                for j in r[1].0..=r[1].1 {
+                    for i in r[0].0..=r[0].1 {
+                        pairs.push((((k * bn[1] + j) * bn[0] + i) as u32, t as u32));
+                    }
+                }
+            }
+        }
+        pairs.sort_unstable();
+        let total = bn[0] * bn[1] * bn[2];
+        let mut start = vec![0u32; total + 1];
+        for &(b, _) in &pairs {
+            start[b as usize + 1] += 1;
+        }
+        for i in 1..start.len() {
+            start[i] += start[i - 1];
+        }
+        self.btris = pairs.into_iter().map(|p| p.1).collect();
+        self.bstart = start;
+        self.bn = bn;
+        self.bucket = cell;
+    }
+
+    /// The exact closest triangle among those within `reach` of `p`: (squared distance,
+    /// triangle, closest point, feature), if any.
+    fn exact_closest(&self, p: [f64; 3], reach: f64) -> Option<(f64, u32, [f64; 3], TriangleFeature)> {
+        let (lo, _) = self.mesh.bounds_cached();
+        let cell = self.bucket;
+        let rng = |a: usize| -> Option<(usize, usize)> {
+            let l = ((p[a] - reach - lo[a]) / cell).floor();
+            let u = ((p[a] + reach - lo[a]) / cell).floor();
+            if u < 0.0 || l > (self.bn[a] - 1) as f64 {
+                return None;
+            }
+            Some((l.max(0.0) as usize, (u as usize).min(self.bn[a] - 1)))
+        };
+        let (ri, rj, rk) = (rng(0)?, rng(1)?, rng(2)?);
+        let mut best: Option<(f64, u32, [f64; 3], TriangleFeature)> = None;
+        let reach2 = reach * reach;
+        for k in rk.0..=rk.1 {
+            for j in rj.0..=rj.1 {
+                let row = (k * self.bn[1] + j) * self.bn[0];
+                let s = self.bstart[row + ri.0] as usize;
+                let e = self.bstart[row + ri.1 + 1] as usize;
+                for &t in &self.btris[s..e] {
+                    let (a, b, c) = self.tri_verts(t);
+                    let (q, f) = super::closest_point_on_triangle(p, a, b, c);
+                    let v = sub(p, q);
+                    let d2 = dot(v, v);
+                    if d2 <= reach2 && best.is_none_or(|bb| d2 < bb.0 || (d2 == bb.0 && t < bb.1)) {
+                        best = Some((d2, t, q, f));
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// The signed distance and gradient, exact wherever the surface is within the reach of
+    /// the grid's estimate (which never underestimates the distance to the surface).
+    pub fn exact_distance_gradient(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
+        self.exact_within(p, f64::INFINITY)
+    }
+
+    /// As [`MeshSdf::exact_distance_gradient`], searching triangles only up to `reach`:
+    /// exact whenever the surface is nearer than `reach`, the grid's answer otherwise.
+    pub fn exact_within(&self, p: [f64; 3], reach: f64) -> (f64, [f64; 3]) {
+        let (dg, gg) = self.distance_gradient(p);
+        let reach = (dg.abs() + 1e-9 * self.h).min(reach);
+        match self.exact_closest(p, reach) {
+            Some((d2, t, q, f)) => {
+                let d = d2.sqrt();
+                let v = sub(p, q);
+                let sign = if self.closed && d < PSEUDO_SIGN_CELLS * self.h {
+                    self.pseudo_sign(t, f, v)
+                } else if self.trilinear(p).0 >= 0.0 {
+                    1.0
+                } else {
+                    -1.0
+                };
+                let g = if d > 1e-12 * self.h { scale(v, sign / d) } else { scale(self.face_n[t as usize], -1.0) };
+                (sign * d, g)
+            }
+            None => (dg, gg),
+        }
     }
 
     /// The mesh the field was built from.
@@ -433,10 +546,17 @@ impl Domain3 for MeshSdf {
         let mut best_t = NO_TRI;
         let mut best_q = p;
         let mut best_f = TriangleFeature::Face;
-        let mut seen = [NO_TRI; 8];
+        // candidates: the closest triangles of the 3x3x3 nodes around the nearest node
+        let mut seen = [NO_TRI; 27];
         let mut ns = 0;
-        for m in 0..8 {
-            let t = self.tri[self.idx(c[0] + (m & 1), c[1] + ((m >> 1) & 1), c[2] + ((m >> 2) & 1))];
+        let mut near = [0usize; 3];
+        for a in 0..3 {
+            let x = (p[a] - self.origin[a]) / self.h;
+            near[a] = (x.round() as usize).clamp(1, self.n[a] - 2);
+        }
+        for m in 0..27 {
+            let (di, dj, dk) = (m % 3, (m / 3) % 3, m / 9);
+            let t = self.tri[self.idx(near[0] + di - 1, near[1] + dj - 1, near[2] + dk - 1)];
             if t == NO_TRI || seen[..ns].contains(&t) {
                 continue;
             }
@@ -458,9 +578,13 @@ impl Domain3 for MeshSdf {
         }
         let d = best.sqrt();
         let v = sub(p, best_q);
-        let sign = if self.closed {
+        // near the surface the pseudo-normal of the closest feature signs exactly; farther
+        // out the closest triangle of the corners may not be the true one (thin parts), and
+        // the nodes' signs (ray parity or winding number) are the robust answer
+        let (interp, _) = self.trilinear(p);
+        let sign = if self.closed && d < PSEUDO_SIGN_CELLS * self.h {
             self.pseudo_sign(best_t, best_f, v)
-        } else if self.trilinear(p).0 >= 0.0 {
+        } else if interp >= 0.0 {
             1.0
         } else {
             -1.0
@@ -469,8 +593,14 @@ impl Domain3 for MeshSdf {
         (sign * d, g)
     }
 
+    fn exact_distance_gradient(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
+        MeshSdf::exact_distance_gradient(self, p)
+    }
+    fn exact_within(&self, p: [f64; 3], reach: f64) -> (f64, [f64; 3]) {
+        MeshSdf::exact_within(self, p, reach)
+    }
     fn bounding_box(&self) -> ([f64; 3], [f64; 3]) {
-        self.mesh.bounds()
+        self.mesh.bounds_cached()
     }
     fn volume(&self) -> f64 {
         self.volume

@@ -46,6 +46,16 @@ pub trait Domain3: Send + Sync {
         }
         (d, normalized(g))
     }
+    /// The exact signed distance and gradient where [`Domain3::distance_gradient`] is an
+    /// approximation (meshes); the same by default.
+    fn exact_distance_gradient(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
+        self.distance_gradient(p)
+    }
+    /// As [`Domain3::exact_distance_gradient`] where the boundary is within `reach` of `p`
+    /// (cheaper); otherwise may return the approximation.
+    fn exact_within(&self, p: [f64; 3], _reach: f64) -> (f64, [f64; 3]) {
+        self.exact_distance_gradient(p)
+    }
     /// A box `(min, max)` that contains the whole domain.
     fn bounding_box(&self) -> ([f64; 3], [f64; 3]);
     /// Volume of the domain.

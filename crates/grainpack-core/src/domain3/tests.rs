@@ -99,6 +99,8 @@ fn check_field(mut mesh: TriMesh, cells: usize, band: f64, samples: usize, seed:
         let p: [f64; 3] = std::array::from_fn(|a| lo[a] - 0.1 * (hi[a] - lo[a]) + rng.random::<f64>() * 1.2 * (hi[a] - lo[a]));
         let exact = brute(&reference, p);
         let got = sdf.signed_distance(p);
+        let refined = sdf.exact_distance_gradient(p).0;
+        assert!((refined - exact).abs() < 1e-9 || exact.abs() > 0.5 * sdf.stats.band, "exact query at {p:?}: {refined} vs {exact}");
         if exact.abs() < 0.5 * sdf.stats.band {
             worst_band = worst_band.max((got - exact).abs());
             band_count += 1;

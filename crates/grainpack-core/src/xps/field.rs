@@ -16,7 +16,15 @@ pub trait Field<const D: usize>: Sync {
     fn sdf(&self, p: &[f64; D]) -> (f64, [f64; D]);
     /// The exact signed distance where [`Field::sdf`] is an approximation.
     fn exact_distance(&self, p: &[f64; D]) -> f64 {
-        self.sdf(p).0
+        self.sdf_exact(p).0
+    }
+    /// Exact signed distance and gradient (slower; near walls).
+    fn sdf_exact(&self, p: &[f64; D]) -> (f64, [f64; D]) {
+        self.sdf(p)
+    }
+    /// Exact where the boundary is nearer than `reach`, else possibly approximate.
+    fn sdf_within(&self, p: &[f64; D], _reach: f64) -> (f64, [f64; D]) {
+        self.sdf_exact(p)
     }
     /// A box `(min, max)` that contains the container.
     fn bounds(&self) -> ([f64; D], [f64; D]);
@@ -30,6 +38,12 @@ pub struct Field3<'a>(pub &'a dyn Domain3);
 impl Field<3> for Field3<'_> {
     fn sdf(&self, p: &[f64; 3]) -> (f64, [f64; 3]) {
         self.0.distance_gradient(*p)
+    }
+    fn sdf_exact(&self, p: &[f64; 3]) -> (f64, [f64; 3]) {
+        self.0.exact_distance_gradient(*p)
+    }
+    fn sdf_within(&self, p: &[f64; 3], reach: f64) -> (f64, [f64; 3]) {
+        self.0.exact_within(*p, reach)
     }
     fn bounds(&self) -> ([f64; 3], [f64; 3]) {
         self.0.bounding_box()
@@ -99,8 +113,9 @@ impl Field<2> for DiscreteField2<'_> {
         let g = super::vector::normalized(&[gx, gy]);
         (d - off.sqrt(), g)
     }
-    fn exact_distance(&self, p: &[f64; 2]) -> f64 {
-        self.domain.signed_distance(DVec2::new(p[0], p[1]))
+    fn sdf_exact(&self, p: &[f64; 2]) -> (f64, [f64; 2]) {
+        let (_, g) = self.sdf(p);
+        (self.domain.signed_distance(DVec2::new(p[0], p[1])), g)
     }
     fn bounds(&self) -> ([f64; 2], [f64; 2]) {
         let bb = self.domain.bounding_box();

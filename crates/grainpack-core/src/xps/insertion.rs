@@ -69,7 +69,7 @@ pub fn select<const D: usize, F: Field<D>>(
                 continue;
             }
         }
-        if field.exact_distance(&c.p) < r * (1.0 - rule.containment_slack) {
+        if field.sdf_within(&c.p, r).0 < r * (1.0 - rule.containment_slack) {
             continue;
         }
         let allowed = rule.overlap_tolerance * r;

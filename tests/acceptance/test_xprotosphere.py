@@ -1,0 +1,96 @@
+"""Acceptance of XProtoSphere (issue 5): sphere packing in 3D containers and meshes, disks
+in 2D, with the discrete-element relaxation.
+
+The independent checker ../shared/tools/verify.py must find a mean relative overlap of at
+most 1e-5 (over all particles, as the paper's Table 1 reports it), no sphere more than 1%
+outside the container, and a Bhattacharyya distance to the target of at most 5e-3.
+
+Kept short (about a minute): xps-box-3d runs as written; the mesh path runs on the
+armadillo with fewer rounds. The full xps-armadillo-small, xps-bunny-A/B/C runs and the
+sweep over every mesh of ../shared/data/meshes are in scripts/bench_xps.sh.
+"""
+import json
+import os
+import subprocess
+
+import pytest
+
+from conftest import run_grainpack, verify
+
+MEAN_OVERLAP_MAX = 1e-5
+OUTSIDE_MAX = 0.01
+BHD_MAX = 5e-3
+
+
+def check(shared, scen, out):
+    metrics = json.loads((out / "metrics.json").read_text())
+    v = verify(shared, scen, out / "particles.csv")
+    assert v["n"] == metrics["n"] > 0
+    assert v["overlap"]["mean_rel_over_all_particles"] <= MEAN_OVERLAP_MAX, v["overlap"]
+    assert v["containment"]["worst_rel"] <= OUTSIDE_MAX, v["containment"]
+    assert v["psd"]["bhattacharyya"] <= BHD_MAX, v["psd"]
+    # our own figures agree with the checker's
+    assert abs(metrics["density"] - v["density"]) < 1e-6 * max(1.0, v["density"])
+    assert abs(metrics["psd"]["bhattacharyya"] - v["psd"]["bhattacharyya"]) < 1e-9
+    print(f"{scen.name}: n={v['n']} porosity={1 - v['density']:.4f} overlap={v['overlap']} "
+          f"bhd={v['psd']['bhattacharyya']:.2e} time={metrics['time_s']['total']:.1f}s")
+    return metrics, v
+
+
+def test_box_3d_as_written(binary, shared, tmp_path):
+    scen = shared / "scenarios" / "xps-box-3d.toml"
+    run_grainpack(binary, scen, tmp_path)
+    metrics, v = check(shared, scen, tmp_path)
+    assert metrics["dimension"] == 3 and metrics["algorithm"] == "xprotosphere"
+    assert 1 - v["density"] < 0.45
+
+
+def test_mesh_packs_and_verifies(binary, shared, tmp_path):
+    """The armadillo mesh (OBJ, closed): the discrete field, the walk, the relaxation."""
+    scen = shared / "scenarios" / "xps-armadillo-small.toml"
+    run_grainpack(binary, scen, tmp_path, "method.insertions=6", "method.relax.steps=300")
+    metrics, _ = check(shared, scen, tmp_path)
+    assert metrics["mesh"]["closed"] is True
+    assert metrics["sdf"]["band_nodes"] > 0
+
+
+def test_bunny_2d_or_polygons_not_yet_available(binary, shared, tmp_path):
+    """2D mode on the paper's bunny polygon, once polygon domains exist in this build."""
+    scen = shared / "scenarios" / "xps-bunny-2d.toml"
+    p = run_grainpack(binary, scen, tmp_path, "method.insertions=30", check=False)
+    if p.returncode == 2 and "polygon" in p.stderr:
+        pytest.skip("polygon domains are not in this build yet: " + p.stderr.strip())
+    assert p.returncode == 0, p.stderr
+    check(shared, scen, tmp_path)
+
+
+def test_open_mesh_is_refused_with_the_defect(binary, shared, tmp_path):
+    scen = tmp_path / "suzanne.toml"
+    mesh = shared / "data" / "meshes" / "suzanne.obj"
+    scen.write_text(f"""
+name = "suzanne"
+dimension = 3
+seed = 1
+[domain]
+type = "mesh"
+file = "{mesh}"
+fit = 1.0
+[radii]
+type = "uniform"
+min = 0.02
+max = 0.03
+[method]
+algorithm = "xprotosphere"
+""")
+    p = run_grainpack(binary, scen, tmp_path / "out", check=False)
+    assert p.returncode == 2, p.stderr
+    assert "suzanne.obj" in p.stderr and "not closed" in p.stderr and "allow_open" in p.stderr, p.stderr
+    assert "Traceback" not in p.stderr and "panicked" not in p.stderr
+
+
+def test_same_seed_same_spheres(binary, shared, tmp_path):
+    scen = shared / "scenarios" / "xps-box-3d.toml"
+    sets = ["method.insertions=4", "method.relax.steps=200"]
+    run_grainpack(binary, scen, tmp_path / "a", *sets)
+    run_grainpack(binary, scen, tmp_path / "b", *sets)
+    assert (tmp_path / "a" / "particles.csv").read_bytes() == (tmp_path / "b" / "particles.csv").read_bytes()
