@@ -52,7 +52,7 @@ pub fn select<const D: usize, F: Field<D>>(
     mut quotas: Option<Quotas<'_>>,
 ) -> Vec<([f64; D], f64)> {
     cands.sort_by(|a, b| b.r.total_cmp(&a.r).then(a.id.cmp(&b.id)));
-    let mut index = GrowingGrid::<D>::new(2.0 * rule.r_max);
+    let mut index = GrowingGrid::<D>::new(2.0 * rule.r_min);
     let mut centers: Vec<[f64; D]> = Vec::new();
     let mut radii: Vec<f64> = Vec::new();
     let eps = 1e-9 * rule.r_min;

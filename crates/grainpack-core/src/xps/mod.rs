@@ -287,7 +287,6 @@ pub fn pack<const D: usize, F: Field<D>>(
         let mut cands = cands;
         let rule = InsertionRule { overlap_tolerance: if params.relax.is_some() { xi } else { 0.0 }, ..rule };
         let greedy = insertion::select(&mut cands, &rule, field, None).len() as u64;
-        if std::env::var("XPS_DEBUG").is_ok() { eprintln!("round {round}: protos {} cands {} greedy {greedy} xi {xi}", protos.len(), cands.len()); }
         let bin = |r: f64| targets.bin_of(r);
         // a round may add at most `growth` times the spheres present (not the first round)
         let cap = if params.relax.is_none() {

@@ -11,7 +11,7 @@
 use super::vector::{norm, scale, sub};
 
 /// Most cells one class grid may have; coarser cells beyond.
-const MAX_CELLS_PER_CLASS: f64 = 8.0e6;
+const MAX_CELLS_PER_CLASS: f64 = 2.0e6;
 
 /// A sphere as the index stores it.
 #[derive(Debug, Clone, Copy)]

@@ -141,3 +141,92 @@ fn read_ply(path: &Path) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>), String> {
     }
     Ok((verts, tris))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A unit tetrahedron, outward.
+    const V: [[f64; 3]; 4] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    const T: [[u32; 3]; 4] = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
+
+    fn check(path: &Path) {
+        let mut m = read_mesh(path).unwrap().mesh;
+        assert_eq!(m.vertices.len(), 4, "{}", path.display());
+        assert_eq!(m.triangles.len(), 4);
+        let rep = m.check_and_repair(false).unwrap();
+        assert!(rep.closed && (rep.volume - 1.0 / 6.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn reads_obj_stl_ply() {
+        let dir = tempfile::tempdir().unwrap();
+        // OBJ with a quad split by the reader would also work; keep triangles
+        let mut obj = String::new();
+        for v in V {
+            obj += &format!("v {} {} {}\n", v[0], v[1], v[2]);
+        }
+        for t in T {
+            obj += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+        }
+        std::fs::write(dir.path().join("t.obj"), obj).unwrap();
+        check(&dir.path().join("t.obj"));
+        // STL ascii and binary
+        let tris: Vec<stl_io::Triangle> = T
+            .iter()
+            .map(|t| stl_io::Triangle {
+                normal: stl_io::Normal::new([0.0, 0.0, 0.0]),
+                vertices: t.map(|i| stl_io::Vertex::new(V[i as usize].map(|c| c as f32))),
+            })
+            .collect();
+        let mut f = std::fs::File::create(dir.path().join("b.stl")).unwrap();
+        stl_io::write_stl(&mut f, tris.iter()).unwrap();
+        drop(f);
+        check(&dir.path().join("b.stl"));
+        let mut ascii = String::from("solid t\n");
+        for t in T {
+            ascii += "facet normal 0 0 0\nouter loop\n";
+            for i in t {
+                let v = V[i as usize];
+                ascii += &format!("vertex {} {} {}\n", v[0], v[1], v[2]);
+            }
+            ascii += "endloop\nendfacet\n";
+        }
+        ascii += "endsolid t\n";
+        std::fs::write(dir.path().join("a.stl"), ascii).unwrap();
+        check(&dir.path().join("a.stl"));
+        // PLY ascii
+        let mut ply = String::from("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n");
+        for v in V {
+            ply += &format!("{} {} {}\n", v[0], v[1], v[2]);
+        }
+        for t in T {
+            ply += &format!("3 {} {} {}\n", t[0], t[1], t[2]);
+        }
+        std::fs::write(dir.path().join("t.ply"), ply).unwrap();
+        check(&dir.path().join("t.ply"));
+    }
+
+    #[test]
+    fn bad_files_give_one_line_errors() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("x.ply");
+        std::fs::write(&p, "not a ply").unwrap();
+        let e = read_mesh(&p).err().unwrap();
+        assert!(e.contains("PLY"), "{e}");
+        let p = dir.path().join("x.obj");
+        std::fs::write(&p, "v 0 0 0\nf 1 2 3\n").unwrap();
+        assert!(read_mesh(&p).is_err());
+    }
+
+    #[test]
+    fn fit_scales_the_longest_side() {
+        let (mut m, _) = TriMesh::new(V.to_vec(), T.to_vec()).unwrap();
+        apply_fit_scale(&mut m, Some(2.0), None).unwrap();
+        let (lo, hi) = m.bounds();
+        assert!((hi[0] - lo[0] - 2.0).abs() < 1e-15);
+        apply_fit_scale(&mut m, None, Some(0.5)).unwrap();
+        let (lo, hi) = m.bounds();
+        assert!((hi[2] - lo[2] - 1.0).abs() < 1e-15);
+    }
+}

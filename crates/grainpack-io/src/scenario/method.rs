@@ -56,7 +56,7 @@ const XPS_KEYS: [&str; 8] =
 /// default, see [`XpsSpec::default`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct XpsSpec {
-    /// Prototype insertions per iteration (default 200).
+    /// Most insertion rounds, Algorithm 3's "maximum insertion number" (default 200).
     pub insertions: u32,
     /// Prototype grid cells along the domain's longest side (default 64).
     pub grid: u32,
@@ -64,9 +64,10 @@ pub struct XpsSpec {
     pub cooling_k: f64,
     /// Relative tolerance on a prototype's radius against its target (default 0.01).
     pub radius_tolerance: f64,
-    /// Overlap accepted between prototypes, relative to the smaller radius (default 0.5).
+    /// `ξ` of the paper's section 4.3: overlap a new sphere may have with the others when
+    /// relaxation is on, relative to its own (the smaller) radius (default 0.5).
     pub overlap_tolerance: f64,
-    /// The overlap-dependent deletion probability range.
+    /// Range of `ρ` of the randomly offset distance field (ODDF, Eq. 6) of the first round.
     pub oddf: Oddf,
     /// Cells of the signed-distance field along the longest side; `None` = the packer chooses.
     pub sdf_resolution: Option<u32>,
@@ -77,23 +78,24 @@ pub struct XpsSpec {
     pub contact_tolerance: f64,
 }
 
-/// Probability range of the overlap-dependent deletion function (defaults 0.04 and 0.2).
+/// Range of the random offset `ρ` of the offset distance field, Eq. 6 (defaults 0.04 and 0.2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Oddf {
     pub min: f64,
     pub max: f64,
 }
 
-/// The relaxation that removes the remaining overlaps.
+/// The discrete-element relaxation after each round (Algorithm 2, Eqs. 7-9).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RelaxSpec {
-    /// Steps (default 1000; 0 = no relaxation).
+    /// Most steps per relaxation (default 1000; 0 = no relaxation).
     pub steps: u32,
-    /// Contact stiffness; `None` = derived from the radii by the packer.
+    /// `Y` of the contact stiffness `k_i = Y r_i^(D-2)`; `None` = 1 (with masses `r^D` only
+    /// the time scale depends on it).
     pub stiffness: Option<f64>,
-    /// Velocity damping per step, in [0, 1] (default 0.2).
+    /// `λ` of the sign-based damping of Eq. 8, in [0, 1) (default 0.2).
     pub damping: f64,
-    /// Coefficient of restitution, in [0, 1] (default 0.5).
+    /// Restitution `e` of the wall correction of Eq. 9, in [0, 1] (default 0.5).
     pub restitution: f64,
 }
 
