@@ -12,6 +12,7 @@
 pub mod contour;
 pub mod geojson;
 pub mod image;
+pub mod mesh;
 pub mod raw;
 pub mod rings;
 pub mod svg;

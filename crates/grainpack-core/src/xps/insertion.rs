@@ -1,0 +1,96 @@
+//! Which converged prototypes become spheres (Algorithm 3 lines 17-19, with the relaxed
+//! condition of section 4.3): sorted by radius, largest first (ties by prototype index),
+//! a prototype is inserted when its radius is within `radius_tolerance` of its target,
+//! inside `[r_min, r_max]`, inside the exact container, and it overlaps no sphere accepted
+//! before it in the same round by more than `overlap_tolerance` times its own radius
+//! (0 without relaxation: no overlap at all).
+//!
+//! The inserted radius is `min(r, r')`: never larger than the free space the walk measured,
+//! and equal to the target whenever the walk overshot it, so the sizes follow the
+//! distribution as closely as the tolerance allows.
+
+use super::field::Field;
+use super::sphere_index::GrowingGrid;
+use super::vector::{norm, sub};
+
+/// A converged prototype.
+#[derive(Debug, Clone, Copy)]
+pub struct Candidate<const D: usize> {
+    pub p: [f64; D],
+    /// Radius measured at convergence.
+    pub r: f64,
+    pub target: f64,
+    /// Prototype index (tie-break of the sort).
+    pub id: u32,
+}
+
+/// The filter's parameters.
+#[derive(Debug, Clone, Copy)]
+pub struct InsertionRule {
+    pub radius_tolerance: f64,
+    pub overlap_tolerance: f64,
+    pub r_min: f64,
+    pub r_max: f64,
+    /// Containment slack relative to the radius for the exact check.
+    pub containment_slack: f64,
+}
+
+/// Per-bin limits on what one round may insert (see [`super::targets`]): `bin(r)` and
+/// the remaining quota of every bin.
+pub struct Quotas<'a> {
+    pub bin: &'a dyn Fn(f64) -> usize,
+    pub left: Vec<i64>,
+}
+
+/// Apply the filter; returns the accepted `(centre, radius)` in insertion order. With
+/// `quotas`, a candidate whose bin has used its quota is skipped (so that the largest
+/// spheres, which come first, do not take the room the distribution gives smaller ones).
+pub fn select<const D: usize, F: Field<D>>(
+    cands: &mut [Candidate<D>],
+    rule: &InsertionRule,
+    field: &F,
+    mut quotas: Option<Quotas<'_>>,
+) -> Vec<([f64; D], f64)> {
+    cands.sort_by(|a, b| b.r.total_cmp(&a.r).then(a.id.cmp(&b.id)));
+    let mut index = GrowingGrid::<D>::new(2.0 * rule.r_min);
+    let mut centers: Vec<[f64; D]> = Vec::new();
+    let mut radii: Vec<f64> = Vec::new();
+    let eps = 1e-9 * rule.r_min;
+    for c in cands.iter() {
+        if (c.r / c.target - 1.0).abs() >= rule.radius_tolerance {
+            continue;
+        }
+        let r = c.r.min(c.target);
+        if r < rule.r_min - eps || r > rule.r_max + eps {
+            continue;
+        }
+        if let Some(q) = &quotas {
+            if q.left[(q.bin)(r)] <= 0 {
+                continue;
+            }
+        }
+        if field.sdf_within(&c.p, r).0 < r * (1.0 - rule.containment_slack) {
+            continue;
+        }
+        let allowed = rule.overlap_tolerance * r;
+        let mut ok = true;
+        index.for_each_near(&c.p, r + rule.r_max, |j| {
+            let d = norm(&sub(&c.p, &centers[j as usize]));
+            let depth = r + radii[j as usize] - d;
+            if depth > allowed {
+                ok = false;
+            }
+            ok
+        });
+        if ok {
+            if let Some(q) = &mut quotas {
+                let b = (q.bin)(r);
+                q.left[b] -= 1;
+            }
+            index.insert(centers.len() as u32, &c.p);
+            centers.push(c.p);
+            radii.push(r);
+        }
+    }
+    centers.into_iter().zip(radii).collect()
+}
