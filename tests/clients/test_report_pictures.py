@@ -56,7 +56,10 @@ def test_bagi2005_pictures(tmp_path):
 
 
 def test_xps_bunny_a_pictures(tmp_path):
-    r = run_scenario("xps-bunny-A", tmp_path)
+    # xps-bunny-A as written is a benchmark (282,000 spheres; scripts/bench_xps.sh): here
+    # its radii are scaled by 10 (about 150 spheres, half a minute) to check the pictures
+    r = run_scenario("xps-bunny-A", tmp_path, "--set", "radii.edges=[0.03,0.06,0.10,0.15]",
+                     "--set", "method.relax={steps=200}")
     if r.returncode == 2 and "xprotosphere" in r.stderr and "not available" in r.stderr:
         pytest.skip(f"xprotosphere is not available in this build: {r.stderr.strip().splitlines()[-1]}")
     assert r.returncode == 0, r.stderr
