@@ -84,7 +84,9 @@ pub fn packing_interrupted(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
 fn problems_of(err: &RustError) -> Vec<(String, String, String)> {
     match err {
         RustError::Scenario(s) => s.problems().iter().map(|p| (p.file.clone(), p.key.clone(), p.message.clone())).collect(),
-        RustError::Unsupported { file, key, message } => vec![(file.clone(), key.clone(), message.clone())],
+        RustError::Unsupported { file, key, message }
+        | RustError::InputData { file, key, message }
+        | RustError::Resources { file, key, message } => vec![(file.clone(), key.clone(), message.clone())],
         RustError::Core { file, source: CoreError::InvalidParameter { key, message } } => {
             vec![(file.clone(), key.clone(), message.clone())]
         }

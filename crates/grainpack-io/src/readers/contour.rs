@@ -190,15 +190,22 @@ pub fn trace_with(field: &SolidField, pixel_size: f64, conn: Connectivity) -> Ou
         let label = labels[j as usize * field.width + i as usize];
         let mut ring = Vec::new();
         let mut k = first;
+        let mut closed = false;
         while !visited[k] {
             visited[k] = true;
             let [a, b] = segs[k].from_px;
             ring.push(g.crossing(a, b));
             match by_from.get(&segs[k].to) {
-                Some(&n) => k = n,
-                None => break, // cannot happen: every crossing is an exit of one cell
+                Some(&n) => {
+                    closed = n == first;
+                    k = n;
+                }
+                None => break, // cannot happen: every crossing is the exit of one cell
             }
         }
+        // Every crossing is entered from one cell and left into the other, so each walk
+        // returns to its first segment (the property tests run with this check on).
+        debug_assert!(closed, "an open contour loop");
         merge_collinear(&mut ring);
         if ring.len() >= 3 {
             loops.push((label, ring));
