@@ -43,8 +43,7 @@ export RUSTC_BOOTSTRAP=1
 
 SHARED=../shared
 echo "fuzz.sh: building seed corpora" >&2
-CARGO_TARGET_DIR=fuzz/target/seeds nice cargo run --quiet --release --locked \
-  --manifest-path fuzz/Cargo.toml --example seeds -- fuzz/corpus "$SHARED"
+nice cargo run --quiet --release --locked -p grainpack-io --example fuzz_seeds -- fuzz/corpus "$SHARED"
 
 echo "fuzz.sh: building the fuzz targets" >&2
 if [[ ${#SELECTED[@]} -eq 1 ]]; then

@@ -377,7 +377,12 @@ pub(super) fn check_nesting(outline: &Outline) -> Result<(), OutlineError> {
             let shell_b = shells[b].get_or_insert_with(|| RingIndex::new(&pb.outer));
             // `a` overlaps `b` when its shell lies inside `b`'s shell but in none of its holes.
             if shell_b.ring_side(&pa.outer) == Side::Inside
-                && !pb.holes.iter().any(|h| RingIndex::new(h).ring_side(&pa.outer) == Side::Inside)
+                && !pb.holes.iter().any(|h| {
+                    // Only a hole whose box holds `a`'s box can hold `a`.
+                    let ((hl, hh), (al, ah)) = (bbox(h), boxes[a]);
+                    hl.x <= al.x && hl.y <= al.y && hh.x >= ah.x && hh.y >= ah.y
+                        && RingIndex::new(h).ring_side(&pa.outer) == Side::Inside
+                })
             {
                 return Err(OutlineError {
                     part: a,

@@ -3,7 +3,9 @@
 //! (scenarios, GeoJSON silhouettes, 48x48 tiles of the Berea slices). Nothing of it is
 //! committed; scripts/fuzz.sh runs this before fuzzing.
 //!
-//! Usage: seeds CORPUS_DIR [SHARED_DIR]
+//! Usage: cargo run --release -p grainpack-io --example fuzz_seeds -- CORPUS_DIR [SHARED_DIR]
+//! (an example of grainpack-io, not of the fuzz crate, so that it builds on the release
+//! build the tests already made instead of a second, instrumented one).
 
 use std::fs;
 use std::path::{Path, PathBuf};
