@@ -264,7 +264,7 @@ fn check_arcs(d: &str) -> Result<(), String> {
             }
             P::EllipticalArc { rx, ry, x, y, .. } => {
                 let extent = rx.abs().max(ry.abs()).max(3.0 * (bound + x.abs() + y.abs()));
-                if !(extent <= MAX_ARC_EXTENT) {
+                if extent.is_nan() || extent > MAX_ARC_EXTENT {
                     return Err(format!(
                         "an arc (A) spans more than {MAX_ARC_EXTENT:e} units (radius {rx}, {ry}, end point ({x}, {y})); \
                          such arcs are not supported: scale the drawing down and use domain.scale"
