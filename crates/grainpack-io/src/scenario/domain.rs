@@ -287,7 +287,7 @@ fn parse_polygon(s: &mut Section<'_>, cx: &DomainContext<'_>, p: &mut Problems) 
         (false, true) => {
             let f = s.str(p, "file");
             f.and_then(|f| {
-                check_file(p, &s.key("file"), cx.base_dir, f, "a polygon", &["geojson", "json", "wkt", "svg"])
+                check_file(p, &s.key("file"), cx.base_dir, f, "a polygon", &["geojson", "json", "wkt", "svg", "xy"])
             })
             .map(PolygonSource::File)
         }
