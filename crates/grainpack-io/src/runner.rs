@@ -112,22 +112,18 @@ pub const LOCAL_FRAME_RADII: f64 = 1.0e4;
 /// The smallest radius any 2D packer of the scenario may place (BS and densification
 /// may go below the distribution's minimum).
 fn smallest_radius(scenario: &Scenario, psd: &Psd) -> f64 {
-    let mut r = psd.r_min();
-    if let MethodSpec::AdvancingFront(a) = &scenario.method {
-        for x in [a.boundary_min_radius, a.densify.and_then(|d| d.boundary_min_radius)].into_iter().flatten() {
-            r = r.min(x);
-        }
+    match &scenario.method {
+        MethodSpec::AdvancingFront(a) => a.smallest_radius(psd),
+        _ => psd.r_min(),
     }
-    r
 }
 
 /// The normalised, validated outline of a polygon or image scenario and the radius range
 /// its distance field must serve.
-fn polygon_outline(scenario: &Scenario) -> Result<(grainpack_core::domain::Outline, f64, f64), GrainpackError> {
+fn polygon_outline(scenario: &Scenario, psd: &Psd) -> Result<(grainpack_core::domain::Outline, f64, f64), GrainpackError> {
     let file = scenario.display_file();
     let outline = crate::readers::load_outline(&scenario.domain.spec, Path::new(&file))?;
-    let psd = Psd::new(scenario.radii.clone(), 2).map_err(|e| GrainpackError::core(&file, e))?;
-    Ok((outline, smallest_radius(scenario, &psd), psd.r_max()))
+    Ok((outline, smallest_radius(scenario, psd), psd.r_max()))
 }
 
 /// The polygon or image container of a scenario, with distances exact everywhere (not
@@ -135,7 +131,8 @@ fn polygon_outline(scenario: &Scenario) -> Result<(grainpack_core::domain::Outli
 /// deep inside the container (XProtoSphere) need the true distance.
 pub fn build_polygon_domain(scenario: &Scenario) -> Result<PolygonDomain, GrainpackError> {
     let file = scenario.display_file();
-    let (outline, r_lo, r_hi) = polygon_outline(scenario)?;
+    let psd = Psd::new(scenario.radii.clone(), 2).map_err(|e| GrainpackError::core(&file, e))?;
+    let (outline, r_lo, r_hi) = polygon_outline(scenario, &psd)?;
     Ok(PolygonDomain::new(outline, r_lo, r_hi).map_err(|e| GrainpackError::core(&file, e))?.exact_everywhere())
 }
 
@@ -160,7 +157,7 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
             let mut outline_info = None;
             let components: Vec<Box<dyn Domain2>> = match &scenario.domain.spec {
                 DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => {
-                    let (mut outline, r_lo, r_hi) = polygon_outline(scenario)?;
+                    let (mut outline, r_lo, r_hi) = polygon_outline(scenario, &psd)?;
                     outline_info = Some((outline.area(), outline.bounding_box(), 0usize));
                     if let Some(bb) = outline.bounding_box().filter(|bb| far(bb.center())) {
                         offset = bb.center();

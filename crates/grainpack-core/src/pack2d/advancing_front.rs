@@ -158,22 +158,9 @@ pub(crate) struct AfState<'a> {
     scratch_partners: Vec<u32>,
     scratch_star: Vec<u32>,
     scratch_valid: Vec<Candidate>,
-    /// One point inside each hole of the domain: polygons around them are not voids.
-    /// (point inside, area) of each hole, by increasing area.
+    /// (point inside, area) of each hole of the domain, by increasing area: polygons
+    /// around them are not voids.
     pub(crate) domain_holes: Vec<(DVec2, f64)>,
-}
-
-/// The smallest disk any strategy of `params` may add: the PSD's minimum, or less for BS
-/// and densification. Mesh contact gaps are capped relative to it.
-fn smallest_radius(psd: &Psd, params: &AfParams) -> f64 {
-    let mut r = psd.r_min();
-    if params.boundary_strategy {
-        r = r.min(params.boundary_min_radius.unwrap_or(r));
-    }
-    if let Some(d) = params.densify {
-        r = r.min(d.boundary_min_radius.or(params.boundary_min_radius).unwrap_or(r));
-    }
-    r
 }
 
 /// Random seed placement: points that fit kept before choosing the roomiest.
@@ -204,7 +191,7 @@ impl<'a> AfState<'a> {
             r_max,
             eps: psd.r_min() * OVERLAP_REL,
             contact_rel: params.contact_tolerance,
-            mesh_gap_cap: smallest_radius(psd, params) * MESH_GAP_CAP_REL,
+            mesh_gap_cap: params.smallest_radius(psd) * MESH_GAP_CAP_REL,
             stats: AfStats::default(),
             r_min: psd.r_min(),
             alive: Vec::new(),
@@ -406,16 +393,7 @@ impl<'a> AfState<'a> {
                 let mut contacts: SmallVec<[u32; 8]> = SmallVec::new();
                 contacts.push(cur);
                 contacts.push(s);
-                if let Fit::Collides = nb.fit_prepared(p, si, &mut contacts) {
-                    continue;
-                }
-                let preview = if mesh_ranking {
-                    let host = self.mesh.host_and_filter(p, &mut contacts, &self.centers);
-                    self.mesh.preview(p, host, &contacts, &self.centers)
-                } else {
-                    InsertPreview { host: OUTER, contacts: contacts.len(), new_polygons: 0, max_sides: 0 }
-                };
-                valid.push(Candidate { p, contacts, df: (p - first_c).length(), preview });
+                valid.extend(self.candidate(&nb, p, contacts, si, mesh_ranking, first_c));
             }
         }
         if valid.is_empty() && !all_inside && self.params.wall_candidates {
@@ -428,16 +406,7 @@ impl<'a> AfState<'a> {
                 }
                 let mut contacts: SmallVec<[u32; 8]> = SmallVec::new();
                 contacts.push(cur);
-                if let Fit::Collides = nb.fit_prepared(p, usize::MAX, &mut contacts) {
-                    continue;
-                }
-                let preview = if mesh_ranking {
-                    let host = self.mesh.host_and_filter(p, &mut contacts, &self.centers);
-                    self.mesh.preview(p, host, &contacts, &self.centers)
-                } else {
-                    InsertPreview { host: OUTER, contacts: contacts.len(), new_polygons: 0, max_sides: 0 }
-                };
-                valid.push(Candidate { p, contacts, df: (p - first_c).length(), preview });
+                valid.extend(self.candidate(&nb, p, contacts, usize::MAX, mesh_ranking, first_c));
             }
             self.stats.wall_insertions += !valid.is_empty() as u64;
         }
@@ -455,6 +424,30 @@ impl<'a> AfState<'a> {
         self.scratch_partners = partners;
         self.scratch_valid = valid;
         (n_valid, has_border)
+    }
+
+    /// A candidate disk at `p` (radius of the last `nb.prepare`) touching `contacts`, the
+    /// particles it rests on (`skip`: the local index of a partner already in them, or
+    /// `usize::MAX`), or `None` when it collides; with the mesh preview the ranking needs.
+    fn candidate(
+        &self,
+        nb: &Neighborhood,
+        p: DVec2,
+        mut contacts: SmallVec<[u32; 8]>,
+        skip: usize,
+        mesh_ranking: bool,
+        first_c: DVec2,
+    ) -> Option<Candidate> {
+        if let Fit::Collides = nb.fit_prepared(p, skip, &mut contacts) {
+            return None;
+        }
+        let preview = if mesh_ranking {
+            let host = self.mesh.host_and_filter(p, &mut contacts, &self.centers);
+            self.mesh.preview(p, host, &contacts, &self.centers)
+        } else {
+            InsertPreview { host: OUTER, contacts: contacts.len(), new_polygons: 0, max_sides: 0 }
+        };
+        Some(Candidate { p, contacts, df: (p - first_c).length(), preview })
     }
 
     /// Room for `r_min` at the head front `cur`, cached until the next insertion.

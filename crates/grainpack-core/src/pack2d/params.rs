@@ -147,6 +147,20 @@ pub struct AfParams {
 }
 
 impl AfParams {
+    /// The smallest disk any strategy of these parameters may add: the PSD's minimum, or
+    /// less for BS and densification. Mesh contact gaps are capped relative to it, and a
+    /// container's distance field must serve it.
+    pub fn smallest_radius(&self, psd: &crate::psd::Psd) -> f64 {
+        let mut r = psd.r_min();
+        if self.boundary_strategy {
+            r = r.min(self.boundary_min_radius.unwrap_or(r));
+        }
+        if let Some(d) = self.densify {
+            r = r.min(d.boundary_min_radius.or(self.boundary_min_radius).unwrap_or(r));
+        }
+        r
+    }
+
     /// The thesis's defaults for a variant (section 6.3: maxRejections 6, maxQueueSize 10).
     pub fn for_variant(variant: Variant) -> Self {
         AfParams {
