@@ -82,6 +82,9 @@ impl Progress for Bar {
     }
 }
 
+/// A second SIGINT/SIGTERM this soon after the first is taken for the same request.
+const SECOND_SIGNAL_GRACE: std::time::Duration = std::time::Duration::from_secs(2);
+
 fn run(scenario: Option<&Path>, out: &Path, set: &[String], quiet: bool, max_particles: Option<u64>) -> Result<ExitCode, GrainpackError> {
     let scen = match scenario {
         Some(p) => load_scenario(p, set)?,
@@ -93,10 +96,16 @@ fn run(scenario: Option<&Path>, out: &Path, set: &[String], quiet: bool, max_par
     let cancel = Arc::new(CancelFlag::default());
     {
         let c = cancel.clone();
-        // SIGINT and SIGTERM stop the packer at a consistent state; a second signal kills.
+        // SIGINT and SIGTERM stop the packer at a consistent state; a second signal kills,
+        // unless it comes within SECOND_SIGNAL_GRACE of the first: one Ctrl-C or `timeout`
+        // often reaches the process twice (once directly, once through its process group)
+        let first: std::sync::Mutex<Option<std::time::Instant>> = std::sync::Mutex::new(None);
         let _ = ctrlc::set_handler(move || {
-            if c.is_cancelled() {
-                std::process::exit(130);
+            let mut at = first.lock().unwrap_or_else(|e| e.into_inner());
+            match *at {
+                Some(t) if t.elapsed() >= SECOND_SIGNAL_GRACE => std::process::exit(130),
+                Some(_) => {}
+                None => *at = Some(std::time::Instant::now()),
             }
             c.cancel();
         });

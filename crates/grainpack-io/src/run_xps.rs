@@ -31,7 +31,7 @@ const SDF_BAND_PER_RMAX: f64 = 2.0;
 pub fn xps_params(spec: &XpsSpec) -> XpsParams {
     XpsParams {
         insertions: spec.insertions,
-        grid: spec.grid,
+        grid: spec.grid.unwrap_or(0),
         cooling_k: spec.cooling_k,
         radius_tolerance: spec.radius_tolerance,
         overlap_tolerance: spec.overlap_tolerance,
@@ -43,6 +43,7 @@ pub fn xps_params(spec: &XpsSpec) -> XpsParams {
             restitution: spec.relax.restitution,
             stop_overlap: RELAX_STOP_OVERLAP,
             stop_free: true,
+            integrator: spec.relax.integrator,
         }),
     }
 }
@@ -174,12 +175,15 @@ fn measure<const D: usize, F: Field<D>>(
     let density = xps::solid_fraction::<D>(&p.radii, measure);
     let fid = fidelity(psd, &p.radii);
     // worst containment against the exact field, relative to the radius
-    let worst_out = p
-        .centers
-        .iter()
-        .zip(&p.radii)
-        .map(|(c, &r)| ((r - field.exact_distance(c)) / r).max(0.0))
-        .fold(0.0, f64::max);
+    // (exact wherever the wall is within 2 r, which covers every sphere that could cross it)
+    let worst_out = {
+        use rayon::prelude::*;
+        p.centers
+            .par_iter()
+            .zip(&p.radii)
+            .map(|(c, &r)| ((r - field.sdf_within(c, 2.0 * r).0) / r).max(0.0))
+            .reduce(|| 0.0, f64::max)
+    };
     let (rmin, rmax, rmean) = if n == 0 {
         (0.0, 0.0, 0.0)
     } else {

@@ -3,15 +3,18 @@
 //!
 //! * Eq. 7, normal elastic force only: `F = -k_n δ n` for each overlapping pair, with
 //!   `δ = r_i + r_j - |x_j - x_i|`, `k_i = Y r_i^(D-2)` and `k_n = 2 k_i k_j / (k_i + k_j)`;
-//!   masses `m_i = r_i^D` (unit density: the relaxation is static, only ratios matter);
+//!   masses by *density scaling*, `m_i = k_i r_min² / Y`: the relaxation is static (only its
+//!   end state matters), so every sphere is given the same natural period `sqrt(m_i / k_i)`
+//!   instead of `m_i = r_i^D`, whose large spheres would be `r_max / r_min` times slower
+//!   than the step the smallest ones allow;
 //! * Eq. 8, the sign-based energy damping of each acceleration component:
 //!   `a ← a (1 - λ sgn(a (v + a Δt / 2)))`;
 //! * Eq. 9, the boundary correction: a sphere that crosses the wall (`D(x) < r`) is moved
 //!   back along the distance field's gradient, `x ← x + (r - D(x)) ∇D`, and its velocity,
 //!   when moving outward, is reflected and scaled by the restitution `e`.
 //!
-//! The time step is derived from the smallest mass and the stiffest contact:
-//! `Δt = DT_FACTOR sqrt(m_min / k_max)`. Forces are gathered per particle over a Verlet
+//! The time step is derived from that period: `Δt = DT_FACTOR sqrt(m_i / k_i) =
+//! DT_FACTOR r_min / sqrt(Y)`. Forces are gathered per particle over a Verlet
 //! neighbour list (rebuilt when a particle has moved half the skin), in parallel with
 //! rayon; each particle sums its own contacts in a fixed order, so the result does not
 //! depend on the number of threads. A relaxation stops early once the largest relative
@@ -38,8 +41,8 @@ pub const SKIN_REL: f64 = 0.3;
 /// Within this multiple of the smallest radius of the wall (by the fast field), the
 /// boundary correction asks the container for its exact distance.
 pub const WALL_MARGIN_REL: f64 = 1.0;
-/// Steps between two exact wall queries (the fast field in between).
-pub const EXACT_WALL_EVERY: u32 = 10;
+/// Most wall corrections of one sphere in one step (edges and corners need more than one).
+pub const WALL_PROJECTIONS: u32 = 4;
 /// Steps with exact walls at the end of every relaxation.
 pub const EXACT_TAIL_STEPS: u32 = 20;
 /// Steps between two checks of the stopping criterion.
@@ -62,6 +65,36 @@ pub struct DemParams {
     /// relaxation removes overlaps by the smallest moves instead of stirring the packing
     /// into a gas that closes every hole the next insertion could fill).
     pub stop_free: bool,
+    /// How velocities are damped.
+    pub integrator: Integrator,
+}
+
+/// The damping of the relaxation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Integrator {
+    /// The paper's sign-based damping of Eq. 8 at a fixed time step.
+    Paper,
+    /// FIRE (Bitzek et al., *Phys. Rev. Lett.* 97, 170201, 2006, with the FIRE 2.0 restart
+    /// of Guénolé et al., *Comput. Mater. Sci.* 175, 2020): velocities are mixed towards
+    /// the forces, the time step grows while the power `F · v` stays positive, and every
+    /// particle stops when it turns negative. Same forces (Eq. 7) and walls (Eq. 9); an
+    /// energy minimiser that compacts a crowded packing in far fewer steps than Eq. 8.
+    Fire,
+}
+
+/// FIRE constants (the published defaults).
+pub mod fire {
+    /// Steps of positive power before the time step may grow.
+    pub const N_DELAY: u32 = 5;
+    pub const F_INC: f64 = 1.1;
+    pub const F_DEC: f64 = 0.5;
+    pub const ALPHA_START: f64 = 0.1;
+    pub const F_ALPHA: f64 = 0.99;
+    /// Largest time step, relative to the stable step of the plain integrator.
+    pub const DT_MAX_REL: f64 = 5.0;
+    /// Smallest time step, relative to it.
+    pub const DT_MIN_REL: f64 = 0.02;
 }
 
 /// What a relaxation did.
@@ -91,27 +124,39 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     skin: f64,
     rebuilds: u32,
     wall_margin: f64,
+    /// Steps with exact walls at the end of [`Relaxation::run`] (default
+    /// [`EXACT_TAIL_STEPS`]; 0 where a later relaxation will do them).
+    pub exact_tail: u32,
     /// Whether this step asks the container for exact distances near the wall.
     exact_walls: bool,
     steps_done: u32,
+    /// Per particle: farther from the wall than it can move before the next neighbour
+    /// list (so its wall test is skipped until then).
+    wall_clear: Vec<bool>,
+    /// FIRE state: time step, mixing factor, steps since the power was last negative.
+    fire_dt: f64,
+    fire_alpha: f64,
+    fire_positive: u32,
 }
 
 impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     /// Start a relaxation of spheres `x` with `radii` in `field`, at rest.
     pub fn new(x: Vec<[f64; D]>, radii: &'a [f64], field: &'a F, params: DemParams) -> Self {
         let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
-        let r_max = radii.iter().copied().fold(0.0, f64::max);
-        let mass: Vec<f64> = radii.iter().map(|r| r.powi(D as i32)).collect();
         let stiff: Vec<f64> = radii.iter().map(|r| params.stiffness * r.powi(D as i32 - 2)).collect();
-        let dt = if radii.is_empty() {
-            0.0
-        } else {
-            DT_FACTOR * (r_min.powi(D as i32) / (params.stiffness * r_max.powi(D as i32 - 2))).sqrt()
-        };
+        let r_ref = if r_min.is_finite() { r_min } else { 0.0 };
+        let mass: Vec<f64> = stiff.iter().map(|k| k * r_ref * r_ref / params.stiffness).collect();
+        let dt = if radii.is_empty() { 0.0 } else { DT_FACTOR * r_ref / params.stiffness.sqrt() };
         let skin = SKIN_REL * if r_min.is_finite() { r_min } else { 0.0 };
         let list = NeighborList::build(&x, radii, skin);
         let n = x.len();
+        let wall_margin = WALL_MARGIN_REL * if r_min.is_finite() { r_min } else { 0.0 };
+        let wall_clear = Self::clear_of_walls(field, &x, radii, skin, wall_margin);
         Relaxation {
+            wall_clear,
+            fire_dt: dt,
+            fire_alpha: fire::ALPHA_START,
+            fire_positive: 0,
             x_at_build: x.clone(),
             x,
             v: vec![[0.0; D]; n],
@@ -124,10 +169,17 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             list,
             skin,
             rebuilds: 1,
-            wall_margin: WALL_MARGIN_REL * if r_min.is_finite() { r_min } else { 0.0 },
+            wall_margin,
+            exact_tail: EXACT_TAIL_STEPS,
             exact_walls: true,
             steps_done: 0,
         }
+    }
+
+    /// Which particles cannot reach the wall while they stay within half the skin of `x`
+    /// (the distance field is 1-Lipschitz; `margin` covers its approximation error).
+    fn clear_of_walls(field: &F, x: &[[f64; D]], radii: &[f64], skin: f64, margin: f64) -> Vec<bool> {
+        x.par_iter().zip(radii).map(|(p, &r)| field.sdf(p).0 - r > 0.5 * skin + margin).collect()
     }
 
     /// Time step.
@@ -184,7 +236,9 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
 
     /// One step: forces (Eq. 7), damped accelerations (Eq. 8), advance, boundary (Eq. 9).
     pub fn step(&mut self) {
-        self.exact_walls = self.steps_done % EXACT_WALL_EVERY == 0;
+        // the fast field (exact near mesh surfaces, where its corner triangles are the
+        // closest ones); the exact search only in the tail of a run
+        self.exact_walls = false;
         self.steps_done += 1;
         self.step_inner();
     }
@@ -196,56 +250,95 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         self.step_inner();
     }
 
-    fn step_inner(&mut self) {
-        let dt = self.dt;
-        let lambda = self.params.damping;
-        let e = self.params.restitution;
-        let this = &*self;
-        let updated: Vec<([f64; D], [f64; D])> = (0..this.x.len())
+    /// Eq. 7: the elastic force on every particle and whether it touches another.
+    fn forces(&self) -> Vec<([f64; D], bool)> {
+        (0..self.x.len())
             .into_par_iter()
             .map(|i| {
-                let xi = this.x[i];
-                let ri = this.radii[i];
+                let xi = self.x[i];
+                let ri = self.radii[i];
                 let mut f = [0.0; D];
                 let mut touching = false;
-                for &j in this.list.neighbors(i) {
+                for &j in self.list.neighbors(i) {
                     let j = j as usize;
-                    let dij = sub(&this.x[j], &xi);
+                    let dij = sub(&self.x[j], &xi);
                     let d = norm(&dij);
-                    let pen = ri + this.radii[j] - d;
+                    let pen = ri + self.radii[j] - d;
                     if pen > 0.0 && d > 0.0 {
                         touching = true;
-                        let k = this.pair_k(i, j);
+                        let k = self.pair_k(i, j);
                         f = axpy(&f, -k * pen / d, &dij);
                     }
                 }
-                // no free flight: a particle that touches nothing stops
-                let mut v = if touching || !this.params.stop_free { this.v[i] } else { [0.0; D] };
-                for a in 0..D {
-                    let acc = f[a] / this.mass[i];
-                    let s = acc * (v[a] + 0.5 * acc * dt);
-                    let damped = acc * (1.0 - lambda * s.signum() * (s != 0.0) as i32 as f64);
-                    v[a] += damped * dt;
-                }
-                let mut x = axpy(&xi, dt, &v);
-                let (mut sd, mut g) = this.field.sdf(&x);
-                if this.exact_walls && sd < ri + this.wall_margin {
-                    // near the wall: the exact distance (meshes: closest triangle)
-                    (sd, g) = this.field.sdf_within(&x, ri);
-                }
-                if sd < ri {
-                    x = axpy(&x, ri - sd, &g);
-                    let vn = dot(&v, &g);
-                    if vn < 0.0 {
-                        v = axpy(&v, -2.0 * vn, &g);
+                (f, touching)
+            })
+            .collect()
+    }
+
+    /// Eq. 9 for particle `i` at the new position `x` with velocity `v`. At an edge or a
+    /// corner one move along the gradient can leave the sphere across the other wall, so
+    /// the correction is repeated (up to [`WALL_PROJECTIONS`] times).
+    #[inline]
+    fn wall(&self, i: usize, x: &mut [f64; D], v: &mut [f64; D]) {
+        if self.wall_clear[i] {
+            return;
+        }
+        let ri = self.radii[i];
+        for _ in 0..WALL_PROJECTIONS {
+            let (mut sd, mut g) = self.field.sdf_capped(x, ri + self.wall_margin);
+            if self.exact_walls && sd < ri + self.wall_margin {
+                // near the wall: the exact distance (meshes: closest triangle)
+                (sd, g) = self.field.sdf_within(x, ri);
+            }
+            if sd >= ri {
+                return;
+            }
+            *x = axpy(x, ri - sd, &g);
+            let vn = dot(v, &g);
+            if vn < 0.0 {
+                match self.params.integrator {
+                    Integrator::Paper => {
+                        *v = axpy(v, -2.0 * vn, &g);
                         for c in v.iter_mut() {
-                            *c *= e;
+                            *c *= self.params.restitution;
                         }
                     }
+                    // a minimiser slides along the wall: the outward part of the velocity
+                    // goes (a reflection would turn the power negative at every wall
+                    // contact and make FIRE restart at each step)
+                    Integrator::Fire => *v = axpy(v, -vn, &g),
                 }
-                (x, v)
-            })
-            .collect();
+            }
+        }
+    }
+
+    fn step_inner(&mut self) {
+        let forces = self.forces();
+        let updated: Vec<([f64; D], [f64; D])> = match self.params.integrator {
+            Integrator::Paper => {
+                let dt = self.dt;
+                let lambda = self.params.damping;
+                let this = &*self;
+                forces
+                    .par_iter()
+                    .enumerate()
+                    .map(|(i, &(f, touching))| {
+                        // no free flight: a particle that touches nothing stops
+                        let mut v = if touching || !this.params.stop_free { this.v[i] } else { [0.0; D] };
+                        for a in 0..D {
+                            let acc = f[a] / this.mass[i];
+                            let s = acc * (v[a] + 0.5 * acc * dt);
+                            let damped = acc * (1.0 - lambda * s.signum() * (s != 0.0) as i32 as f64);
+                            v[a] += damped * dt;
+                        }
+                        let mut x = axpy(&this.x[i], dt, &v);
+                        this.wall(i, &mut x, &mut v);
+                        (x, v)
+                    })
+                    .collect()
+            }
+            Integrator::Fire => self.fire_update(&forces),
+        };
         for (i, (x, v)) in updated.into_iter().enumerate() {
             self.x[i] = x;
             self.v[i] = v;
@@ -256,8 +349,56 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         if moved {
             self.list = NeighborList::build(&self.x, self.radii, self.skin);
             self.x_at_build.clone_from(&self.x);
+            self.wall_clear = Self::clear_of_walls(self.field, &self.x, self.radii, self.skin, self.wall_margin);
             self.rebuilds += 1;
         }
+    }
+
+    /// One FIRE step (semi-implicit Euler): new positions and velocities.
+    fn fire_update(&mut self, forces: &[([f64; D], bool)]) -> Vec<([f64; D], [f64; D])> {
+        use fire::*;
+        // sums in index order, so that they do not depend on the number of threads
+        let terms: Vec<f64> = forces.par_iter().zip(&self.v).map(|((f, _), v)| dot(f, v)).collect();
+        let power: f64 = terms.iter().sum();
+        let restart = power <= 0.0;
+        if restart {
+            self.fire_positive = 0;
+            self.fire_dt = (self.fire_dt * F_DEC).max(DT_MIN_REL * self.dt);
+            self.fire_alpha = ALPHA_START;
+        } else {
+            self.fire_positive += 1;
+            if self.fire_positive > N_DELAY {
+                self.fire_dt = (self.fire_dt * F_INC).min(DT_MAX_REL * self.dt);
+                self.fire_alpha *= F_ALPHA;
+            }
+        }
+        let (dt, alpha) = (self.fire_dt, self.fire_alpha);
+        let this = &*self;
+        // kick
+        let kicked: Vec<([f64; D], [f64; D])> = forces
+            .par_iter()
+            .enumerate()
+            .map(|(i, (f, _))| {
+                let a: [f64; D] = std::array::from_fn(|k| f[k] / this.mass[i]);
+                let v0 = if restart { [0.0; D] } else { this.v[i] };
+                (axpy(&v0, dt, &a), a)
+            })
+            .collect();
+        let (vv, aa) = kicked.iter().fold((0.0, 0.0), |s, (v, a)| (s.0 + dot(v, v), s.1 + dot(a, a)));
+        let mix = if aa > 0.0 { alpha * (vv / aa).sqrt() } else { 0.0 };
+        // mix, drift, walls
+        kicked
+            .par_iter()
+            .enumerate()
+            .map(|(i, (v, a))| {
+                let mut v: [f64; D] = std::array::from_fn(|k| (1.0 - alpha) * v[k] + mix * a[k]);
+                // FIRE 2.0: on a restart, half a step back along the old velocity
+                let x0 = if restart { axpy(&this.x[i], -0.5 * dt, &this.v[i]) } else { this.x[i] };
+                let mut x = axpy(&x0, dt, &v);
+                this.wall(i, &mut x, &mut v);
+                (x, v)
+            })
+            .collect()
     }
 
     /// Run up to `params.steps` steps, stopping early when overlaps are resolved or when
@@ -281,10 +422,10 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         // a last few steps with exact walls, so that nothing is left across a wall that the
         // fast field misjudged
         if steps > 0 {
-            for _ in 0..EXACT_TAIL_STEPS {
+            for _ in 0..self.exact_tail {
                 self.step_exact();
             }
-            steps += EXACT_TAIL_STEPS;
+            steps += self.exact_tail;
         }
         st.steps = steps;
         st.neighbor_rebuilds = self.rebuilds;

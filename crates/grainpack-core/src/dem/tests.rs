@@ -7,7 +7,7 @@ use crate::progress::NoProgress;
 use crate::xps::field::Field3;
 
 fn params(steps: u32) -> DemParams {
-    DemParams { steps, stiffness: 1.0, damping: 0.2, restitution: 0.5, stop_overlap: 1e-9, stop_free: true }
+    DemParams { steps, stiffness: 1.0, damping: 0.2, restitution: 0.5, stop_overlap: 1e-9, stop_free: true, integrator: Integrator::Paper }
 }
 
 /// A cluster of strongly overlapping spheres in a box with room to spare.
@@ -84,4 +84,88 @@ fn two_dimensional_relaxation_works_too() {
     let mut relax = Relaxation::new(x, &r, &f, params(20_000));
     let st = relax.run(&NoProgress);
     assert!(st.max_overlap_end < 1e-9);
+}
+
+/// `n` random spheres (radii 0.02-0.04) in the unit box up to solid fraction `phi`.
+fn random_box_packing(phi: f64, seed: u64) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let mut s = seed;
+    let mut next = || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut x, mut r, mut vol) = (Vec::new(), Vec::new(), 0.0);
+    while vol < phi {
+        let ri = 0.02 + 0.02 * next();
+        x.push([ri + (1.0 - 2.0 * ri) * next(), ri + (1.0 - 2.0 * ri) * next(), ri + (1.0 - 2.0 * ri) * next()]);
+        r.push(ri);
+        vol += 4.0 / 3.0 * std::f64::consts::PI * ri * ri * ri;
+    }
+    (x, r)
+}
+
+fn with(integrator: Integrator, steps: u32) -> DemParams {
+    DemParams { integrator, ..params(steps) }
+}
+
+#[test]
+fn fire_resolves_overlaps_and_keeps_spheres_inside() {
+    let ball = Sphere3::new([0.5; 3], 0.5).unwrap();
+    let f = Field3(&ball);
+    let (x, r) = cluster(300);
+    let x: Vec<[f64; 3]> = x.iter().map(|p| [p[0] * 1.5 - 0.25, p[1] * 1.5 - 0.25, p[2] * 1.5 - 0.25]).collect();
+    let mut relax = Relaxation::new(x, &r, &f, with(Integrator::Fire, 1));
+    let e0 = relax.energy();
+    for _ in 0..1500 {
+        relax.step();
+        for (p, &ri) in relax.x.iter().zip(&r) {
+            assert!(ball.signed_distance(*p) >= ri * (1.0 - 1e-6) - 1e-12, "sphere left: d {} r {ri}", ball.signed_distance(*p));
+        }
+    }
+    assert!(relax.energy() < 1e-3 * e0, "energy {e0} -> {}", relax.energy());
+    // a loose cluster in a big box: every overlap goes
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let fb = Field3(&b);
+    let (x, r) = cluster(60);
+    let mut relax = Relaxation::new(x, &r, &fb, with(Integrator::Fire, 20_000));
+    let st = relax.run(&NoProgress);
+    assert!(st.max_overlap_end < 1e-9, "overlap left {}", st.max_overlap_end);
+    assert!(st.steps < 2000, "FIRE took {} steps", st.steps);
+}
+
+#[test]
+fn fire_compacts_a_crowded_box_faster_than_eq8() {
+    // random spheres at solid fraction 0.55 (below jamming): after the same number of
+    // steps FIRE leaves overlaps at least 100 times smaller than the paper's damping
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let f = Field3(&b);
+    let (x, r) = random_box_packing(0.55, 99);
+    let run = |integ| {
+        let mut relax = Relaxation::new(x.clone(), &r, &f, with(integ, 1));
+        for _ in 0..1000 {
+            relax.step();
+        }
+        relax.max_overlap()
+    };
+    let (fire, paper) = (run(Integrator::Fire), run(Integrator::Paper));
+    assert!(fire < 1e-2 * paper && fire < 1e-6, "FIRE {fire:e}, Eq. 8 {paper:e}");
+}
+
+#[test]
+fn relaxation_does_not_depend_on_the_thread_count() {
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let f = Field3(&b);
+    let (x, r) = random_box_packing(0.5, 7);
+    let run = |threads: usize, integ| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let mut relax = Relaxation::new(x.clone(), &r, &f, with(integ, 300));
+            relax.run(&NoProgress);
+            relax.x
+        })
+    };
+    for integ in [Integrator::Fire, Integrator::Paper] {
+        let one = run(1, integ);
+        let three = run(3, integ);
+        assert!(one.iter().zip(&three).all(|(a, b)| a.iter().zip(b).all(|(u, v)| u.to_bits() == v.to_bits())), "{integ:?}");
+    }
 }

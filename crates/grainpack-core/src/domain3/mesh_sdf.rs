@@ -599,6 +599,24 @@ impl Domain3 for MeshSdf {
     fn exact_within(&self, p: [f64; 3], reach: f64) -> (f64, [f64; 3]) {
         MeshSdf::exact_within(self, p, reach)
     }
+    fn distance_capped(&self, p: [f64; 3], cap: f64) -> (f64, [f64; 3]) {
+        // trilinear interpolation of a 1-Lipschitz field from exact corner values errs by
+        // at most the cell diagonal (< 2 h); corners beyond the band are at least `band`
+        // from the surface. So an interpolated value above `cap + 2 h`, with `cap + 2 h`
+        // inside the band, means the surface is farther than `cap`.
+        let margin = 2.0 * self.h;
+        let inside_grid = (0..3).all(|a| {
+            let x = (p[a] - self.origin[a]) / self.h;
+            x >= 0.0 && x < (self.n[a] - 1) as f64
+        });
+        if inside_grid && cap + margin <= self.stats.band {
+            let (d, g) = self.trilinear(p);
+            if d > cap + margin {
+                return (d, g);
+            }
+        }
+        self.distance_gradient(p)
+    }
     fn bounding_box(&self) -> ([f64; 3], [f64; 3]) {
         self.mesh.bounds_cached()
     }

@@ -56,6 +56,12 @@ pub trait Domain3: Send + Sync {
     fn exact_within(&self, p: [f64; 3], _reach: f64) -> (f64, [f64; 3]) {
         self.exact_distance_gradient(p)
     }
+    /// As [`Domain3::distance_gradient`] where the distance is below `cap`; beyond it, any
+    /// value above `cap` may come back (cheaper: meshes skip their closest-triangle search
+    /// far from the surface).
+    fn distance_capped(&self, p: [f64; 3], _cap: f64) -> (f64, [f64; 3]) {
+        self.distance_gradient(p)
+    }
     /// A box `(min, max)` that contains the whole domain.
     fn bounding_box(&self) -> ([f64; 3], [f64; 3]);
     /// Volume of the domain.

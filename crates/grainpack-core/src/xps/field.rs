@@ -26,6 +26,11 @@ pub trait Field<const D: usize>: Sync {
     fn sdf_within(&self, p: &[f64; D], _reach: f64) -> (f64, [f64; D]) {
         self.sdf_exact(p)
     }
+    /// As [`Field::sdf`] where the distance is below `cap`; beyond, any value above `cap`
+    /// (cheaper for meshes far from their surface).
+    fn sdf_capped(&self, p: &[f64; D], _cap: f64) -> (f64, [f64; D]) {
+        self.sdf(p)
+    }
     /// A box `(min, max)` that contains the container.
     fn bounds(&self) -> ([f64; D], [f64; D]);
     /// Area (2D) or volume (3D).
@@ -44,6 +49,9 @@ impl Field<3> for Field3<'_> {
     }
     fn sdf_within(&self, p: &[f64; 3], reach: f64) -> (f64, [f64; 3]) {
         self.0.exact_within(*p, reach)
+    }
+    fn sdf_capped(&self, p: &[f64; 3], cap: f64) -> (f64, [f64; 3]) {
+        self.0.distance_capped(*p, cap)
     }
     fn bounds(&self) -> ([f64; 3], [f64; 3]) {
         self.0.bounding_box()

@@ -42,13 +42,34 @@ pub struct Quotas<'a> {
     pub left: Vec<i64>,
 }
 
-/// Apply the filter; returns the accepted `(centre, radius)` in insertion order. With
+/// The candidates that may be inserted at all: radius within tolerance of the target and
+/// inside `[r_min, r_max]`, and the sphere inside the exact container (the expensive test
+/// for meshes, so it runs once per candidate, in parallel, before [`select`]).
+pub fn admissible<const D: usize, F: Field<D>>(cands: Vec<Candidate<D>>, rule: &InsertionRule, field: &F) -> Vec<Candidate<D>> {
+    use rayon::prelude::*;
+    let eps = 1e-9 * rule.r_min;
+    cands
+        .into_par_iter()
+        .filter(|c| {
+            if (c.r / c.target - 1.0).abs() >= rule.radius_tolerance {
+                return false;
+            }
+            let r = c.r.min(c.target);
+            if r < rule.r_min - eps || r > rule.r_max + eps {
+                return false;
+            }
+            field.sdf_within(&c.p, r).0 >= r * (1.0 - rule.containment_slack)
+        })
+        .collect()
+}
+
+/// Apply the filter to candidates that passed [`admissible`]; returns the accepted
+/// `(centre, radius)` in insertion order. With
 /// `quotas`, a candidate whose bin has used its quota is skipped (so that the largest
 /// spheres, which come first, do not take the room the distribution gives smaller ones).
-pub fn select<const D: usize, F: Field<D>>(
+pub fn select<const D: usize>(
     cands: &mut [Candidate<D>],
     rule: &InsertionRule,
-    field: &F,
     mut quotas: Option<Quotas<'_>>,
 ) -> Vec<([f64; D], f64)> {
     cands.sort_by(|a, b| b.r.total_cmp(&a.r).then(a.id.cmp(&b.id)));
@@ -68,9 +89,6 @@ pub fn select<const D: usize, F: Field<D>>(
             if q.left[(q.bin)(r)] <= 0 {
                 continue;
             }
-        }
-        if field.sdf_within(&c.p, r).0 < r * (1.0 - rule.containment_slack) {
-            continue;
         }
         let allowed = rule.overlap_tolerance * r;
         let mut ok = true;

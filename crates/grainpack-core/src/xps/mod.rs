@@ -50,8 +50,10 @@ use sphere_index::SphereIndex;
 use std::time::Instant;
 use vector::{ball_measure, norm, sub};
 
-/// Rounds in a row without an insertion after which the packing stops.
+/// Rounds in a row that add (almost) nothing after which the packing stops.
 pub const STALL_ROUNDS: u32 = 3;
+/// A round "adds almost nothing" when the count grows by less than this share.
+pub const STALL_GROWTH: f64 = 1e-3;
 /// Largest overlap, relative to `r_i + r_j`, that the final clean-up leaves in place.
 pub const FINAL_OVERLAP_MAX: f64 = 1e-4;
 /// The relaxation after each round stops once every overlap is below this (relative to
@@ -63,25 +65,39 @@ pub const FINAL_PASSES: u32 = 4;
 pub const FINAL_REMOVE_ABOVE: f64 = 2e-3;
 /// Relaxation stops once every overlap is below this (relative to `r_i + r_j`).
 pub const RELAX_STOP_OVERLAP: f64 = 1e-6;
-/// A relaxation that ends with an overlap above this (relative to `r_i + r_j`) found the
-/// packing jammed: the round is undone and `ξ` halved for the next rounds.
-pub const JAMMED_OVERLAP: f64 = 5e-3;
-/// Largest growth of the sphere count in one round (relaxation on; after the first).
-pub const GROWTH_START: f64 = 0.25;
+/// After a round's relaxation, a pair still overlapping by more than this (relative to
+/// `r_i + r_j`) is stuck: its newer sphere is withdrawn (grainpack's addition: the paper
+/// keeps every insertion, and a sphere pushed into a full cage would stay overlapped).
+pub const WITHDRAW_ABOVE: f64 = 5e-3;
+/// Withdraw-and-relax passes after a round's relaxation.
+pub const WITHDRAW_PASSES: u32 = 2;
+/// When a round withdraws more than this share of what it inserted, the packing is near
+/// jamming: the growth cap is halved (and once it is at [`GROWTH_MIN`], `ξ`).
+pub const WITHDRAW_SHARE_MAX: f64 = 0.5;
+/// Smallest growth cap before `ξ` itself is halved.
+pub const GROWTH_MIN: f64 = 0.01;
+/// Growth cap factor after a round whose insertions stuck.
+pub const GROWTH_RECOVERY: f64 = 1.25;
 /// With relaxation, the first round inserts at most this share of the expected count
 /// (`0.64 measure / E[particle measure]`).
 pub const FIRST_ROUND_SHARE: f64 = 0.5;
-/// Smallest cap of a round, as a share of the expected count.
-pub const MIN_CAP_SHARE: f64 = 0.002;
-/// Smallest growth before `ξ` itself is halved.
-pub const GROWTH_MIN: f64 = 0.005;
-/// Growth factor after a round the relaxation resolved.
-pub const GROWTH_RECOVERY: f64 = 1.25;
+/// With relaxation, a round after the first adds at most this share of the spheres
+/// present (the growth cap's start and largest value): the relaxation has to make room for
+/// what a round inserts with overlap.
+pub const GROWTH_MAX: f64 = 0.25;
 /// Below this `ξ` insertion stops overlapping at all.
 pub const XI_MIN: f64 = 0.02;
+/// Rounds without overlap (and without relaxation) that refill the holes the final
+/// clean-up left.
+pub const REFILL_ROUNDS: u32 = 8;
 /// Containment slack of the exact check before an insertion, relative to the radius.
 pub const CONTAINMENT_SLACK: f64 = 1e-6;
 
+/// Automatic prototype cell (`grid = 0`), relative to the mean radius: about one sphere's
+/// room per cell, so that a round can insert as many spheres as the container holds.
+pub const PROTOTYPE_CELL_AUTO_REL: f64 = 2.0;
+/// Most prototype cells over the container's box with the automatic grid.
+pub const MAX_PROTOTYPE_CELLS: f64 = 4.0e6;
 /// Smallest prototype cell relative to the mean radius of the distribution.
 pub const PROTOTYPE_CELL_MIN_REL: f64 = 1.0;
 
@@ -96,7 +112,8 @@ fn psd_mean_radius(psd: &Psd) -> f64 {
 pub struct XpsParams {
     /// Most insertion rounds (Algorithm 3's "maximum insertion number").
     pub insertions: u32,
-    /// Prototype cells along the longest side of the container's box.
+    /// Prototype cells along the longest side of the container's box; 0: automatic, cells
+    /// of [`PROTOTYPE_CELL_AUTO_REL`] mean radii (at most [`MAX_PROTOTYPE_CELLS`] cells).
     pub grid: u32,
     /// `k` of Eq. 5.
     pub cooling_k: f64,
@@ -117,16 +134,18 @@ pub struct XpsStats {
     pub rounds: u32,
     pub prototypes: u64,
     pub converged: u64,
+    /// Spheres each round inserted (before withdrawals).
     pub inserted_per_round: Vec<u32>,
+    /// Spheres each round's relaxation left stuck and withdrew ([`WITHDRAW_ABOVE`]).
+    pub withdrawn_per_round: Vec<u32>,
     pub relax_steps: u64,
     pub relax_steps_per_round: Vec<u32>,
-    /// `ξ` in force after each round's relaxation.
+    /// `ξ` in force after each round.
     pub overlap_tolerance_per_round: Vec<f64>,
-    /// Growth cap in force after each round's relaxation.
-    pub growth_per_round: Vec<f64>,
+    /// Spheres the final clean-up removed.
     pub removed_overlapping: u32,
-    /// Rounds undone because their relaxation could not clear the overlaps.
-    pub rolled_back: u32,
+    /// Spheres the refill rounds after the clean-up inserted.
+    pub refilled: u32,
     pub max_overlap_before_cleanup: f64,
     pub time_prototypes_s: f64,
     pub time_insertion_s: f64,
@@ -146,9 +165,6 @@ pub struct XpsPacking<const D: usize> {
 
 /// Check parameters before any work.
 pub fn validate(p: &XpsParams) -> Result<(), CoreError> {
-    if p.grid < 1 {
-        return Err(CoreError::param("method.grid", "must be at least 1"));
-    }
     if !(p.cooling_k >= 0.0 && p.cooling_k.is_finite()) {
         return Err(CoreError::param("method.cooling_k", "must be a number >= 0"));
     }
@@ -175,6 +191,101 @@ pub fn validate(p: &XpsParams) -> Result<(), CoreError> {
     Ok(())
 }
 
+/// The state of one packing: the container, the prototype grid and the spheres so far.
+struct Run<'a, const D: usize, F: Field<D>> {
+    field: &'a F,
+    params: &'a XpsParams,
+    lo: [f64; D],
+    hi: [f64; D],
+    cell: f64,
+    n: [usize; D],
+    cells: Vec<u32>,
+    d_max: f64,
+    r_min: f64,
+    r_max: f64,
+    budget: Vec<f64>,
+    targets: targets::TargetSampler<'a>,
+    centers: Vec<[f64; D]>,
+    radii: Vec<f64>,
+    stats: XpsStats,
+}
+
+impl<const D: usize, F: Field<D>> Run<'_, D, F> {
+    fn cell_lo(&self, id: usize) -> [f64; D] {
+        let mut rest = id;
+        std::array::from_fn(|a| {
+            let c = rest % self.n[a];
+            rest /= self.n[a];
+            self.lo[a] + c as f64 * self.cell
+        })
+    }
+
+    /// One insertion (Algorithm 3 lines 4-19) with overlap `xi` (relative to the new
+    /// sphere's radius), at most `cap` spheres. Returns how many were inserted.
+    fn insert(&mut self, round: u32, xi: f64, cap: Option<u64>, rng: &mut Rng) -> usize {
+        // 1. prototypes (sequential draws, cell order)
+        let t0 = Instant::now();
+        let protos: Vec<Prototype<D>> = self
+            .cells
+            .iter()
+            .map(|&id| {
+                let c = self.cell_lo(id as usize);
+                let p: [f64; D] = std::array::from_fn(|a| c[a] + rng.random::<f64>() * self.cell);
+                let target = self.targets.sample(rng);
+                let offset_spacing = if round == 0 {
+                    let rho = self.params.oddf.0 + (self.params.oddf.1 - self.params.oddf.0) * rng.random::<f64>();
+                    Some(rho * self.d_max)
+                } else {
+                    None
+                };
+                Prototype { p, target, offset_spacing }
+            })
+            .collect();
+        // 2. walks (parallel, per prototype) against Ω ∪ spheres
+        let index = SphereIndex::<D>::build(self.lo, self.hi, self.r_min, self.r_max, &self.centers, &self.radii);
+        let ctx = WalkContext {
+            field: self.field,
+            index: &index,
+            cooling_k: self.params.cooling_k,
+            radius_tolerance: self.params.radius_tolerance,
+            overlap: xi,
+            budget: self.budget.clone(),
+        };
+        let mut cands: Vec<Candidate<D>> = protos
+            .par_iter()
+            .enumerate()
+            .filter_map(|(i, pr)| ctx.walk(pr).map(|(p, r)| Candidate { p, r, target: pr.target, id: i as u32 }))
+            .collect();
+        self.stats.prototypes += protos.len() as u64;
+        self.stats.converged += cands.len() as u64;
+        self.stats.time_prototypes_s += t0.elapsed().as_secs_f64();
+        // 3. insertion: the greedy count sets the round's total, the quotas its sizes
+        let t1 = Instant::now();
+        let rule = InsertionRule {
+            radius_tolerance: self.params.radius_tolerance,
+            overlap_tolerance: xi,
+            r_min: self.r_min,
+            r_max: self.r_max,
+            containment_slack: CONTAINMENT_SLACK,
+        };
+        let mut cands = insertion::admissible(std::mem::take(&mut cands), &rule, self.field);
+        let greedy = insertion::select(&mut cands, &rule, None).len() as u64;
+        let cap = cap.map_or(greedy, |c| c.min(greedy));
+        let targets = &self.targets;
+        let bin = |r: f64| targets.bin_of(r);
+        let accepted = match targets.quotas(targets.count() + cap) {
+            Some(left) => insertion::select(&mut cands, &rule, Some(insertion::Quotas { bin: &bin, left })),
+            None => insertion::select(&mut cands, &rule, None).into_iter().take(cap as usize).collect(),
+        };
+        for (c, r) in &accepted {
+            self.centers.push(*c);
+            self.radii.push(*r);
+        }
+        self.stats.time_insertion_s += t1.elapsed().as_secs_f64();
+        accepted.len()
+    }
+}
+
 /// Pack `field` with radii from `psd` (XProtoSphere, Algorithms 2 and 3).
 pub fn pack<const D: usize, F: Field<D>>(
     field: &F,
@@ -192,7 +303,13 @@ pub fn pack<const D: usize, F: Field<D>>(
     let (r_min, r_max) = (psd.r_min(), psd.r_max());
     // a prototype cell is never smaller than the mean radius: more prototypes than spheres
     // that fit only converge onto the same holes
-    let cell = (ext / params.grid as f64).max(PROTOTYPE_CELL_MIN_REL * psd_mean_radius(psd));
+    let mean_r = psd_mean_radius(psd);
+    let cell = if params.grid == 0 {
+        let volume: f64 = (0..D).map(|a| hi[a] - lo[a]).product();
+        (PROTOTYPE_CELL_AUTO_REL * mean_r).max((volume / MAX_PROTOTYPE_CELLS).powf(1.0 / D as f64))
+    } else {
+        (ext / params.grid as f64).max(PROTOTYPE_CELL_MIN_REL * mean_r)
+    };
     let n: [usize; D] = std::array::from_fn(|a| (((hi[a] - lo[a]) / cell).ceil() as usize).max(1));
     let total: usize = n.iter().product();
     // cells that can hold a prototype: the container reaches into them
@@ -222,106 +339,76 @@ pub fn pack<const D: usize, F: Field<D>>(
         return Err(CoreError::Domain("no prototype cell lies inside the container".into()));
     }
     let expected = (field.measure() * 0.64 / psd.mean_measure()).max(1.0) as u64;
-    let mut stats = XpsStats::default();
-    let mut centers: Vec<[f64; D]> = Vec::new();
-    let mut radii: Vec<f64> = Vec::new();
-    let budget = prototype::step_budget(params.cooling_k);
-    let mut targets = targets::TargetSampler::new(psd, true);
-    let rule = InsertionRule {
-        radius_tolerance: params.radius_tolerance,
-        overlap_tolerance: 0.0,
+    let mut run = Run {
+        field,
+        params,
+        lo,
+        hi,
+        cell,
+        n,
+        cells,
+        d_max,
         r_min,
         r_max,
-        containment_slack: CONTAINMENT_SLACK,
+        budget: prototype::step_budget(params.cooling_k),
+        targets: targets::TargetSampler::new(psd, true),
+        centers: Vec::new(),
+        radii: Vec::new(),
+        stats: XpsStats::default(),
     };
     let mut partial = false;
     let mut stall = 0;
-    // ξ in force: halved whenever a relaxation cannot clear the overlaps (near jamming)
-    let mut xi = params.overlap_tolerance;
-    let mut growth = GROWTH_START;
+    // ξ in force: halved whenever a round's relaxation leaves too many spheres stuck
+    let mut xi = if params.relax.is_some() { params.overlap_tolerance } else { 0.0 };
+    let mut growth = GROWTH_MAX;
     for round in 0..params.insertions {
         if progress.cancelled() {
             partial = true;
             break;
         }
-        // 1. prototypes (sequential draws, cell order)
-        let t0 = Instant::now();
-        let protos: Vec<Prototype<D>> = cells
-            .iter()
-            .map(|&id| {
-                let c = cell_lo(id as usize);
-                let p: [f64; D] = std::array::from_fn(|a| c[a] + rng.random::<f64>() * cell);
-                let target = targets.sample(rng);
-                let offset_spacing = if round == 0 {
-                    let rho = params.oddf.0 + (params.oddf.1 - params.oddf.0) * rng.random::<f64>();
-                    Some(rho * d_max)
-                } else {
-                    None
-                };
-                Prototype { p, target, offset_spacing }
-            })
-            .collect();
-        // 2. walks (parallel, per prototype) against Ω ∪ spheres
-        let index = SphereIndex::<D>::build(lo, hi, r_min, r_max, &centers, &radii);
-        let ctx = WalkContext {
-            field,
-            index: &index,
-            cooling_k: params.cooling_k,
-            radius_tolerance: params.radius_tolerance,
-            overlap: if params.relax.is_some() { xi } else { 0.0 },
-            budget: budget.clone(),
-        };
-        let cands: Vec<Candidate<D>> = protos
-            .par_iter()
-            .enumerate()
-            .filter_map(|(i, pr)| {
-                ctx.walk(pr).map(|(p, r)| Candidate { p, r, target: pr.target, id: i as u32 })
-            })
-            .collect();
-        stats.prototypes += protos.len() as u64;
-        stats.converged += cands.len() as u64;
-        stats.time_prototypes_s += t0.elapsed().as_secs_f64();
-        // 3. insertion
-        let t1 = Instant::now();
-        // two passes: the greedy count sets the round's total, the quotas its sizes
-        let mut cands = cands;
-        let rule = InsertionRule { overlap_tolerance: if params.relax.is_some() { xi } else { 0.0 }, ..rule };
-        let greedy = insertion::select(&mut cands, &rule, field, None).len() as u64;
-        let bin = |r: f64| targets.bin_of(r);
-        // a round may add at most `growth` times the spheres present (not the first round)
-        let cap = if params.relax.is_none() {
-            greedy
-        } else if centers.is_empty() {
-            greedy.min((FIRST_ROUND_SHARE * expected as f64).ceil() as u64)
-        } else {
-            greedy.min(((growth * centers.len() as f64).max(MIN_CAP_SHARE * expected as f64)).ceil() as u64)
-        };
-        let accepted = match targets.quotas(targets.count() + cap) {
-            Some(left) => insertion::select(&mut cands, &rule, field, Some(insertion::Quotas { bin: &bin, left })),
-            None => insertion::select(&mut cands, &rule, field, None).into_iter().take(cap as usize).collect(),
-        };
-        let before = centers.len();
-        let saved = if params.relax.is_some() { Some(centers.clone()) } else { None };
-        for (c, r) in &accepted {
-            centers.push(*c);
-            radii.push(*r);
-        }
-        stats.time_insertion_s += t1.elapsed().as_secs_f64();
-        stats.rounds = round + 1;
-        // 4. relaxation; a round it cannot resolve is undone
-        let mut kept = accepted.len();
-        if let (Some(dem), Some(saved)) = (&params.relax, saved) {
-            if !accepted.is_empty() && dem.steps > 0 {
+        let before = run.centers.len();
+        let cap = params.relax.is_some().then(|| {
+            if before == 0 {
+                (FIRST_ROUND_SHARE * expected as f64).ceil() as u64
+            } else {
+                (growth * before as f64).ceil() as u64
+            }
+        });
+        let inserted = run.insert(round, xi, cap, rng);
+        run.stats.rounds = round + 1;
+        run.stats.inserted_per_round.push(inserted as u32);
+        // 4. relaxation (Algorithm 2 lines 4-9); spheres it leaves stuck are withdrawn and
+        // the rest relaxed again
+        let mut withdrawn = 0;
+        if let Some(dem) = &params.relax {
+            if inserted > 0 && dem.steps > 0 && xi > 0.0 {
                 let t2 = Instant::now();
                 let round_dem = DemParams { stop_overlap: dem.stop_overlap.max(ROUND_STOP_OVERLAP), ..*dem };
-                let st = relax_all(&mut centers, &radii, field, &round_dem, progress);
-                stats.relax_steps += st.steps as u64;
-                stats.relax_steps_per_round.push(st.steps);
-                if st.max_overlap_end > JAMMED_OVERLAP && !progress.cancelled() {
-                    centers = saved;
-                    radii.truncate(before);
-                    kept = 0;
-                    stats.rolled_back += 1;
+                let mut steps = 0;
+                let mut st = relax_all(&mut run.centers, &run.radii, field, &round_dem, progress);
+                steps += st.steps;
+                for _ in 0..WITHDRAW_PASSES {
+                    if st.max_overlap_end <= WITHDRAW_ABOVE || progress.cancelled() {
+                        break;
+                    }
+                    let (c2, r2, w, _) = remove_overlapping(
+                        std::mem::take(&mut run.centers),
+                        std::mem::take(&mut run.radii),
+                        WITHDRAW_ABOVE,
+                        RemovalPolicy::Newest { from: before },
+                    );
+                    run.centers = c2;
+                    run.radii = r2;
+                    withdrawn += w as usize;
+                    if w == 0 {
+                        break;
+                    }
+                    st = relax_all(&mut run.centers, &run.radii, field, &round_dem, progress);
+                    steps += st.steps;
+                }
+                run.stats.relax_steps += steps as u64;
+                run.stats.relax_steps_per_round.push(steps);
+                if withdrawn as f64 > WITHDRAW_SHARE_MAX * inserted as f64 {
                     growth *= 0.5;
                     if growth < GROWTH_MIN {
                         growth = GROWTH_MIN;
@@ -331,17 +418,17 @@ pub fn pack<const D: usize, F: Field<D>>(
                         }
                     }
                 } else {
-                    growth = (growth * GROWTH_RECOVERY).min(GROWTH_START);
+                    growth = (growth * GROWTH_RECOVERY).min(GROWTH_MAX);
                 }
-                stats.overlap_tolerance_per_round.push(xi);
-                stats.growth_per_round.push(growth);
-                stats.time_relax_s += t2.elapsed().as_secs_f64();
+                run.stats.time_relax_s += t2.elapsed().as_secs_f64();
             }
         }
-        targets.record(&radii[before..]);
-        stats.inserted_per_round.push(kept as u32);
-        progress.update("xprotosphere", centers.len() as u64, expected);
-        if kept == 0 && (accepted.is_empty() || (xi == 0.0 && growth <= GROWTH_MIN)) {
+        run.stats.withdrawn_per_round.push(withdrawn as u32);
+        run.stats.overlap_tolerance_per_round.push(xi);
+        run.targets.recount(&run.radii);
+        progress.update("xprotosphere", run.centers.len() as u64, expected);
+        let grown = run.centers.len() as f64 - before as f64;
+        if grown < (STALL_GROWTH * before as f64).max(1.0) {
             stall += 1;
             if stall >= STALL_ROUNDS {
                 break;
@@ -353,30 +440,53 @@ pub fn pack<const D: usize, F: Field<D>>(
     // final relaxation; where it cannot clear the overlaps (a jammed packing), the spheres
     // of the worst pairs go and it relaxes again, a few times, before the strict clean-up
     if let Some(dem) = &params.relax {
-        if !partial && !centers.is_empty() && dem.steps > 0 {
+        if !partial && !run.centers.is_empty() && dem.steps > 0 {
             let t2 = Instant::now();
             for pass in 0..FINAL_PASSES {
-                let mut r = Relaxation::new(std::mem::take(&mut centers), &radii, field, *dem);
+                let mut r = Relaxation::new(std::mem::take(&mut run.centers), &run.radii, field, *dem);
                 let st = r.run(progress);
-                centers = r.x;
-                stats.relax_steps += st.steps as u64;
-                stats.energy_start_last = st.energy_start;
-                stats.energy_end_last = st.energy_end;
+                run.centers = r.x;
+                run.stats.relax_steps += st.steps as u64;
+                run.stats.energy_start_last = st.energy_start;
+                run.stats.energy_end_last = st.energy_end;
                 if st.max_overlap_end <= FINAL_OVERLAP_MAX || pass + 1 == FINAL_PASSES || progress.cancelled() {
                     break;
                 }
-                let (c2, r2, removed, _) = remove_overlapping(std::mem::take(&mut centers), std::mem::take(&mut radii), FINAL_REMOVE_ABOVE);
-                centers = c2;
-                radii = r2;
-                stats.removed_overlapping += removed;
+                let (c2, r2, removed, _) = remove_overlapping(
+                    std::mem::take(&mut run.centers),
+                    std::mem::take(&mut run.radii),
+                    FINAL_REMOVE_ABOVE,
+                    Smaller,
+                );
+                run.centers = c2;
+                run.radii = r2;
+                run.stats.removed_overlapping += removed;
             }
-            stats.time_relax_s += t2.elapsed().as_secs_f64();
+            run.stats.time_relax_s += t2.elapsed().as_secs_f64();
         }
     }
-    let (c2, r2, removed, worst) = remove_overlapping(centers, radii, FINAL_OVERLAP_MAX);
-    stats.removed_overlapping += removed;
-    stats.max_overlap_before_cleanup = worst;
-    Ok(XpsPacking { centers: c2, radii: r2, partial, stats })
+    let (c2, r2, removed, worst) = remove_overlapping(run.centers, run.radii, FINAL_OVERLAP_MAX, Smaller);
+    run.centers = c2;
+    run.radii = r2;
+    run.stats.removed_overlapping += removed;
+    run.stats.max_overlap_before_cleanup = worst;
+    // refill the holes the clean-up left, without overlap (nothing to relax)
+    if params.relax.is_some() && run.stats.removed_overlapping > 0 && !partial {
+        run.targets.recount(&run.radii);
+        for k in 0..REFILL_ROUNDS {
+            if progress.cancelled() {
+                partial = true;
+                break;
+            }
+            let added = run.insert(params.insertions + k, 0.0, None, rng);
+            run.stats.refilled += added as u32;
+            run.targets.recount(&run.radii);
+            if (added as f64) < (STALL_GROWTH * run.centers.len() as f64).max(1.0) {
+                break;
+            }
+        }
+    }
+    Ok(XpsPacking { centers: run.centers, radii: run.radii, partial, stats: run.stats })
 }
 
 fn relax_all<const D: usize, F: Field<D>>(
@@ -387,18 +497,33 @@ fn relax_all<const D: usize, F: Field<D>>(
     progress: &dyn Progress,
 ) -> crate::dem::RelaxStats {
     let mut r = Relaxation::new(std::mem::take(centers), radii, field, *dem);
+    // a round's relaxation keeps to the fast field (exact near the surface); the final one
+    // ends with exact walls
+    r.exact_tail = 0;
     let st = r.run(progress);
     *centers = r.x;
     st
 }
 
-/// Remove the smaller sphere of every pair overlapping by more than `max_rel` (relative to
-/// `r_i + r_j`), largest overlaps first. Returns the kept spheres (in their original order),
-/// the number removed and the largest overlap found.
+/// Which sphere of an overlapping pair [`remove_overlapping`] removes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RemovalPolicy {
+    /// The smaller (ties: the later one).
+    Smaller,
+    /// The later one in the list (the one inserted last), only if its index is at least
+    /// `from`: pairs of older spheres stay.
+    Newest { from: usize },
+}
+use RemovalPolicy::Smaller;
+
+/// Remove one sphere of every pair overlapping by more than `max_rel` (relative to
+/// `r_i + r_j`), largest overlaps first, chosen by `policy`. Returns the kept spheres (in
+/// their original order), the number removed and the largest overlap found.
 pub fn remove_overlapping<const D: usize>(
     centers: Vec<[f64; D]>,
     radii: Vec<f64>,
     max_rel: f64,
+    policy: RemovalPolicy,
 ) -> (Vec<[f64; D]>, Vec<f64>, u32, f64) {
     if centers.is_empty() {
         return (centers, radii, 0, 0.0);
@@ -426,7 +551,12 @@ pub fn remove_overlapping<const D: usize>(
         if gone[i] || gone[j] {
             continue;
         }
-        let k = if radii[i] < radii[j] || (radii[i] == radii[j] && i > j) { i } else { j };
+        let k = match policy {
+            Smaller if radii[i] < radii[j] || (radii[i] == radii[j] && i > j) => i,
+            Smaller => j,
+            RemovalPolicy::Newest { from } if i.max(j) >= from => i.max(j),
+            RemovalPolicy::Newest { .. } => continue,
+        };
         gone[k] = true;
         removed += 1;
     }

@@ -84,7 +84,9 @@ impl<const D: usize, F: Field<D>> WalkContext<'_, D, F> {
     /// Distance from `p` to `Ω ∪ spheres` and its gradient, searched up to `reach`.
     #[inline]
     pub fn distance(&self, p: &[f64; D], reach: f64, offset: Option<f64>, shrink: f64) -> (f64, [f64; D]) {
-        let (mut d, mut g) = self.field.sdf(p);
+        // beyond the search reach the distance is capped anyway (the offset field of the
+        // first round needs the distance itself)
+        let (mut d, mut g) = if offset.is_some() { self.field.sdf(p) } else { self.field.sdf_capped(p, reach) };
         if let Some(s) = offset {
             (d, g) = offset_distance(d, g, s);
         }

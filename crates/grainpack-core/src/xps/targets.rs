@@ -106,6 +106,12 @@ impl<'a> TargetSampler<'a> {
             .collect();
     }
 
+    /// Count the spheres `radii` afresh (after spheres were removed) and re-weight.
+    pub fn recount(&mut self, radii: &[f64]) {
+        self.counts.iter_mut().for_each(|c| *c = 0);
+        self.record(radii);
+    }
+
     /// Draw one target radius (two uniforms).
     pub fn sample(&self, rng: &mut Rng) -> f64 {
         let u1: f64 = rng.random::<f64>();

@@ -2,7 +2,7 @@
 //! whole packings in 2D and 3D (no overlap, containment, determinism).
 
 use super::field::{DiscreteField2, Field, Field3};
-use super::insertion::{select, Candidate, InsertionRule};
+use super::insertion::{admissible, select, Candidate, InsertionRule};
 use super::prototype::{offset_distance, step_budget, Prototype, WalkContext};
 use super::sphere_index::SphereIndex;
 use super::*;
@@ -32,6 +32,7 @@ fn params(relax: bool) -> XpsParams {
             restitution: 0.5,
             stop_overlap: RELAX_STOP_OVERLAP,
             stop_free: true,
+            integrator: crate::dem::Integrator::Fire,
         }),
     }
 }
@@ -98,11 +99,13 @@ fn insertion_filter_sorts_and_rejects() {
         c([0.95, 0.5, 0.5], 0.10, 0.10, 4), // outside the box
     ];
     let rule = InsertionRule { radius_tolerance: 0.01, overlap_tolerance: 0.0, r_min: 0.05, r_max: 0.2, containment_slack: 1e-6 };
-    let got = select(&mut cands, &rule, &field, None);
+    let mut cands = admissible(cands, &rule, &field);
+    assert_eq!(cands.len(), 3, "off target and outside go first");
+    let got = select(&mut cands, &rule, None);
     assert_eq!(got.len(), 1, "{got:?}"); // 0 touches 1 at gap 0.05? no: |0.3-0.5| = 0.2 < 0.25
     assert!((got[0].1 - 0.15).abs() < 1e-15);
     let rule = InsertionRule { overlap_tolerance: 0.6, ..rule };
-    let got = select(&mut cands, &rule, &field, None);
+    let got = select(&mut cands, &rule, None);
     let radii: Vec<f64> = got.iter().map(|g| g.1).collect();
     assert_eq!(radii, vec![0.15, 0.10, 0.10]);
 }

@@ -1,5 +1,6 @@
 //! The `[method]` table: which packer and its parameters.
 
+use grainpack_core::dem::Integrator;
 use super::error::Problems;
 use super::reader::{describe, unknown_name, Section};
 use grainpack_core::pack2d::{AfParams, Densify, Ranking, Variant};
@@ -59,8 +60,9 @@ const XPS_KEYS: [&str; 8] =
 pub struct XpsSpec {
     /// Most insertion rounds, Algorithm 3's "maximum insertion number" (default 200).
     pub insertions: u32,
-    /// Prototype grid cells along the domain's longest side (default 64).
-    pub grid: u32,
+    /// Prototype grid cells along the domain's longest side; `None` (default): cells of
+    /// two mean radii (see `grainpack_core::xps::PROTOTYPE_CELL_AUTO_REL`).
+    pub grid: Option<u32>,
     /// Cooling constant of the radius schedule (default 0.01).
     pub cooling_k: f64,
     /// Relative tolerance on a prototype's radius against its target (default 0.01).
@@ -98,19 +100,22 @@ pub struct RelaxSpec {
     pub damping: f64,
     /// Restitution `e` of the wall correction of Eq. 9, in [0, 1] (default 0.5).
     pub restitution: f64,
+    /// `"fire"` (default: FIRE minimisation with the same forces and walls) or `"paper"`
+    /// (Eq. 8's sign-based damping at a fixed step).
+    pub integrator: Integrator,
 }
 
 impl Default for XpsSpec {
     fn default() -> Self {
         XpsSpec {
             insertions: 200,
-            grid: 64,
+            grid: None,
             cooling_k: 0.01,
             radius_tolerance: 0.01,
             overlap_tolerance: 0.5,
             oddf: Oddf { min: 0.04, max: 0.2 },
             sdf_resolution: None,
-            relax: RelaxSpec { steps: 1000, stiffness: None, damping: 0.2, restitution: 0.5 },
+            relax: RelaxSpec { steps: 1000, stiffness: None, damping: 0.2, restitution: 0.5, integrator: Integrator::Fire },
             contact_tolerance: grainpack_core::tolerance::METRIC_CONTACT_REL,
         }
     }
@@ -326,7 +331,7 @@ fn parse_xps(s: &mut Section<'_>, p: &mut Problems) -> Option<XpsSpec> {
         x.insertions = n as u32;
     }
     if let Some(n) = s.int(p, "grid", 2, u32::MAX as i64) {
-        x.grid = n as u32;
+        x.grid = Some(n as u32);
     }
     if let Some(v) = positive(s, p, "cooling_k") {
         x.cooling_k = v;
@@ -371,6 +376,13 @@ fn parse_xps(s: &mut Section<'_>, p: &mut Problems) -> Option<XpsSpec> {
         }
         if let Some(v) = fraction(&mut r, p, "restitution", true) {
             x.relax.restitution = v;
+        }
+        if let Some(name) = r.str(p, "integrator") {
+            match name {
+                "fire" => x.relax.integrator = Integrator::Fire,
+                "paper" => x.relax.integrator = Integrator::Paper,
+                other => p.push(r.key("integrator"), unknown_name("relaxation integrator", other, &["fire", "paper"])),
+            }
         }
         r.finish(p);
     }

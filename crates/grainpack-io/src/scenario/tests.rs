@@ -118,7 +118,7 @@ fn shared_scenarios_carry_their_values() {
     let x = xps(&bunny);
     assert_eq!(x.overlap_tolerance, 0.6);
     assert_eq!(x.relax.steps, 1000);
-    assert_eq!((x.insertions, x.grid, x.oddf), (200, 64, Oddf { min: 0.04, max: 0.2 }));
+    assert_eq!((x.insertions, x.grid, x.oddf), (200, None, Oddf { min: 0.04, max: 0.2 }));
 
     let bunny2d = load("xps-bunny-2d.toml");
     assert_eq!(bunny2d.dimension, 2);
