@@ -280,7 +280,9 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     /// the correction is repeated (up to [`WALL_PROJECTIONS`] times).
     #[inline]
     fn wall(&self, i: usize, x: &mut [f64; D], v: &mut [f64; D]) {
-        if self.wall_clear[i] {
+        // clear of the wall while within half the skin of the list's position (a fast
+        // particle may have left that ball within this step)
+        if self.wall_clear[i] && norm(&sub(x, &self.x_at_build[i])) <= 0.5 * self.skin {
             return;
         }
         let ri = self.radii[i];
