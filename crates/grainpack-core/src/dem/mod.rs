@@ -422,8 +422,8 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             }
         }
         // a last few steps with exact walls, so that nothing is left across a wall that the
-        // fast field misjudged
-        if steps > 0 {
+        // fast field misjudged (also after no step: the spheres may come from an earlier run)
+        if !self.x.is_empty() {
             for _ in 0..self.exact_tail {
                 self.step_exact();
             }

@@ -497,9 +497,6 @@ fn relax_all<const D: usize, F: Field<D>>(
     progress: &dyn Progress,
 ) -> crate::dem::RelaxStats {
     let mut r = Relaxation::new(std::mem::take(centers), radii, field, *dem);
-    // a round's relaxation keeps to the fast field (exact near the surface); the final one
-    // ends with exact walls
-    r.exact_tail = 0;
     let st = r.run(progress);
     *centers = r.x;
     st
