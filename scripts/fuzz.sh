@@ -5,7 +5,7 @@
 #   scripts/fuzz.sh --all SECONDS      every target for SECONDS each (also: no arguments)
 #   scripts/fuzz.sh --list             the targets
 #
-# Targets: scenario geojson wkt svg image raw (fuzz/fuzz_targets/). Seed corpora are built
+# Targets: scenario geojson wkt svg image raw mesh (fuzz/fuzz_targets/). Seed corpora are built
 # at run time under fuzz/corpus/ (git-ignored) from generated inputs and ../shared when it
 # is there. A crash leaves its input in fuzz/artifacts/TARGET/ and makes the script exit 1;
 # reproduce with `RUSTC_BOOTSTRAP=1 cargo fuzz run -s none TARGET fuzz/artifacts/TARGET/crash-...`.
@@ -18,7 +18,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-TARGETS=(scenario geojson wkt svg image raw)
+TARGETS=(scenario geojson wkt svg image raw mesh)
 SECONDS_EACH=60
 SELECTED=()
 case "${1:-}" in

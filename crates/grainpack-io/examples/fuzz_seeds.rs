@@ -1,6 +1,7 @@
 //! Writes the seed corpora of the fuzz targets into `CORPUS_DIR/TARGET/`: small generated
 //! inputs of every format, plus what `SHARED_DIR` (../shared) holds when it is there
-//! (scenarios, GeoJSON silhouettes, 48x48 tiles of the Berea slices). Nothing of it is
+//! (scenarios, GeoJSON silhouettes, 48x48 tiles of the Berea slices, the meshes of at most
+//! 200 KiB). Nothing of it is
 //! committed; scripts/fuzz.sh runs this before fuzzing.
 //!
 //! Usage: cargo run --release -p grainpack-io --example fuzz_seeds -- CORPUS_DIR [SHARED_DIR]
@@ -34,6 +35,133 @@ fn encode(img: &image::DynamicImage, fmt: image::ImageFormat) -> Vec<u8> {
     let mut buf = Vec::new();
     img.write_to(&mut std::io::Cursor::new(&mut buf), fmt).expect("encode seed image");
     buf
+}
+
+/// Largest mesh of `SHARED_DIR/data/meshes` copied into the corpus.
+const MAX_SHARED_MESH_BYTES: u64 = 200 * 1024;
+
+/// The first byte of a `mesh` input picks the format (fuzz/fuzz_targets/mesh.rs).
+fn mesh_format_byte(ext: &str) -> Option<u8> {
+    match ext {
+        "obj" => Some(0),
+        "stl" => Some(1),
+        "ply" => Some(2),
+        _ => None,
+    }
+}
+
+fn with_format(ext: &str, file: &[u8]) -> Vec<u8> {
+    let mut b = vec![mesh_format_byte(ext).expect("a mesh format")];
+    b.extend_from_slice(file);
+    b
+}
+
+/// Unit tetrahedron and unit cube (outward), as vertices and faces (the cube's as quads).
+fn tetrahedron() -> (Vec<[f32; 3]>, Vec<Vec<u32>>) {
+    (vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], vec![vec![0, 2, 1], vec![0, 1, 3], vec![0, 3, 2], vec![1, 2, 3]])
+}
+fn cube() -> (Vec<[f32; 3]>, Vec<Vec<u32>>) {
+    let v = (0..8).map(|i| [(i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32]).collect();
+    let f = vec![vec![0, 2, 3, 1], vec![4, 5, 7, 6], vec![0, 1, 5, 4], vec![2, 6, 7, 3], vec![0, 4, 6, 2], vec![1, 3, 7, 5]];
+    (v, f)
+}
+fn triangles(faces: &[Vec<u32>]) -> Vec<[u32; 3]> {
+    faces.iter().flat_map(|f| (1..f.len() - 1).map(move |k| [f[0], f[k], f[k + 1]])).collect()
+}
+
+fn obj_text(v: &[[f32; 3]], f: &[Vec<u32>], extras: bool) -> Vec<u8> {
+    let mut s = String::new();
+    if extras {
+        s += "# with texture coordinates and normals\nmtllib box.mtl\no box\nusemtl grey\nvt 0 0\nvt 1 0\nvn 0 0 1\n";
+    }
+    for p in v {
+        s += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+    }
+    for (k, face) in f.iter().enumerate() {
+        s += "f";
+        for &i in face {
+            s += &if extras { format!(" {}/{}/1", i + 1, k % 2 + 1) } else { format!(" {}", i + 1) };
+        }
+        s += "\n";
+    }
+    s.into_bytes()
+}
+
+fn stl_ascii(v: &[[f32; 3]], f: &[Vec<u32>]) -> Vec<u8> {
+    let mut s = String::from("solid seed\n");
+    for t in triangles(f) {
+        s += "  facet normal 0 0 0\n    outer loop\n";
+        for i in t {
+            let p = v[i as usize];
+            s += &format!("      vertex {} {} {}\n", p[0], p[1], p[2]);
+        }
+        s += "    endloop\n  endfacet\n";
+    }
+    s += "endsolid seed\n";
+    s.into_bytes()
+}
+
+fn stl_binary(v: &[[f32; 3]], f: &[Vec<u32>]) -> Vec<u8> {
+    let tris = triangles(f);
+    let mut b = vec![b' '; 80];
+    b.extend((tris.len() as u32).to_le_bytes());
+    for t in tris {
+        b.extend([0u8; 12]);
+        for i in t {
+            for c in v[i as usize] {
+                b.extend(c.to_le_bytes());
+            }
+        }
+        b.extend([0u8; 2]);
+    }
+    b
+}
+
+/// PLY with float vertices and `uchar int` index lists; `format` is "ascii",
+/// "binary_little_endian" or "binary_big_endian".
+fn ply(v: &[[f32; 3]], f: &[Vec<u32>], format: &str) -> Vec<u8> {
+    let mut b = format!(
+        "ply\nformat {format} 1.0\ncomment seed\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+        v.len(),
+        f.len()
+    )
+    .into_bytes();
+    let big = format == "binary_big_endian";
+    let f32b = |x: f32| if big { x.to_be_bytes() } else { x.to_le_bytes() };
+    let i32b = |x: i32| if big { x.to_be_bytes() } else { x.to_le_bytes() };
+    for p in v {
+        if format == "ascii" {
+            b.extend(format!("{} {} {}\n", p[0], p[1], p[2]).bytes());
+        } else {
+            p.iter().for_each(|&c| b.extend(f32b(c)));
+        }
+    }
+    for face in f {
+        if format == "ascii" {
+            let idx: Vec<String> = face.iter().map(|i| i.to_string()).collect();
+            b.extend(format!("{} {}\n", face.len(), idx.join(" ")).bytes());
+        } else {
+            b.push(face.len() as u8);
+            face.iter().for_each(|&i| b.extend(i32b(i as i32)));
+        }
+    }
+    b
+}
+
+fn mesh_seeds(dir: &Path) {
+    let (tv, tf) = tetrahedron();
+    let (cv, cf) = cube();
+    put(dir, "tetra.obj", &with_format("obj", &obj_text(&tv, &tf, false)));
+    put(dir, "cube.obj", &with_format("obj", &obj_text(&cv, &cf, false)));
+    put(dir, "cube-vt-vn.obj", &with_format("obj", &obj_text(&cv, &cf, true)));
+    put(dir, "tetra-ascii.stl", &with_format("stl", &stl_ascii(&tv, &tf)));
+    put(dir, "cube-ascii.stl", &with_format("stl", &stl_ascii(&cv, &cf)));
+    put(dir, "tetra-binary.stl", &with_format("stl", &stl_binary(&tv, &tf)));
+    put(dir, "cube-binary.stl", &with_format("stl", &stl_binary(&cv, &cf)));
+    for (name, format) in [("ascii", "ascii"), ("le", "binary_little_endian"), ("be", "binary_big_endian")] {
+        put(dir, &format!("tetra-{name}.ply"), &with_format("ply", &ply(&tv, &tf, format)));
+        put(dir, &format!("cube-{name}.ply"), &with_format("ply", &ply(&cv, &cf, format)));
+    }
 }
 
 fn main() {
@@ -77,8 +205,26 @@ fn main() {
     }
     put(&raw, "f32.raw", &r);
 
+    let mesh = corpus.join("mesh");
+    mesh_seeds(&mesh);
+
     if let Some(shared) = shared.filter(|s| s.is_dir()) {
         let n = copy_matching(&shared.join("scenarios"), "toml", &scen);
+        let mut meshes = 0;
+        if let Ok(rd) = fs::read_dir(shared.join("data/meshes")) {
+            for e in rd.flatten() {
+                let p = e.path();
+                let ext = p.extension().map(|x| x.to_string_lossy().to_lowercase()).unwrap_or_default();
+                let small = e.metadata().is_ok_and(|m| m.len() <= MAX_SHARED_MESH_BYTES);
+                if mesh_format_byte(&ext).is_none() || !small {
+                    continue;
+                }
+                if let Ok(b) = fs::read(&p) {
+                    put(&mesh, &p.file_name().unwrap().to_string_lossy(), &with_format(&ext, &b));
+                    meshes += 1;
+                }
+            }
+        }
         let m = copy_matching(&shared.join("data/shapes/kiri2d_alpha_shapes"), "geojson", &gj);
         let mut tiles = 0;
         if let Ok(rd) = fs::read_dir(shared.join("data/images")) {
@@ -103,7 +249,7 @@ fn main() {
                 }
             }
         }
-        eprintln!("seeds: {n} shared scenarios, {m} GeoJSON silhouettes, {tiles} image tiles");
+        eprintln!("seeds: {n} shared scenarios, {m} GeoJSON silhouettes, {tiles} image tiles, {meshes} meshes");
     } else {
         eprintln!("seeds: no shared folder; generated seeds only");
     }
