@@ -61,3 +61,22 @@ fn max_particles_refuses_a_normal_scenario_and_admits_it_when_high() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(out.join("particles.csv").exists());
 }
+
+#[test]
+fn huge_sdf_resolution_is_refused_before_the_field_is_built() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scen = tmp.path().join("fine.toml");
+    let text = SMALL.replace("algorithm = \"advancing-front\"\nvariant = \"AFMesh\"", "algorithm = \"xprotosphere\"\nsdf_resolution = 4294967295");
+    assert!(text.contains("sdf_resolution"));
+    std::fs::write(&scen, text).unwrap();
+    let out = tmp.path().join("out");
+    let o = grainpack(&["run", scen.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    if grainpack_io::estimate::mem_available().is_none() {
+        eprintln!("skipped: /proc/meminfo cannot be read here");
+        return;
+    }
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("fine.toml: method.sdf_resolution: a distance field of 4294967295 cells"), "{err}");
+    assert!(!out.exists(), "nothing is written for a refused run");
+}

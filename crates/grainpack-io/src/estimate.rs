@@ -10,9 +10,13 @@
 //! loaded outline's area, images the solid pixel count; meshes are not estimated here (no
 //! measure without reading the mesh). When a file cannot be read the estimate is skipped:
 //! the loader reports the problem with its own message.
+//!
+//! XProtoSphere's discrete distance field is sized by the smallest radius within fixed
+//! bounds, unless `method.sdf_resolution` sets its cells along the longest side: that field
+//! is checked against the memory too ([`field_estimate`]).
 
 use crate::readers;
-use crate::scenario::{DomainSpec, Scenario};
+use crate::scenario::{DomainSpec, MethodSpec, Scenario};
 use crate::GrainpackError;
 use grainpack_core::psd::Psd;
 use std::f64::consts::PI;
@@ -28,6 +32,14 @@ pub const BYTES_PER_DISK: f64 = 350.0;
 /// Peak bytes per sphere assumed for 3D: a conservative figure (centres, radii, grid,
 /// neighbour lists, relaxation state) pending a measurement of the 3D packer.
 pub const BYTES_PER_SPHERE: f64 = 600.0;
+
+/// Peak bytes per node of the 3D mesh distance field: distance and closest triangle, in
+/// the build's slabs and in the field, the sign pass and the signed copy.
+pub const BYTES_PER_FIELD_NODE_3D: f64 = 24.0;
+/// Bytes per node of the 2D sampled distance field (one f64).
+pub const BYTES_PER_FIELD_NODE_2D: f64 = 8.0;
+/// Nodes a distance field adds to the cells of a side (padding and the closing node).
+const FIELD_PAD_NODES: f64 = 5.0;
 
 /// What a scenario is expected to need.
 #[derive(Debug, Clone, PartialEq)]
@@ -175,11 +187,53 @@ pub fn check_estimate(
     Ok(())
 }
 
+/// The discrete distance field an explicit `method.sdf_resolution = n` asks for:
+/// `(n, nodes, peak bytes)`, an upper bound (every side as long as the longest). `None`
+/// without the key, for the advancing front, and for 3D primitives (exact, no field).
+pub fn field_estimate(scenario: &Scenario) -> Option<(u32, f64, f64)> {
+    let MethodSpec::XProtoSphere(x) = &scenario.method else { return None };
+    let n = x.sdf_resolution?;
+    if scenario.dimension == 3 && !matches!(scenario.domain.spec, DomainSpec::Mesh { .. }) {
+        return None;
+    }
+    // the runner gives the field at least 4 cells
+    let side = f64::from(n.max(4)) + FIELD_PAD_NODES;
+    let (nodes, per) = if scenario.dimension == 3 {
+        (side.powi(3), BYTES_PER_FIELD_NODE_3D)
+    } else {
+        (side.powi(2), BYTES_PER_FIELD_NODE_2D)
+    };
+    Some((n, nodes, nodes * per))
+}
+
+/// Refuses a distance field ([`field_estimate`]) that needs more memory than `available`.
+pub fn check_field(file: &str, field: (u32, f64, f64), available: Option<u64>) -> Result<(), GrainpackError> {
+    let (n, nodes, need) = field;
+    match available {
+        Some(avail) if need > avail as f64 => Err(GrainpackError::resources(
+            file,
+            "method.sdf_resolution",
+            format!(
+                "a distance field of {n} cells along the longest side has up to {} nodes and needs about {} of memory, \
+                 but only {} is available; use a smaller sdf_resolution (without it the field follows the smallest radius)",
+                count(nodes),
+                bytes(need),
+                bytes(avail as f64)
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Refuses a scenario that would need more memory than is available, or more particles
 /// than `max_particles`; does nothing when no estimate can be made.
 pub fn check_resources(scenario: &Scenario, max_particles: Option<u64>) -> Result<(), GrainpackError> {
+    let available = mem_available();
+    if let Some(field) = field_estimate(scenario) {
+        check_field(&scenario.display_file(), field, available)?;
+    }
     match estimate(scenario) {
-        Some(est) => check_estimate(&scenario.display_file(), &est, mem_available(), max_particles),
+        Some(est) => check_estimate(&scenario.display_file(), &est, available, max_particles),
         None => Ok(()),
     }
 }
@@ -228,6 +282,42 @@ mod tests {
         let e = estimate(&small).unwrap();
         assert!(check_estimate("s.toml", &e, Some(1 << 30), Some(10_000)).is_ok());
         assert!(check_estimate("s.toml", &e, None, None).is_ok());
+    }
+
+    #[test]
+    fn huge_distance_fields_are_refused() {
+        let xps = |dim: u8, domain: &str, res: &str| {
+            let text = format!(
+                "dimension = {dim}\n[domain]\n{domain}\n[radii]\ntype = \"constant\"\nvalue = 0.5\n[method]\nalgorithm = \"xprotosphere\"\n{res}\n"
+            );
+            parse_scenario(&text, None, Path::new("."), &[]).unwrap()
+        };
+        let square = "type = \"box\"\nmin = [0.0, 0.0]\nmax = [10.0, 10.0]";
+        let s = xps(2, square, "sdf_resolution = 4294967295");
+        let (n, nodes, need) = field_estimate(&s).unwrap();
+        assert_eq!(n, u32::MAX);
+        assert!((nodes - 4294967300f64.powi(2)).abs() < 1e-6 * nodes && need == nodes * BYTES_PER_FIELD_NODE_2D);
+        let err = check_field("f.toml", (n, nodes, need), Some(64 << 30)).unwrap_err();
+        assert!(err.is_input_error());
+        let m = err.to_string();
+        assert!(m.starts_with("f.toml: method.sdf_resolution: a distance field of 4294967295 cells along the longest side"), "{m}");
+        assert!(m.contains("but only 64.0 GiB is available"), "{m}");
+        // a mesh in 3D: n^3 nodes; a field that fits passes; no memory figure, no refusal
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("t.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n").unwrap();
+        let text = "dimension = 3\n[domain]\ntype = \"mesh\"\nfile = \"t.obj\"\n[radii]\ntype = \"constant\"\nvalue = 0.05\n[method]\nalgorithm = \"xprotosphere\"\nsdf_resolution = 2000\n";
+        let s = parse_scenario(text, None, dir.path(), &[]).unwrap();
+        let f = field_estimate(&s).unwrap();
+        assert!((f.1 - 2005f64.powi(3)).abs() < 1.0);
+        assert!(check_field("m.toml", f, Some(64 << 30)).is_err());
+        assert!(check_field("m.toml", f, None).is_ok());
+        let f = field_estimate(&xps(2, square, "sdf_resolution = 512")).unwrap();
+        assert!(check_field("f.toml", f, Some(1 << 30)).is_ok());
+        // no key, the advancing front, or a 3D primitive: no field to check
+        assert!(field_estimate(&xps(2, square, "")).is_none());
+        let ball = "type = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 5.0";
+        assert!(field_estimate(&xps(3, ball, "sdf_resolution = 4294967295")).is_none());
+        assert!(field_estimate(&scenario(square, "type = \"constant\"\nvalue = 0.5")).is_none());
     }
 
     #[test]
