@@ -40,9 +40,11 @@ impl Packing {
         let d = usize::from(out.dimension);
         let n = out.centers.len();
         let flat: Vec<f64> = out.centers.iter().flat_map(|c| c[..d].iter().copied()).collect();
+        // `flat` holds d coordinates per centre, built just above: the shape always fits
         let centers = Array2::from_shape_vec((n, d), flat).expect("n * d coordinates");
         let m = out.contacts.len();
         let flat: Vec<i64> = out.contacts.iter().flat_map(|&(i, j)| [i64::from(i), i64::from(j)]).collect();
+        // two indices per contact, as above
         let contacts = Array2::from_shape_vec((m, 2), flat).expect("m * 2 indices");
         let coordination: Array1<i64> = out.coordination.iter().map(|&c| i64::from(c)).collect();
         Ok(Packing {
@@ -164,6 +166,7 @@ impl Packing {
         let d = usize::from(self.out.dimension);
         let (lo, hi) = self.out.bounds;
         let flat: Vec<f64> = lo[..d].iter().chain(hi[..d].iter()).copied().collect();
+        // d numbers of lo, then d of hi: the shape always fits
         Array2::from_shape_vec((2, d), flat).expect("2 * d numbers").into_pyarray(py)
     }
 

@@ -46,7 +46,10 @@ pub fn parse_override(text: &str) -> Result<Override, String> {
 /// Sets `ov` in `table`, creating intermediate tables; fails when a part of the key
 /// names a value that is not a table.
 pub fn apply_override(table: &mut Table, ov: &Override) -> Result<(), String> {
-    let (last, parents) = ov.path.split_last().expect("an override key has at least one part");
+    // parse_override never gives an empty key, but an Override built by hand may
+    let Some((last, parents)) = ov.path.split_last() else {
+        return Err("the key before `=` is empty".to_string());
+    };
     let mut t = table;
     for (i, part) in parents.iter().enumerate() {
         let entry = t.entry(part.clone()).or_insert_with(|| Value::Table(Table::new()));
@@ -108,5 +111,8 @@ mod tests {
         assert_eq!(t["method"]["ols_trigger"]["sides"], Value::Integer(6));
         let err = apply_override(&mut t, &parse_override("seed.x=1").unwrap()).unwrap_err();
         assert!(err.contains("`seed` is an integer (1), not a table"), "{err}");
+        // an override built by hand with no key is refused, not a panic
+        let empty = Override { path: Vec::new(), value: Value::Integer(1) };
+        assert_eq!(apply_override(&mut t, &empty).unwrap_err(), "the key before `=` is empty");
     }
 }
