@@ -24,7 +24,7 @@ use grainpack_core::domain::{Box2, Circle};
 use grainpack_core::domain3::{Box3, Cylinder3, Domain3, MeshSdf, Sphere3, TriMesh};
 use grainpack_core::progress::NoProgress;
 use grainpack_core::psd::{Basis, Psd, PsdSpec, RadiusDistribution};
-use grainpack_core::xps::field::{DiscreteField2, Field, Field3};
+use grainpack_core::xps::field::{DiscreteField2, Field3};
 use grainpack_core::xps::{self, XpsPacking, XpsParams, FINAL_OVERLAP_MAX, RELAX_STOP_OVERLAP};
 use grainpack_core::{rng_from_seed, DVec2};
 use proptest::prelude::*;
@@ -150,8 +150,11 @@ fn shape3_strategy() -> impl Strategy<Value = Shape3> {
     ]
 }
 
+/// Vertices and triangles of a mesh.
+type Soup = (Vec<[f64; 3]>, Vec<[u32; 3]>);
+
 /// A convex polyhedron: vertices and outward triangles.
-fn polyhedron(shape: &Shape3, unit: f64, at: [f64; 3]) -> Option<(Vec<[f64; 3]>, Vec<[u32; 3]>)> {
+fn polyhedron(shape: &Shape3, unit: f64, at: [f64; 3]) -> Option<Soup> {
     let (mut v, faces): (Vec<[f64; 3]>, Vec<Vec<u32>>) = match shape {
         Shape3::Tetrahedron { size, jitter } => {
             let s = size / 3f64.sqrt();

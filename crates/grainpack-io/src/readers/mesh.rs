@@ -12,6 +12,9 @@ pub struct LoadedMesh {
     pub welded: usize,
 }
 
+/// Vertices and triangles as a parser hands them over, before welding.
+type Soup = (Vec<[f64; 3]>, Vec<[u32; 3]>);
+
 /// Messages longer than this (a parser quoting a whole line of a binary file) are cut.
 const MAX_MESSAGE_CHARS: usize = 200;
 
@@ -100,7 +103,7 @@ fn obj_geometry_lines(bytes: &[u8]) -> Vec<u8> {
     out
 }
 
-fn parse_obj(bytes: &[u8]) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>), String> {
+fn parse_obj(bytes: &[u8]) -> Result<Soup, String> {
     let opts = tobj::LoadOptions { triangulate: false, single_index: false, ..Default::default() };
     let geometry = obj_geometry_lines(bytes);
     // materials are not used: `mtllib` lines are answered with none (no file is opened)
@@ -170,7 +173,7 @@ fn stl_binary_count(bytes: &[u8]) -> Result<usize, String> {
     Ok(count)
 }
 
-fn parse_stl(bytes: &[u8]) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>), String> {
+fn parse_stl(bytes: &[u8]) -> Result<Soup, String> {
     let m = if stl_looks_ascii(bytes) {
         match stl_io::read_stl(&mut std::io::Cursor::new(bytes)) {
             Ok(m) => m,
@@ -245,7 +248,7 @@ fn check_ply_header(bytes: &[u8]) -> Result<(), String> {
     Ok(())
 }
 
-fn parse_ply(bytes: &[u8]) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>), String> {
+fn parse_ply(bytes: &[u8]) -> Result<Soup, String> {
     use ply_rs::parser::Parser;
     use ply_rs::ply::{DefaultElement, Property};
     check_ply_header(bytes)?;
