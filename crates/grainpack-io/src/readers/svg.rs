@@ -20,6 +20,7 @@ use super::ReadError;
 use grainpack_core::domain::outline::ring_signed_area;
 use grainpack_core::domain::Outline;
 use grainpack_core::DVec2;
+use std::borrow::Cow;
 use svgtypes::SimplePathSegment;
 
 /// Largest distance between a flattened curve and the curve, relative to the diagonal of
@@ -278,7 +279,44 @@ fn check_arcs(d: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// Path data with every run of consecutive closepath commands (`z z Z`) written once:
+/// svgtypes' simplifying parser skips a repeated closepath by calling itself, a stack frame
+/// per repeat, so a long run (the fuzzer's had 22,000) overflows the stack. A repeated
+/// closepath draws nothing; `z` is no part of a number, so every `z` is a command.
+fn collapse_closepaths(d: &str) -> Cow<'_, str> {
+    let is_close = |c: char| c == 'z' || c == 'Z';
+    let is_space = |c: char| matches!(c, ' ' | '\t' | '\n' | '\r');
+    let mut after_close = false;
+    let mut repeated = false;
+    for c in d.chars() {
+        if is_close(c) && after_close {
+            repeated = true;
+            break;
+        }
+        if !is_space(c) {
+            after_close = is_close(c);
+        }
+    }
+    if !repeated {
+        return Cow::Borrowed(d);
+    }
+    let mut out = String::with_capacity(d.len());
+    after_close = false;
+    for c in d.chars() {
+        if is_close(c) && after_close {
+            continue;
+        }
+        if !is_space(c) {
+            after_close = is_close(c);
+        }
+        out.push(c);
+    }
+    Cow::Owned(out)
+}
+
 fn path_subpaths(d: &str) -> Result<Vec<Subpath>, String> {
+    let d = collapse_closepaths(d);
+    let d = d.as_ref();
     check_arcs(d)?;
     let mut out: Vec<Subpath> = Vec::new();
     let mut cur: Option<Subpath> = None;
@@ -425,5 +463,17 @@ mod tests {
         assert!(parse("<svg><path d='M 1e10 0 a 5 5 0 0 1 10 0 z'/></svg>").is_err());
         let o = parse("<svg><path d='M 0 0 L 10 0 A 5 5 0 0 1 0 0 Z'/></svg>").unwrap();
         assert_eq!(o.parts.len(), 1);
+    }
+
+    #[test]
+    fn long_runs_of_closepath_do_not_overflow_the_stack() {
+        // svgtypes recursed once per repeated closepath (fuzz finding: 22,000 `z` crashed);
+        // half a million in a thread with a 1 MiB stack
+        let svg = format!("<svg><path d='M0 0 H10 V10 {} z Z\tz M 20 0 h 5 v 5 z{}'/></svg>", "z".repeat(500_000), " z".repeat(1000));
+        let o = std::thread::Builder::new().stack_size(1 << 20).spawn(move || parse(&svg)).unwrap().join().unwrap().unwrap();
+        assert_eq!(o.parts.len(), 2);
+        assert!((o.area() - 62.5).abs() < 1e-9, "{}", o.area());
+        assert_eq!(collapse_closepaths("M0 0 z z\nZ L 1 1 Z"), "M0 0 z \n L 1 1 Z");
+        assert!(matches!(collapse_closepaths("M0 0 L1 1 z M2 2 Z"), Cow::Borrowed(_)));
     }
 }
