@@ -247,14 +247,28 @@ fn element_subpaths(node: &roxmltree::Node<'_, '_>, name: &str) -> Result<Vec<Su
 /// curves grows without bound with the arc's size (a radius of 1e57 exhausts memory).
 pub const MAX_ARC_EXTENT: f64 = 1e9;
 
-/// Refuses path data with an arc that [`MAX_ARC_EXTENT`] rules out. The current point is
-/// bounded by three times the sum of the magnitudes of all coordinates so far (relative
-/// moves add up; smooth curves reflect control points), which needs no path state.
+/// Most arcs and closepaths in a row in one path. svgtypes' simplifying parser calls itself
+/// for a segment that draws nothing (a closepath after a closepath, an arc so flat that it
+/// becomes no curve), a stack frame each, so an endless run of them overflows the stack;
+/// every other command draws something and ends the run.
+pub const MAX_ARCS_IN_A_ROW: usize = 10_000;
+
+/// Refuses path data with an arc that [`MAX_ARC_EXTENT`] rules out, or with more than
+/// [`MAX_ARCS_IN_A_ROW`] arcs and closepaths in a row. The current point is bounded by
+/// three times the sum of the magnitudes of all coordinates so far (relative moves add up;
+/// smooth curves reflect control points), which needs no path state.
 fn check_arcs(d: &str) -> Result<(), String> {
     let mut bound = 0.0f64;
+    let mut in_a_row = 0usize;
     for seg in svgtypes::PathParser::from(d) {
         let Ok(seg) = seg else { return Ok(()) }; // reported by the main parse
         use svgtypes::PathSegment as P;
+        in_a_row = if matches!(seg, P::EllipticalArc { .. } | P::ClosePath { .. }) { in_a_row + 1 } else { 0 };
+        if in_a_row > MAX_ARCS_IN_A_ROW {
+            return Err(format!(
+                "more than {MAX_ARCS_IN_A_ROW} arcs (A) and closepaths (Z) in a row; such path data is not supported"
+            ));
+        }
         bound += match seg {
             P::MoveTo { x, y, .. } | P::LineTo { x, y, .. } | P::SmoothQuadratic { x, y, .. } => x.abs() + y.abs(),
             P::HorizontalLineTo { x, .. } => x.abs(),
@@ -475,5 +489,21 @@ mod tests {
         assert!((o.area() - 62.5).abs() < 1e-9, "{}", o.area());
         assert_eq!(collapse_closepaths("M0 0 z z\nZ L 1 1 Z"), "M0 0 z \n L 1 1 Z");
         assert!(matches!(collapse_closepaths("M0 0 L1 1 z M2 2 Z"), Cow::Borrowed(_)));
+    }
+
+    #[test]
+    fn long_runs_of_empty_arcs_are_refused() {
+        // an arc so flat that svgtypes makes no curve of it (a chord of 1e-17 on a radius of 1):
+        // svgtypes recursed once per such arc; 100,000 in a thread with a 1 MiB stack
+        assert_eq!(svgtypes::SimplifyingPathParser::from("M 0 0 A 1 1 0 0 1 1e-17 0").count(), 1, "a MoveTo only");
+        // (an arc that draws nothing leaves the current point, so each of these starts at 0 0)
+        let flat = " A 1 1 0 0 1 1e-17 0";
+        let svg = format!("<svg><path d='M 0 0 L 10 0 L 10 10 z M 0 0{}'/></svg>", flat.repeat(100_000));
+        let e = std::thread::Builder::new().stack_size(1 << 20).spawn(move || parse(&svg)).unwrap().join().unwrap().unwrap_err();
+        assert!(e.message.contains("more than 10000 arcs (A) and closepaths (Z) in a row"), "{e}");
+        // arcs broken up by other commands are fine, however many
+        let many = " a 1 1 0 0 1 2 0 z m 3 0".repeat(20_000);
+        let o = parse(&format!("<svg><path d='M 0 0 L 10 0 L 10 10 z M 0 20{many} a 1 1 0 0 1 2 0 z'/></svg>")).unwrap();
+        assert_eq!(o.parts.len(), 20_002);
     }
 }
