@@ -4,8 +4,8 @@
 //! * no pair overlaps by more than [`xps::FINAL_OVERLAP_MAX`] of `r_i + r_j`;
 //! * every sphere lies inside the container, checked against the container's exact
 //!   geometry computed here (not the packer's field): the signed distance of its centre is
-//!   at least `r (1 - 1e-6)` (the insertion's slack), `r (1 - 5e-5)` for relaxed
-//!   packings (a known shortfall of the relaxation, see the ignored test at the end);
+//!   at least `r (1 - 1e-6)` (the insertion's slack), for relaxed packings too (the
+//!   regression cases of the last test once failed it);
 //! * every radius lies in `[r_min, r_max]` of the distribution (to 1e-9 relative, the
 //!   insertion filter's tolerance);
 //! * the same seed gives the same packing bit for bit.
@@ -19,7 +19,7 @@
 //! Cases per property: `PROPTEST_CASES` when set, else 1000 for each invariant property
 //! (3D, 2D) and 500 for each determinism property (two packings per case).
 
-use grainpack_core::dem::DemParams;
+use grainpack_core::dem::{DemParams, Integrator};
 use grainpack_core::domain::{Box2, Circle};
 use grainpack_core::domain3::{Box3, Cylinder3, Domain3, MeshSdf, Sphere3, TriMesh};
 use grainpack_core::progress::NoProgress;
@@ -32,10 +32,11 @@ use proptest::prelude::*;
 /// Containment tolerance relative to the radius: the insertion check's slack
 /// ([`xps::CONTAINMENT_SLACK`]).
 const CONTAINMENT_REL: f64 = xps::CONTAINMENT_SLACK;
-/// The same after a relaxation: the boundary correction can leave a sphere at an edge or a
-/// corner a few 1e-6 r across (see `relaxed_spheres_stay_within_the_insertion_slack`); the
-/// worst seen over 8000 cases each was 7.4e-6 r (3D) and 4.4e-6 r (2D).
-const RELAXED_CONTAINMENT_REL: f64 = 5e-5;
+/// The same after a relaxation. It was 5e-5 while the boundary correction moved a sphere
+/// once per step (the worst seen over 8000 cases each was 7.4e-6 r in 3D, 4.4e-6 r in 2D);
+/// since the correction repeats at edges and corners and every relaxation ends with exact
+/// walls, relaxed packings are held to the insertion's slack.
+const RELAXED_CONTAINMENT_REL: f64 = CONTAINMENT_REL;
 /// Radii may leave `[r_min, r_max]` by this much, relative (the insertion filter's `eps`).
 const RADIUS_REL: f64 = 1e-9;
 
@@ -117,6 +118,7 @@ fn params(m: &Method) -> XpsParams {
             restitution: 0.5,
             stop_overlap: RELAX_STOP_OVERLAP,
             stop_free: true,
+            integrator: Integrator::Fire,
         }),
     }
 }
@@ -525,17 +527,13 @@ fn the_checks_can_fail() {
     assert!((mesh_d - 1.0).abs() < 1e-9, "{mesh_d}");
 }
 
-/// Known failure (dem/, not fixed here): after a relaxation a sphere near an edge or corner
-/// of the container may stay across a wall by a few 1e-6 of its radius, more than the
-/// insertion's slack of 1e-6. The boundary correction (Eq. 9) moves a sphere by its
-/// shortfall `r - D(x)` along the field's gradient: in 3D at an edge that is the gradient of
-/// the nearest wall only, so the other wall can remain crossed after the last step; in 2D
-/// the gradient is the sampled field's (bilinear), not quite the wall's normal, so the move
-/// can fall short. These are the cases proptest shrank to (3.2e-6 r in a cylinder, 1.6e-6 r
-/// in a box, 2.6e-6 r for a disk in a square); the properties above hold relaxed packings
-/// to [`RELAXED_CONTAINMENT_REL`] instead.
+/// Regression cases proptest once shrank to: after a relaxation a sphere near an edge or
+/// corner stayed across a wall by a few 1e-6 of its radius (3.2e-6 r in a cylinder, 1.6e-6 r
+/// in a box, 2.6e-6 r for a disk in a square), more than the insertion's slack, because the
+/// boundary correction (Eq. 9) moved a sphere once, along the nearest wall's gradient only.
+/// The correction now repeats until the sphere is inside (dem::WALL_PROJECTIONS) and every
+/// relaxation ends with exact walls.
 #[test]
-#[ignore = "dem: relaxed spheres at an edge or corner may cross a wall by a few 1e-6 r (> CONTAINMENT_SLACK); see the comment"]
 fn relaxed_spheres_stay_within_the_insertion_slack() {
     let m = Method { insertions: 2, grid: 5, radius_tolerance: 0.01, overlap_tolerance: 0.13236043943409082, relax_steps: Some(45) };
     let cylinder = Shape3::Cylinder { radius: 2.2279724978945343, height: 5.752604808017325 };

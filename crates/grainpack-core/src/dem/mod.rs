@@ -380,9 +380,11 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         let kicked: Vec<([f64; D], [f64; D])> = forces
             .par_iter()
             .enumerate()
-            .map(|(i, (f, _))| {
+            .map(|(i, &(f, touching))| {
                 let a: [f64; D] = std::array::from_fn(|k| f[k] / this.mass[i]);
-                let v0 = if restart { [0.0; D] } else { this.v[i] };
+                // as with Eq. 8: a particle that touches nothing stops (keeps the holes)
+                let free = this.params.stop_free && !touching;
+                let v0 = if restart || free { [0.0; D] } else { this.v[i] };
                 (axpy(&v0, dt, &a), a)
             })
             .collect();

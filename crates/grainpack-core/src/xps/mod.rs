@@ -93,9 +93,14 @@ pub const REFILL_ROUNDS: u32 = 8;
 /// Containment slack of the exact check before an insertion, relative to the radius.
 pub const CONTAINMENT_SLACK: f64 = 1e-6;
 
-/// Automatic prototype cell (`grid = 0`), relative to the mean radius: about one sphere's
-/// room per cell, so that a round can insert as many spheres as the container holds.
+/// Automatic prototype grid (`grid = 0`): the finer of [`AUTO_GRID_CELLS`] cells along the
+/// longest side and cells of this many mean radii (about one sphere's room, so that a round
+/// can insert as many spheres as a large container holds), never finer than
+/// [`PROTOTYPE_CELL_MIN_REL`] mean radii.
 pub const PROTOTYPE_CELL_AUTO_REL: f64 = 2.0;
+/// Cells along the longest side of the automatic grid, for containers a few tens of
+/// spheres across.
+pub const AUTO_GRID_CELLS: f64 = 64.0;
 /// Most prototype cells over the container's box with the automatic grid.
 pub const MAX_PROTOTYPE_CELLS: f64 = 4.0e6;
 /// Smallest prototype cell relative to the mean radius of the distribution.
@@ -112,8 +117,8 @@ fn psd_mean_radius(psd: &Psd) -> f64 {
 pub struct XpsParams {
     /// Most insertion rounds (Algorithm 3's "maximum insertion number").
     pub insertions: u32,
-    /// Prototype cells along the longest side of the container's box; 0: automatic, cells
-    /// of [`PROTOTYPE_CELL_AUTO_REL`] mean radii (at most [`MAX_PROTOTYPE_CELLS`] cells).
+    /// Prototype cells along the longest side of the container's box; 0: automatic (see
+    /// [`PROTOTYPE_CELL_AUTO_REL`]; at most [`MAX_PROTOTYPE_CELLS`] cells).
     pub grid: u32,
     /// `k` of Eq. 5.
     pub cooling_k: f64,
@@ -306,7 +311,10 @@ pub fn pack<const D: usize, F: Field<D>>(
     let mean_r = psd_mean_radius(psd);
     let cell = if params.grid == 0 {
         let volume: f64 = (0..D).map(|a| hi[a] - lo[a]).product();
-        (PROTOTYPE_CELL_AUTO_REL * mean_r).max((volume / MAX_PROTOTYPE_CELLS).powf(1.0 / D as f64))
+        (ext / AUTO_GRID_CELLS)
+            .min(PROTOTYPE_CELL_AUTO_REL * mean_r)
+            .max(PROTOTYPE_CELL_MIN_REL * mean_r)
+            .max((volume / MAX_PROTOTYPE_CELLS).powf(1.0 / D as f64))
     } else {
         (ext / params.grid as f64).max(PROTOTYPE_CELL_MIN_REL * mean_r)
     };

@@ -60,8 +60,8 @@ const XPS_KEYS: [&str; 8] =
 pub struct XpsSpec {
     /// Most insertion rounds, Algorithm 3's "maximum insertion number" (default 200).
     pub insertions: u32,
-    /// Prototype grid cells along the domain's longest side; `None` (default): cells of
-    /// two mean radii (see `grainpack_core::xps::PROTOTYPE_CELL_AUTO_REL`).
+    /// Prototype grid cells along the domain's longest side; `None` (default): the finer of
+    /// 64 cells and cells of two mean radii (see `grainpack_core::xps::PROTOTYPE_CELL_AUTO_REL`).
     pub grid: Option<u32>,
     /// Cooling constant of the radius schedule (default 0.01).
     pub cooling_k: f64,
