@@ -57,6 +57,7 @@ for t in "${SELECTED[@]}"; do
   mkdir -p "fuzz/corpus/$t" "fuzz/artifacts/$t"
   log="fuzz/artifacts/$t/last-run.log"
   start=$(date +%s)
+  touch "$log.start"
   set +e
   nice cargo fuzz run --sanitizer none "$t" "fuzz/corpus/$t" -- \
     -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
@@ -71,8 +72,14 @@ for t in "${SELECTED[@]}"; do
   else
     echo "fuzz: $t FAILED (exit $rc) after ${took} s; log $log; inputs in fuzz/artifacts/$t/"
     grep -E 'panicked|ERROR|SUMMARY|Test unit written' "$log" | head -8 || true
+    if ! find "fuzz/artifacts/$t" -type f ! -name 'last-run.log*' -newer "$log.start" | grep -q .; then
+      # a stack overflow kills the target before libFuzzer can save the input (its handler
+      # runs on the overflowed stack): cargo-fuzz then names the log as the failing input
+      echo "fuzz: $t: no input was saved (a SIGSEGV without a report is usually a stack overflow); see docs/fuzzing.md"
+    fi
     failed+=("$t")
   fi
+  rm -f "$log.start"
 done
 if [[ ${#failed[@]} -gt 0 ]]; then
   echo "fuzz: ${#failed[@]} target(s) failed: ${failed[*]}"
