@@ -72,7 +72,7 @@ pub fn apply_fit_scale(mesh: &mut TriMesh, fit: Option<f64>, scale: Option<f64>)
     if let Some(f) = fit {
         let (lo, hi) = mesh.bounds();
         let ext = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
-        if !(ext > 0.0) {
+        if ext.is_nan() || ext <= 0.0 {
             return Err("the mesh has no extent, it cannot be fitted".into());
         }
         mesh.scale(f / ext);
