@@ -174,6 +174,37 @@ fn sigint_stops_at_a_consistent_state_and_marks_the_output_partial() {
     }
 }
 
+#[test]
+fn a_doubled_signal_still_writes_the_partial_packing() {
+    // `timeout` and a terminal's Ctrl-C can deliver the signal twice at once (to the
+    // process and to its group); that is one request, not "kill now" (3D, XProtoSphere)
+    let tmp = tempfile::tempdir().unwrap();
+    let scen = tmp.path().join("ball.toml");
+    std::fs::write(
+        &scen,
+        "name = \"ball\"\ndimension = 3\nseed = 2\n[domain]\ntype = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 1.0\n\
+         [radii]\ntype = \"uniform\"\nmin = 0.012\nmax = 0.02\n[method]\nalgorithm = \"xprotosphere\"\nrelax = { steps = 1000 }\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_grainpack"))
+        .args(["run", scen.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"])
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    for sig in ["-INT", "-TERM"] {
+        assert!(Command::new("kill").args([sig, &child.id().to_string()]).status().unwrap().success());
+    }
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "interrupted runs exit 130");
+    let m = metrics(&out);
+    assert_eq!(m["partial"], true);
+    let text = std::fs::read_to_string(out.join("particles.csv")).unwrap();
+    assert!(text.starts_with("x,y,z,r\n"));
+    assert_eq!(text.lines().count() as u64 - 1, m["n"].as_u64().unwrap());
+    assert!(m["overlap"]["max_rel"].as_f64().unwrap() <= 1e-4, "{}", m["overlap"]);
+}
+
 /// Width, height and file size of a PNG.
 fn png_stats(path: &Path) -> (u32, u32, usize) {
     let bytes = std::fs::read(path).unwrap();
