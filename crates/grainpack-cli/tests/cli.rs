@@ -203,6 +203,7 @@ fn a_doubled_signal_still_writes_the_partial_packing() {
     assert!(text.starts_with("x,y,z,r\n"));
     assert_eq!(text.lines().count() as u64 - 1, m["n"].as_u64().unwrap());
     assert!(m["overlap"]["max_rel"].as_f64().unwrap() <= 1e-4, "{}", m["overlap"]);
+    assert!(m["n"].as_u64().unwrap() > 1000, "the partial packing keeps what was packed: {}", m["n"]);
 }
 
 /// Width, height and file size of a PNG.

@@ -382,6 +382,9 @@ pub fn pack<const D: usize, F: Field<D>>(
                 (growth * before as f64).ceil() as u64
             }
         });
+        // the state before the round: an interrupted relaxation goes back to it (its
+        // overlaps would cost far more spheres in the clean-up than the round added)
+        let saved = params.relax.is_some().then(|| (run.centers.clone(), run.radii.clone()));
         let inserted = run.insert(round, xi, cap, rng);
         run.stats.rounds = round + 1;
         run.stats.inserted_per_round.push(inserted as u32);
@@ -416,6 +419,16 @@ pub fn pack<const D: usize, F: Field<D>>(
                 }
                 run.stats.relax_steps += steps as u64;
                 run.stats.relax_steps_per_round.push(steps);
+                if progress.cancelled() {
+                    // (the first round has nothing to go back to: the clean-up prunes it)
+                    if let Some((c, r)) = saved.filter(|s| !s.0.is_empty()) {
+                        run.centers = c;
+                        run.radii = r;
+                    }
+                    run.stats.time_relax_s += t2.elapsed().as_secs_f64();
+                    partial = true;
+                    break;
+                }
                 if withdrawn as f64 > WITHDRAW_SHARE_MAX * inserted as f64 {
                     growth *= 0.5;
                     if growth < GROWTH_MIN {
