@@ -191,7 +191,7 @@ fn a_doubled_signal_still_writes_the_partial_packing() {
         .args(["run", scen.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"])
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(2500));
+    std::thread::sleep(std::time::Duration::from_millis(4000));
     for sig in ["-INT", "-TERM"] {
         assert!(Command::new("kill").args([sig, &child.id().to_string()]).status().unwrap().success());
     }
