@@ -124,12 +124,8 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     skin: f64,
     rebuilds: u32,
     wall_margin: f64,
-    /// Steps with exact walls at the end of [`Relaxation::run`] (default
-    /// [`EXACT_TAIL_STEPS`]; 0 where a later relaxation will do them).
-    pub exact_tail: u32,
     /// Whether this step asks the container for exact distances near the wall.
     exact_walls: bool,
-    steps_done: u32,
     /// Per particle: farther from the wall than it can move before the next neighbour
     /// list (so its wall test is skipped until then).
     wall_clear: Vec<bool>,
@@ -144,13 +140,14 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     pub fn new(x: Vec<[f64; D]>, radii: &'a [f64], field: &'a F, params: DemParams) -> Self {
         let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
         let stiff: Vec<f64> = radii.iter().map(|r| params.stiffness * r.powi(D as i32 - 2)).collect();
+        // (no spheres: every length is 0)
         let r_ref = if r_min.is_finite() { r_min } else { 0.0 };
         let mass: Vec<f64> = stiff.iter().map(|k| k * r_ref * r_ref / params.stiffness).collect();
-        let dt = if radii.is_empty() { 0.0 } else { DT_FACTOR * r_ref / params.stiffness.sqrt() };
-        let skin = SKIN_REL * if r_min.is_finite() { r_min } else { 0.0 };
+        let dt = DT_FACTOR * r_ref / params.stiffness.sqrt();
+        let skin = SKIN_REL * r_ref;
         let list = NeighborList::build(&x, radii, skin);
         let n = x.len();
-        let wall_margin = WALL_MARGIN_REL * if r_min.is_finite() { r_min } else { 0.0 };
+        let wall_margin = WALL_MARGIN_REL * r_ref;
         let wall_clear = Self::clear_of_walls(field, &x, radii, skin, wall_margin);
         Relaxation {
             wall_clear,
@@ -170,9 +167,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             skin,
             rebuilds: 1,
             wall_margin,
-            exact_tail: EXACT_TAIL_STEPS,
             exact_walls: true,
-            steps_done: 0,
         }
     }
 
@@ -239,14 +234,12 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         // the fast field (exact near mesh surfaces, where its corner triangles are the
         // closest ones); the exact search only in the tail of a run
         self.exact_walls = false;
-        self.steps_done += 1;
         self.step_inner();
     }
 
     /// One step with exact wall distances.
     pub fn step_exact(&mut self) {
         self.exact_walls = true;
-        self.steps_done += 1;
         self.step_inner();
     }
 
@@ -426,10 +419,10 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         // a last few steps with exact walls, so that nothing is left across a wall that the
         // fast field misjudged (also after no step: the spheres may come from an earlier run)
         if !self.x.is_empty() {
-            for _ in 0..self.exact_tail {
+            for _ in 0..EXACT_TAIL_STEPS {
                 self.step_exact();
             }
-            steps += self.exact_tail;
+            steps += EXACT_TAIL_STEPS;
         }
         st.steps = steps;
         st.neighbor_rebuilds = self.rebuilds;

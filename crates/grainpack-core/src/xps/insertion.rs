@@ -24,6 +24,14 @@ pub struct Candidate<const D: usize> {
     pub id: u32,
 }
 
+impl<const D: usize> Candidate<D> {
+    /// The radius it would be inserted with: `min(r, r')`.
+    #[inline]
+    pub fn radius(&self) -> f64 {
+        self.r.min(self.target)
+    }
+}
+
 /// The filter's parameters.
 #[derive(Debug, Clone, Copy)]
 pub struct InsertionRule {
@@ -54,7 +62,7 @@ pub fn admissible<const D: usize, F: Field<D>>(cands: Vec<Candidate<D>>, rule: &
             if (c.r / c.target - 1.0).abs() >= rule.radius_tolerance {
                 return false;
             }
-            let r = c.r.min(c.target);
+            let r = c.radius();
             if r < rule.r_min - eps || r > rule.r_max + eps {
                 return false;
             }
@@ -63,8 +71,8 @@ pub fn admissible<const D: usize, F: Field<D>>(cands: Vec<Candidate<D>>, rule: &
         .collect()
 }
 
-/// Apply the filter to candidates that passed [`admissible`]; returns the accepted
-/// `(centre, radius)` in insertion order. With
+/// Apply the filter to candidates that passed [`admissible`] (their radius and containment
+/// are not tested again); returns the accepted `(centre, radius)` in insertion order. With
 /// `quotas`, a candidate whose bin has used its quota is skipped (so that the largest
 /// spheres, which come first, do not take the room the distribution gives smaller ones).
 pub fn select<const D: usize>(
@@ -76,15 +84,8 @@ pub fn select<const D: usize>(
     let mut index = GrowingGrid::<D>::new(2.0 * rule.r_min);
     let mut centers: Vec<[f64; D]> = Vec::new();
     let mut radii: Vec<f64> = Vec::new();
-    let eps = 1e-9 * rule.r_min;
     for c in cands.iter() {
-        if (c.r / c.target - 1.0).abs() >= rule.radius_tolerance {
-            continue;
-        }
-        let r = c.r.min(c.target);
-        if r < rule.r_min - eps || r > rule.r_max + eps {
-            continue;
-        }
+        let r = c.radius();
         if let Some(q) = &quotas {
             if q.left[(q.bin)(r)] <= 0 {
                 continue;

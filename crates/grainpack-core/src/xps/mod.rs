@@ -196,6 +196,16 @@ pub fn validate(p: &XpsParams) -> Result<(), CoreError> {
     Ok(())
 }
 
+/// Lower corner of cell `id` (x fastest) of the grid with `n` cells of side `cell` from `lo`.
+fn cell_origin<const D: usize>(lo: &[f64; D], n: &[usize; D], cell: f64, id: usize) -> [f64; D] {
+    let mut rest = id;
+    std::array::from_fn(|a| {
+        let c = rest % n[a];
+        rest /= n[a];
+        lo[a] + c as f64 * cell
+    })
+}
+
 /// The state of one packing: the container, the prototype grid and the spheres so far.
 struct Run<'a, const D: usize, F: Field<D>> {
     field: &'a F,
@@ -217,12 +227,7 @@ struct Run<'a, const D: usize, F: Field<D>> {
 
 impl<const D: usize, F: Field<D>> Run<'_, D, F> {
     fn cell_lo(&self, id: usize) -> [f64; D] {
-        let mut rest = id;
-        std::array::from_fn(|a| {
-            let c = rest % self.n[a];
-            rest /= self.n[a];
-            self.lo[a] + c as f64 * self.cell
-        })
+        cell_origin(&self.lo, &self.n, self.cell, id)
     }
 
     /// One insertion (Algorithm 3 lines 4-19) with overlap `xi` (relative to the new
@@ -322,19 +327,11 @@ pub fn pack<const D: usize, F: Field<D>>(
     let total: usize = n.iter().product();
     // cells that can hold a prototype: the container reaches into them
     let half_diag = 0.5 * cell * (D as f64).sqrt();
-    let cell_lo = |id: usize| -> [f64; D] {
-        let mut rest = id;
-        std::array::from_fn(|a| {
-            let c = rest % n[a];
-            rest /= n[a];
-            lo[a] + c as f64 * cell
-        })
-    };
     let (cells, d_max): (Vec<u32>, f64) = {
         let vals: Vec<(u32, f64)> = (0..total)
             .into_par_iter()
             .filter_map(|id| {
-                let c = cell_lo(id);
+                let c = cell_origin(&lo, &n, cell, id);
                 let mid: [f64; D] = std::array::from_fn(|a| c[a] + 0.5 * cell);
                 let d = field.sdf(&mid).0;
                 (d > -half_diag).then_some((id as u32, d))
@@ -464,9 +461,7 @@ pub fn pack<const D: usize, F: Field<D>>(
         if !partial && !run.centers.is_empty() && dem.steps > 0 {
             let t2 = Instant::now();
             for pass in 0..FINAL_PASSES {
-                let mut r = Relaxation::new(std::mem::take(&mut run.centers), &run.radii, field, *dem);
-                let st = r.run(progress);
-                run.centers = r.x;
+                let st = relax_all(&mut run.centers, &run.radii, field, dem, progress);
                 run.stats.relax_steps += st.steps as u64;
                 run.stats.energy_start_last = st.energy_start;
                 run.stats.energy_end_last = st.energy_end;
