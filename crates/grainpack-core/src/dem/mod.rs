@@ -42,7 +42,7 @@ pub const SKIN_REL: f64 = 0.3;
 /// boundary correction asks the container for its exact distance.
 pub const WALL_MARGIN_REL: f64 = 1.0;
 /// Most wall corrections of one sphere in one step (edges and corners need more than one).
-pub const WALL_PROJECTIONS: u32 = 4;
+pub const WALL_PROJECTIONS: u32 = 16;
 /// Steps with exact walls at the end of every relaxation.
 pub const EXACT_TAIL_STEPS: u32 = 20;
 /// Steps between two checks of the stopping criterion.

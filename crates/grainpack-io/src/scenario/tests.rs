@@ -302,6 +302,12 @@ fn malformed_scenarios_name_file_key_and_problem() {
         (m2("[method]\ninternal_strategy = \"yes\""), none, "method.internal_strategy", "expected true or false, found a string"),
         (m3("oddf = { min = 0.3, max = 0.2 }"), none, "method.oddf.min", "min must be below max"),
         (m3("relax = { damping = 1.5 }"), none, "method.relax.damping", "must lie in [0, 1], found 1.5"),
+        (
+            m3("relax = { integrator = \"verlet\" }"),
+            none,
+            "method.relax.integrator",
+            "unknown relaxation integrator `verlet` (allowed: fire, paper)",
+        ),
         (m3("variant = \"AFMesh\""), none, "method.variant", "belongs to algorithm = \"advancing-front\""),
         (m3("grid = 1.5"), none, "method.grid", "expected an integer, found a float (1.5)"),
         (
