@@ -91,7 +91,7 @@ fn insertion_filter_sorts_and_rejects() {
     let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
     let field = Field3(&b);
     let c = |p: [f64; 3], r: f64, t: f64, id| Candidate { p, r, target: t, id };
-    let mut cands = vec![
+    let cands = vec![
         c([0.3, 0.5, 0.5], 0.10, 0.10, 0),
         c([0.5, 0.5, 0.5], 0.15, 0.15, 1), // largest: first
         c([0.7, 0.5, 0.5], 0.10, 0.12, 2), // off target by 17%: rejected
