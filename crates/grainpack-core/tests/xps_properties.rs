@@ -91,18 +91,27 @@ struct Method {
     radius_tolerance: f64,
     overlap_tolerance: f64,
     relax_steps: Option<u32>,
+    /// Inflation factor (1 = off).
+    inflate: f64,
 }
 
 fn method_strategy() -> impl Strategy<Value = Method> {
-    (3u32..8, 3u32..10, prop_oneof![Just(0.01), Just(0.05)], 0.0f64..0.6, prop::option::of(100u32..400)).prop_map(
-        |(insertions, grid, radius_tolerance, overlap_tolerance, relax_steps)| Method {
+    (
+        3u32..8,
+        3u32..10,
+        prop_oneof![Just(0.01), Just(0.05)],
+        0.0f64..0.6,
+        prop::option::of(100u32..400),
+        prop_oneof![Just(1.0), 1.0f64..1.06],
+    )
+        .prop_map(|(insertions, grid, radius_tolerance, overlap_tolerance, relax_steps, inflate)| Method {
             insertions,
             grid,
             radius_tolerance,
             overlap_tolerance,
             relax_steps,
-        },
-    )
+            inflate,
+        })
 }
 
 fn params(m: &Method) -> XpsParams {
@@ -122,6 +131,7 @@ fn params(m: &Method) -> XpsParams {
             stop_free: true,
             integrator: Integrator::Fire,
         }),
+        inflate: m.inflate,
     }
 }
 
@@ -537,15 +547,15 @@ fn the_checks_can_fail() {
 /// relaxation ends with exact walls.
 #[test]
 fn relaxed_spheres_stay_within_the_insertion_slack() {
-    let m = Method { insertions: 2, grid: 5, radius_tolerance: 0.01, overlap_tolerance: 0.13236043943409082, relax_steps: Some(45) };
+    let m = Method { insertions: 2, grid: 5, radius_tolerance: 0.01, overlap_tolerance: 0.13236043943409082, relax_steps: Some(45), inflate: 1.0 };
     let cylinder = Shape3::Cylinder { radius: 2.2279724978945343, height: 5.752604808017325 };
     let a = case_3d_with(&cylinder, &Dist::Uniform, 1.0492678255501364, false, &m, 0.05, [0.0; 3], 5682, CONTAINMENT_REL);
-    let m = Method { insertions: 3, grid: 7, radius_tolerance: 0.05, overlap_tolerance: 0.3711743075609921, relax_steps: Some(265) };
+    let m = Method { insertions: 3, grid: 7, radius_tolerance: 0.05, overlap_tolerance: 0.3711743075609921, relax_steps: Some(265), inflate: 1.0 };
     let cuboid = Shape3::Box { size: [6.030409812746155, 4.839805625704709, 6.168997640784309] };
     let hist = Dist::Histogram(vec![0.5405420583103427, 0.8969800240378516]);
     let b = case_3d_with(&cuboid, &hist, 1.285065678829246, true, &m, 0.05, [0.0; 3], 1344, CONTAINMENT_REL);
     // 2D, a disk in the corner of a box (2.6e-6 r)
-    let m = Method { insertions: 6, grid: 6, radius_tolerance: 0.01, overlap_tolerance: 0.2400905954194313, relax_steps: Some(281) };
+    let m = Method { insertions: 6, grid: 6, radius_tolerance: 0.01, overlap_tolerance: 0.2400905954194313, relax_steps: Some(281), inflate: 1.0 };
     let hist = Dist::Histogram(vec![0.7827225289424705, 0.4636757497224361]);
     let c = case_2d(false, [5.808288098597464, 4.499874849504497], &hist, 3.2904407280924977, false, &m, 0.05, [0.0; 2], 7158, CONTAINMENT_REL);
     assert!(a.is_ok() && b.is_ok() && c.is_ok(), "cylinder: {a:?}; box: {b:?}; square: {c:?}");

@@ -45,6 +45,7 @@ pub fn xps_params(spec: &XpsSpec) -> XpsParams {
             stop_free: true,
             integrator: spec.relax.integrator,
         }),
+        inflate: spec.inflate,
     }
 }
 

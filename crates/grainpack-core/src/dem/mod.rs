@@ -47,6 +47,11 @@ pub const WALL_PROJECTIONS: u32 = 16;
 pub const EXACT_TAIL_STEPS: u32 = 20;
 /// Steps between two checks of the stopping criterion.
 pub const CHECK_EVERY: u32 = 10;
+/// A relaxation stops early when its largest overlap has not fallen by [`STALL_GAIN`]
+/// (relative) over this many steps: a jammed packing keeps its overlaps however long it
+/// relaxes, and the callers (withdrawal, inflation) deal with what is left.
+pub const STALL_STEPS: u32 = 200;
+pub const STALL_GAIN: f64 = 0.02;
 
 /// Relaxation parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -399,18 +404,36 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     }
 
     /// Run up to `params.steps` steps, stopping early when overlaps are resolved or when
-    /// `progress` asks to stop (the state is consistent after every step).
+    /// `progress` asks to stop (the state is consistent after every step), then
+    /// [`EXACT_TAIL_STEPS`] steps with exact walls.
     pub fn run(&mut self, progress: &dyn Progress) -> RelaxStats {
+        self.run_with_tail(progress, EXACT_TAIL_STEPS, true)
+    }
+
+    /// [`Relaxation::run`] ending with `tail` steps with exact walls (0: none, for a
+    /// relaxation that another one follows).
+    /// With `stall_stop`, it also stops once the largest overlap stops falling
+    /// ([`STALL_STEPS`]).
+    pub fn run_with_tail(&mut self, progress: &dyn Progress, tail: u32, stall_stop: bool) -> RelaxStats {
         let mut st = RelaxStats { dt: self.dt, ..Default::default() };
         st.max_overlap_start = self.max_overlap();
         st.energy_start = self.energy();
         let mut steps = 0;
         if st.max_overlap_start > self.params.stop_overlap {
+            // the best largest overlap so far, and when it last improved by STALL_GAIN
+            let (mut best, mut best_at) = (st.max_overlap_start, 0);
             while steps < self.params.steps {
                 self.step();
                 steps += 1;
                 if steps % CHECK_EVERY == 0 {
-                    if progress.cancelled() || self.max_overlap() <= self.params.stop_overlap {
+                    let m = self.max_overlap();
+                    if progress.cancelled() || m <= self.params.stop_overlap {
+                        break;
+                    }
+                    if m < best * (1.0 - STALL_GAIN) {
+                        (best, best_at) = (m, steps);
+                    } else if stall_stop && steps - best_at >= STALL_STEPS {
+                        // stuck (a jammed packing): more steps would not clear it
                         break;
                     }
                 }
@@ -419,10 +442,10 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         // a last few steps with exact walls, so that nothing is left across a wall that the
         // fast field misjudged (also after no step: the spheres may come from an earlier run)
         if !self.x.is_empty() {
-            for _ in 0..EXACT_TAIL_STEPS {
+            for _ in 0..tail {
                 self.step_exact();
             }
-            steps += EXACT_TAIL_STEPS;
+            steps += tail;
         }
         st.steps = steps;
         st.neighbor_rebuilds = self.rebuilds;

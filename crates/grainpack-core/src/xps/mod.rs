@@ -22,6 +22,13 @@
 //! by more than [`FINAL_OVERLAP_MAX`] loses its smaller sphere (counted in the statistics),
 //! so that the packing handed to a DEM code starts without stored elastic energy.
 //!
+//! Compression by inflation (grainpack's addition, [`XpsParams::inflate`]): with
+//! relaxation, the rounds insert every drawn radius divided by `inflate` and stop at the
+//! first round whose spheres mostly stick (the insert-and-relax protocol jams near solid
+//! fraction 0.6 however long it runs); the relaxation then grows every sphere back to its
+//! drawn radius in stages, and at jamming removes the smaller spheres of the worst pairs a
+//! few at a time (`Run::inflate`). Rounds at the drawn radii and the final clean-up follow.
+//!
 //! Randomness: positions, targets and offsets are drawn from the caller's generator in cell
 //! order before the parallel walk; the walk and the relaxation are per-particle
 //! computations collected in index order, so a seed gives the same spheres whatever the
@@ -60,9 +67,11 @@ pub const FINAL_OVERLAP_MAX: f64 = 1e-4;
 /// `r_i + r_j`); the final one goes on to [`RELAX_STOP_OVERLAP`].
 pub const ROUND_STOP_OVERLAP: f64 = 1e-5;
 /// Relax-and-remove passes of the final stage.
-pub const FINAL_PASSES: u32 = 4;
-/// Between final passes, pairs overlapping more than this lose their smaller sphere.
-pub const FINAL_REMOVE_ABOVE: f64 = 2e-3;
+pub const FINAL_PASSES: u32 = 8;
+/// Between final passes, the worst pairs overlapping more than [`FINAL_OVERLAP_MAX`] lose
+/// their smaller sphere, at most this share of the spheres at a time: in a jammed packing
+/// one removal frees the neighbours of a few stuck pairs, which the next pass relaxes.
+pub const FINAL_REMOVE_SHARE: f64 = 0.005;
 /// Relaxation stops once every overlap is below this (relative to `r_i + r_j`).
 pub const RELAX_STOP_OVERLAP: f64 = 1e-6;
 /// After a round's relaxation, a pair still overlapping by more than this (relative to
@@ -90,6 +99,39 @@ pub const XI_MIN: f64 = 0.02;
 /// Rounds without overlap (and without relaxation) that refill the holes the final
 /// clean-up left.
 pub const REFILL_ROUNDS: u32 = 8;
+/// Radius growth of the first inflation stage (relative): small enough that the overlaps
+/// it creates (about this share of `r_i + r_j` per contact) relax in a few hundred steps.
+/// A stage that relaxes in under a quarter of the steps doubles it (up to
+/// [`INFLATE_STEP_MAX`]); one that jams goes back to this.
+pub const INFLATE_STEP: f64 = 0.004;
+pub const INFLATE_STEP_MAX: f64 = 0.02;
+/// Default inflation factor (radius): the rounds at the shrunk radii stop near solid
+/// fraction 0.52-0.60, and growing them by `1.08³ ≈ 1.26` passes jamming for most
+/// distributions, so the inflation ends jammed (see [`INFLATE_JAMMED`]): measured on
+/// xps-box-3d, porosity 0.392 against 0.401 without; 1.04 stopped short of jamming (0.414)
+/// and 1.12 removed too much (0.462).
+pub const INFLATE_DEFAULT: f64 = 1.08;
+/// Largest inflation factor a scenario may ask for.
+pub const INFLATE_MAX: f64 = 1.5;
+/// An inflation stage whose relaxation leaves a pair overlapping by more than this
+/// (relative to `r_i + r_j`) has met jamming: the smaller sphere of every such pair goes
+/// (the refill rounds at the end put small spheres back where there is room).
+pub const INFLATE_JAMMED: f64 = 1e-3;
+/// At jamming, one removal takes at most this share of the spheres (those of the worst
+/// pairs) before the stage relaxes again.
+pub const INFLATE_REMOVE_SHARE: f64 = 0.005;
+/// Removal-and-relax retries of one jammed inflation stage.
+pub const INFLATE_RETRIES: u32 = 4;
+/// An inflation stage's relaxation stops once every overlap is below this (relative to
+/// `r_i + r_j`): the next stage adds [`INFLATE_STEP`] anyway.
+pub const INFLATE_STAGE_STOP: f64 = 1e-4;
+/// After the final passes, a mean overlap (per sphere, relative) above this unloads the
+/// packing: every radius shrinks by [`UNLOAD_FACTOR`] times the mean overlap, at most
+/// [`UNLOAD_MAX`] (relative; far inside `radius_tolerance`, and the distribution's BHD
+/// moves by about as much).
+pub const UNLOAD_ABOVE: f64 = 2e-6;
+pub const UNLOAD_FACTOR: f64 = 4.0;
+pub const UNLOAD_MAX: f64 = 2e-4;
 /// Containment slack of the exact check before an insertion, relative to the radius.
 pub const CONTAINMENT_SLACK: f64 = 1e-6;
 
@@ -131,6 +173,12 @@ pub struct XpsParams {
     pub oddf: (f64, f64),
     /// The relaxation, `None` = off.
     pub relax: Option<DemParams>,
+    /// Compression by inflation (grainpack's addition, used only with relaxation): the
+    /// rounds insert radii divided by this factor, and once they stall the relaxation grows
+    /// every sphere back to its drawn radius ([`INFLATE_STEP`] at a time), rearranging the
+    /// packing towards jamming the way Lubachevsky-Stillinger compression does. 1 = off
+    /// (the paper's protocol).
+    pub inflate: f64,
 }
 
 /// Counters and timings of a run.
@@ -151,7 +199,21 @@ pub struct XpsStats {
     pub removed_overlapping: u32,
     /// Spheres the refill rounds after the clean-up inserted.
     pub refilled: u32,
+    /// Inflation stages run, and spheres they removed at jamming.
+    pub inflate_stages: u32,
+    pub inflate_removed: u32,
+    pub inflate_steps_per_stage: Vec<u32>,
+    /// Radius factor reached by inflation (1 when it completed, or without inflation).
+    pub inflate_reached: f64,
+    /// Solid fraction when the rounds stopped and after the inflation.
+    pub solid_fraction_rounds: f64,
+    pub solid_fraction_inflated: f64,
+    pub time_inflate_s: f64,
     pub max_overlap_before_cleanup: f64,
+    /// Mean overlap per sphere after the final passes, and the relative radius shrink that
+    /// unloaded it (0: none needed).
+    pub mean_overlap_before_unload: f64,
+    pub unload: f64,
     pub time_prototypes_s: f64,
     pub time_insertion_s: f64,
     pub time_relax_s: f64,
@@ -193,6 +255,9 @@ pub fn validate(p: &XpsParams) -> Result<(), CoreError> {
             return Err(CoreError::param("method.relax.restitution", "must be in [0, 1]"));
         }
     }
+    if !(p.inflate >= 1.0 && p.inflate <= INFLATE_MAX) {
+        return Err(CoreError::param("method.inflate", format!("must be in [1, {INFLATE_MAX}]")));
+    }
     Ok(())
 }
 
@@ -218,6 +283,8 @@ struct Run<'a, const D: usize, F: Field<D>> {
     d_max: f64,
     r_min: f64,
     r_max: f64,
+    /// Inserted radii are the drawn ones times this (`1 / inflate` until the inflation).
+    scale: f64,
     budget: Vec<f64>,
     targets: targets::TargetSampler<'a>,
     centers: Vec<[f64; D]>,
@@ -228,6 +295,16 @@ struct Run<'a, const D: usize, F: Field<D>> {
 impl<const D: usize, F: Field<D>> Run<'_, D, F> {
     fn cell_lo(&self, id: usize) -> [f64; D] {
         cell_origin(&self.lo, &self.n, self.cell, id)
+    }
+
+    /// Count the spheres per bin of the distribution (at their drawn radii).
+    fn recount(&mut self) {
+        if self.scale == 1.0 {
+            self.targets.recount(&self.radii);
+        } else {
+            let drawn: Vec<f64> = self.radii.iter().map(|r| r / self.scale).collect();
+            self.targets.recount(&drawn);
+        }
     }
 
     /// One insertion (Algorithm 3 lines 4-19) with overlap `xi` (relative to the new
@@ -241,7 +318,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             .map(|&id| {
                 let c = self.cell_lo(id as usize);
                 let p: [f64; D] = std::array::from_fn(|a| c[a] + rng.random::<f64>() * self.cell);
-                let target = self.targets.sample(rng);
+                let target = self.targets.sample(rng) * self.scale;
                 let offset_spacing = if round == 0 {
                     let rho = self.params.oddf.0 + (self.params.oddf.1 - self.params.oddf.0) * rng.random::<f64>();
                     Some(rho * self.d_max)
@@ -252,7 +329,8 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             })
             .collect();
         // 2. walks (parallel, per prototype) against Ω ∪ spheres
-        let index = SphereIndex::<D>::build(self.lo, self.hi, self.r_min, self.r_max, &self.centers, &self.radii);
+        let (r_min, r_max) = (self.r_min * self.scale, self.r_max * self.scale);
+        let index = SphereIndex::<D>::build(self.lo, self.hi, r_min, r_max, &self.centers, &self.radii);
         let ctx = WalkContext {
             field: self.field,
             index: &index,
@@ -274,15 +352,16 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
         let rule = InsertionRule {
             radius_tolerance: self.params.radius_tolerance,
             overlap_tolerance: xi,
-            r_min: self.r_min,
-            r_max: self.r_max,
+            r_min,
+            r_max,
             containment_slack: CONTAINMENT_SLACK,
         };
         let mut cands = insertion::admissible(std::mem::take(&mut cands), &rule, self.field);
         let greedy = insertion::select(&mut cands, &rule, None).len() as u64;
         let cap = cap.map_or(greedy, |c| c.min(greedy));
         let targets = &self.targets;
-        let bin = |r: f64| targets.bin_of(r);
+        let scale = self.scale;
+        let bin = |r: f64| targets.bin_of(r / scale);
         let accepted = match targets.quotas(targets.count() + cap) {
             Some(left) => insertion::select(&mut cands, &rule, Some(insertion::Quotas { bin: &bin, left })),
             None => insertion::select(&mut cands, &rule, None).into_iter().take(cap as usize).collect(),
@@ -293,6 +372,83 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
         }
         self.stats.time_insertion_s += t1.elapsed().as_secs_f64();
         accepted.len()
+    }
+}
+
+impl<const D: usize, F: Field<D>> Run<'_, D, F> {
+    /// Grow every sphere from `scale` times its drawn radius back to the drawn radius,
+    /// [`INFLATE_STEP`] at a time, relaxing after each stage; at jamming the smaller sphere
+    /// of each pair the relaxation cannot separate goes. Returns false when interrupted
+    /// (the packing is then the last completed stage's, its radii still scaled).
+    fn inflate(&mut self, dem: &DemParams, progress: &dyn Progress) -> bool {
+        let t = Instant::now();
+        // stages stop at a looser overlap than the rounds, and only the final relaxation
+        // asks for exact walls
+        let stage_dem = DemParams { stop_overlap: dem.stop_overlap.max(INFLATE_STAGE_STOP), ..*dem };
+        let mut step = INFLATE_STEP;
+        // the rounds may end with stuck pairs (up to WITHDRAW_ABOVE): they go first, so that
+        // a jam below means the growth
+        let st = relax_tail(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0);
+        self.stats.relax_steps += st.steps as u64;
+        if st.max_overlap_end > INFLATE_JAMMED && !progress.cancelled() {
+            let (c2, r2, removed, _) = remove_overlapping(
+                std::mem::take(&mut self.centers),
+                std::mem::take(&mut self.radii),
+                INFLATE_JAMMED,
+                Smaller,
+            );
+            self.centers = c2;
+            self.radii = r2;
+            self.stats.inflate_removed += removed;
+        }
+        let mut done = true;
+        while self.scale < 1.0 {
+            let next = (self.scale * (1.0 + step)).min(1.0);
+            let f = next / self.scale;
+            let saved = (self.centers.clone(), self.radii.clone(), self.scale);
+            self.radii.iter_mut().for_each(|r| *r *= f);
+            self.scale = next;
+            let mut st = relax_tail(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0);
+            self.stats.relax_steps += st.steps as u64;
+            self.stats.inflate_stages += 1;
+            let mut stage_steps = st.steps;
+            let jammed = st.max_overlap_end > INFLATE_JAMMED;
+            for _ in 0..INFLATE_RETRIES {
+                if st.max_overlap_end <= INFLATE_JAMMED || progress.cancelled() {
+                    break;
+                }
+                let most = ((INFLATE_REMOVE_SHARE * self.radii.len() as f64).ceil() as usize).max(1);
+                let (c2, r2, removed, _) = remove_worst(
+                    std::mem::take(&mut self.centers),
+                    std::mem::take(&mut self.radii),
+                    INFLATE_JAMMED,
+                    Smaller,
+                    most,
+                );
+                self.centers = c2;
+                self.radii = r2;
+                self.stats.inflate_removed += removed;
+                st = relax_tail(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0);
+                self.stats.relax_steps += st.steps as u64;
+                stage_steps += st.steps;
+            }
+            self.stats.inflate_steps_per_stage.push(stage_steps);
+            // the growth rate follows how hard the stage was
+            if jammed {
+                step = INFLATE_STEP;
+            } else if stage_steps < dem.steps / 4 {
+                step = (step * 2.0).min(INFLATE_STEP_MAX);
+            }
+            if progress.cancelled() {
+                (self.centers, self.radii, self.scale) = saved;
+                done = false;
+                break;
+            }
+            progress.update("inflation", (self.scale * 1000.0).round() as u64, 1000);
+        }
+        self.stats.inflate_reached = self.scale;
+        self.stats.time_inflate_s += t.elapsed().as_secs_f64();
+        done
     }
 }
 
@@ -343,7 +499,10 @@ pub fn pack<const D: usize, F: Field<D>>(
     if cells.is_empty() {
         return Err(CoreError::Domain("no prototype cell lies inside the container".into()));
     }
-    let expected = (field.measure() * 0.64 / psd.mean_measure()).max(1.0) as u64;
+    // with inflation the rounds insert spheres `inflate^D` times smaller
+    let inflate = if params.relax.is_some() { params.inflate } else { 1.0 };
+    let shrink = inflate.powi(D as i32);
+    let expected = (field.measure() * 0.64 * shrink / psd.mean_measure()).max(1.0) as u64;
     let mut run = Run {
         field,
         params,
@@ -355,6 +514,7 @@ pub fn pack<const D: usize, F: Field<D>>(
         d_max,
         r_min,
         r_max,
+        scale: 1.0 / inflate,
         budget: prototype::step_budget(params.cooling_k),
         targets: targets::TargetSampler::new(psd, true),
         centers: Vec::new(),
@@ -366,94 +526,129 @@ pub fn pack<const D: usize, F: Field<D>>(
     // ξ in force: halved whenever a round's relaxation leaves too many spheres stuck
     let mut xi = if params.relax.is_some() { params.overlap_tolerance } else { 0.0 };
     let mut growth = GROWTH_MAX;
-    for round in 0..params.insertions {
-        if progress.cancelled() {
-            partial = true;
-            break;
-        }
-        let before = run.centers.len();
-        let cap = params.relax.is_some().then(|| {
-            if before == 0 {
-                (FIRST_ROUND_SHARE * expected as f64).ceil() as u64
-            } else {
-                (growth * before as f64).ceil() as u64
-            }
-        });
-        // the state before the round: an interrupted relaxation goes back to it (its
-        // overlaps would cost far more spheres in the clean-up than the round added)
-        let saved = params.relax.is_some().then(|| (run.centers.clone(), run.radii.clone()));
-        let inserted = run.insert(round, xi, cap, rng);
-        run.stats.rounds = round + 1;
-        run.stats.inserted_per_round.push(inserted as u32);
-        // 4. relaxation (Algorithm 2 lines 4-9); spheres it leaves stuck are withdrawn and
-        // the rest relaxed again
-        let mut withdrawn = 0;
-        if let Some(dem) = &params.relax {
-            if inserted > 0 && dem.steps > 0 && xi > 0.0 {
-                let t2 = Instant::now();
-                let round_dem = DemParams { stop_overlap: dem.stop_overlap.max(ROUND_STOP_OVERLAP), ..*dem };
-                let mut steps = 0;
-                let mut st = relax_all(&mut run.centers, &run.radii, field, &round_dem, progress);
-                steps += st.steps;
-                for _ in 0..WITHDRAW_PASSES {
-                    if st.max_overlap_end <= WITHDRAW_ABOVE || progress.cancelled() {
-                        break;
-                    }
-                    let (c2, r2, w, _) = remove_overlapping(
-                        std::mem::take(&mut run.centers),
-                        std::mem::take(&mut run.radii),
-                        WITHDRAW_ABOVE,
-                        RemovalPolicy::Newest { from: before },
-                    );
-                    run.centers = c2;
-                    run.radii = r2;
-                    withdrawn += w as usize;
-                    if w == 0 {
-                        break;
-                    }
-                    st = relax_all(&mut run.centers, &run.radii, field, &round_dem, progress);
-                    steps += st.steps;
-                }
-                run.stats.relax_steps += steps as u64;
-                run.stats.relax_steps_per_round.push(steps);
-                if progress.cancelled() {
-                    // (the first round has nothing to go back to: the clean-up prunes it)
-                    if let Some((c, r)) = saved.filter(|s| !s.0.is_empty()) {
-                        run.centers = c;
-                        run.radii = r;
-                    }
-                    run.stats.time_relax_s += t2.elapsed().as_secs_f64();
-                    partial = true;
-                    break;
-                }
-                if withdrawn as f64 > WITHDRAW_SHARE_MAX * inserted as f64 {
-                    growth *= 0.5;
-                    if growth < GROWTH_MIN {
-                        growth = GROWTH_MIN;
-                        xi *= 0.5;
-                        if xi < XI_MIN {
-                            xi = 0.0;
-                        }
-                    }
-                } else {
-                    growth = (growth * GROWTH_RECOVERY).min(GROWTH_MAX);
-                }
-                run.stats.time_relax_s += t2.elapsed().as_secs_f64();
-            }
-        }
-        run.stats.withdrawn_per_round.push(withdrawn as u32);
-        run.stats.overlap_tolerance_per_round.push(xi);
-        run.targets.recount(&run.radii);
-        progress.update("xprotosphere", run.centers.len() as u64, expected);
-        let grown = run.centers.len() as f64 - before as f64;
-        if grown < (STALL_GROWTH * before as f64).max(1.0) {
-            stall += 1;
-            if stall >= STALL_ROUNDS {
+    let inflating = params.relax.is_some() && run.scale < 1.0;
+    let mut round = 0;
+    // with inflation: rounds at the shrunk radii until they jam, the inflation, and rounds
+    // at the drawn radii into what room it left (until they jam too)
+    for phase in 0..if inflating { 2 } else { 1 } {
+        if phase == 1 {
+            run.stats.solid_fraction_rounds = solid_fraction::<D>(&run.radii, field.measure());
+            if partial || run.centers.is_empty() {
                 break;
             }
-        } else {
+            if let Some(dem) = &params.relax {
+                partial = !run.inflate(dem, progress);
+                run.recount();
+            }
+            run.stats.solid_fraction_inflated = solid_fraction::<D>(&run.radii, field.measure());
+            if partial {
+                break;
+            }
             stall = 0;
+            growth = GROWTH_MAX;
         }
+        while round < params.insertions {
+            if progress.cancelled() {
+                partial = true;
+                break;
+            }
+            let before = run.centers.len();
+            let cap = params.relax.is_some().then(|| {
+                if before == 0 {
+                    (FIRST_ROUND_SHARE * expected as f64).ceil() as u64
+                } else {
+                    (growth * before as f64).ceil() as u64
+                }
+            });
+            // the state before the round: an interrupted relaxation goes back to it (its
+            // overlaps would cost far more spheres in the clean-up than the round added)
+            let saved = params.relax.is_some().then(|| (run.centers.clone(), run.radii.clone()));
+            let inserted = run.insert(round, xi, cap, rng);
+            round += 1;
+            run.stats.rounds = round;
+            run.stats.inserted_per_round.push(inserted as u32);
+            // 4. relaxation (Algorithm 2 lines 4-9); spheres it leaves stuck are withdrawn and
+            // the rest relaxed again
+            let mut withdrawn = 0;
+            if let Some(dem) = &params.relax {
+                if inserted > 0 && dem.steps > 0 && xi > 0.0 {
+                    let t2 = Instant::now();
+                    let round_dem = DemParams { stop_overlap: dem.stop_overlap.max(ROUND_STOP_OVERLAP), ..*dem };
+                    let mut steps = 0;
+                    let mut st = relax_all(&mut run.centers, &run.radii, field, &round_dem, progress);
+                    steps += st.steps;
+                    for _ in 0..WITHDRAW_PASSES {
+                        if st.max_overlap_end <= WITHDRAW_ABOVE || progress.cancelled() {
+                            break;
+                        }
+                        let (c2, r2, w, _) = remove_overlapping(
+                            std::mem::take(&mut run.centers),
+                            std::mem::take(&mut run.radii),
+                            WITHDRAW_ABOVE,
+                            RemovalPolicy::Newest { from: before },
+                        );
+                        run.centers = c2;
+                        run.radii = r2;
+                        withdrawn += w as usize;
+                        if w == 0 {
+                            break;
+                        }
+                        st = relax_all(&mut run.centers, &run.radii, field, &round_dem, progress);
+                        steps += st.steps;
+                    }
+                    run.stats.relax_steps += steps as u64;
+                    run.stats.relax_steps_per_round.push(steps);
+                    if progress.cancelled() {
+                        // (the first round has nothing to go back to: the clean-up prunes it)
+                        if let Some((c, r)) = saved.filter(|s| !s.0.is_empty()) {
+                            run.centers = c;
+                            run.radii = r;
+                        }
+                        run.stats.time_relax_s += t2.elapsed().as_secs_f64();
+                        partial = true;
+                        break;
+                    }
+                    if withdrawn as f64 > WITHDRAW_SHARE_MAX * inserted as f64 && inflating {
+                        // near jamming: the inflation takes over (or, after it, the end)
+                        run.stats.time_relax_s += t2.elapsed().as_secs_f64();
+                        run.stats.withdrawn_per_round.push(withdrawn as u32);
+                        run.stats.overlap_tolerance_per_round.push(xi);
+                        break;
+                    }
+                    if withdrawn as f64 > WITHDRAW_SHARE_MAX * inserted as f64 {
+                        growth *= 0.5;
+                        if growth < GROWTH_MIN {
+                            growth = GROWTH_MIN;
+                            xi *= 0.5;
+                            if xi < XI_MIN {
+                                xi = 0.0;
+                            }
+                        }
+                    } else {
+                        growth = (growth * GROWTH_RECOVERY).min(GROWTH_MAX);
+                    }
+                    run.stats.time_relax_s += t2.elapsed().as_secs_f64();
+                }
+            }
+            run.stats.withdrawn_per_round.push(withdrawn as u32);
+            run.stats.overlap_tolerance_per_round.push(xi);
+            run.recount();
+            progress.update("xprotosphere", run.centers.len() as u64, expected);
+            let grown = run.centers.len() as f64 - before as f64;
+            if grown < (STALL_GROWTH * before as f64).max(1.0) {
+                stall += 1;
+                if stall >= STALL_ROUNDS {
+                    break;
+                }
+            } else {
+                stall = 0;
+            }
+        }
+    }
+    if !inflating {
+        run.stats.solid_fraction_rounds = solid_fraction::<D>(&run.radii, field.measure());
+        run.stats.solid_fraction_inflated = run.stats.solid_fraction_rounds;
+        run.stats.inflate_reached = run.scale;
     }
     // final relaxation; where it cannot clear the overlaps (a jammed packing), the spheres
     // of the worst pairs go and it relaxes again, a few times, before the strict clean-up
@@ -461,22 +656,37 @@ pub fn pack<const D: usize, F: Field<D>>(
         if !partial && !run.centers.is_empty() && dem.steps > 0 {
             let t2 = Instant::now();
             for pass in 0..FINAL_PASSES {
-                let st = relax_all(&mut run.centers, &run.radii, field, dem, progress);
+                let st = relax_final(&mut run.centers, &run.radii, field, dem, progress);
                 run.stats.relax_steps += st.steps as u64;
                 run.stats.energy_start_last = st.energy_start;
                 run.stats.energy_end_last = st.energy_end;
                 if st.max_overlap_end <= FINAL_OVERLAP_MAX || pass + 1 == FINAL_PASSES || progress.cancelled() {
                     break;
                 }
-                let (c2, r2, removed, _) = remove_overlapping(
+                let most = ((FINAL_REMOVE_SHARE * run.radii.len() as f64).ceil() as usize).max(1);
+                let (c2, r2, removed, _) = remove_worst(
                     std::mem::take(&mut run.centers),
                     std::mem::take(&mut run.radii),
-                    FINAL_REMOVE_ABOVE,
+                    FINAL_OVERLAP_MAX,
                     Smaller,
+                    most,
                 );
                 run.centers = c2;
                 run.radii = r2;
                 run.stats.removed_overlapping += removed;
+            }
+            // a jammed packing keeps small overlaps on most contacts (its pressure): every
+            // radius gives up a few times their mean (at most UNLOAD_MAX, never below the
+            // distribution's r_min), and a last relaxation lets the packing settle unloaded
+            let mean = mean_overlap(&run.centers, &run.radii);
+            run.stats.mean_overlap_before_unload = mean;
+            if mean > UNLOAD_ABOVE && !progress.cancelled() {
+                let u = (UNLOAD_FACTOR * mean).min(UNLOAD_MAX);
+                run.stats.unload = u;
+                let floor = run.r_min;
+                run.radii.iter_mut().for_each(|r| *r = (*r * (1.0 - u)).max(floor.min(*r)));
+                let st = relax_final(&mut run.centers, &run.radii, field, dem, progress);
+                run.stats.relax_steps += st.steps as u64;
             }
             run.stats.time_relax_s += t2.elapsed().as_secs_f64();
         }
@@ -488,7 +698,7 @@ pub fn pack<const D: usize, F: Field<D>>(
     run.stats.max_overlap_before_cleanup = worst;
     // refill the holes the clean-up left, without overlap (nothing to relax)
     if params.relax.is_some() && run.stats.removed_overlapping > 0 && !partial {
-        run.targets.recount(&run.radii);
+        run.recount();
         for k in 0..REFILL_ROUNDS {
             if progress.cancelled() {
                 partial = true;
@@ -496,7 +706,7 @@ pub fn pack<const D: usize, F: Field<D>>(
             }
             let added = run.insert(params.insertions + k, 0.0, None, rng);
             run.stats.refilled += added as u32;
-            run.targets.recount(&run.radii);
+            run.recount();
             if (added as f64) < (STALL_GROWTH * run.centers.len() as f64).max(1.0) {
                 break;
             }
@@ -512,8 +722,35 @@ fn relax_all<const D: usize, F: Field<D>>(
     dem: &DemParams,
     progress: &dyn Progress,
 ) -> crate::dem::RelaxStats {
+    relax_tail(centers, radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS)
+}
+
+/// [`relax_all`] without the stall stop: the final relaxation spends its whole budget on
+/// the last overlaps.
+fn relax_final<const D: usize, F: Field<D>>(
+    centers: &mut Vec<[f64; D]>,
+    radii: &[f64],
+    field: &F,
+    dem: &DemParams,
+    progress: &dyn Progress,
+) -> crate::dem::RelaxStats {
     let mut r = Relaxation::new(std::mem::take(centers), radii, field, *dem);
-    let st = r.run(progress);
+    let st = r.run_with_tail(progress, crate::dem::EXACT_TAIL_STEPS, false);
+    *centers = r.x;
+    st
+}
+
+/// [`relax_all`] with `tail` exact-wall steps at the end.
+fn relax_tail<const D: usize, F: Field<D>>(
+    centers: &mut Vec<[f64; D]>,
+    radii: &[f64],
+    field: &F,
+    dem: &DemParams,
+    progress: &dyn Progress,
+    tail: u32,
+) -> crate::dem::RelaxStats {
+    let mut r = Relaxation::new(std::mem::take(centers), radii, field, *dem);
+    let st = r.run_with_tail(progress, tail, true);
     *centers = r.x;
     st
 }
@@ -538,6 +775,17 @@ pub fn remove_overlapping<const D: usize>(
     max_rel: f64,
     policy: RemovalPolicy,
 ) -> (Vec<[f64; D]>, Vec<f64>, u32, f64) {
+    remove_worst(centers, radii, max_rel, policy, usize::MAX)
+}
+
+/// [`remove_overlapping`] removing at most `most` spheres (those of the worst pairs).
+pub fn remove_worst<const D: usize>(
+    centers: Vec<[f64; D]>,
+    radii: Vec<f64>,
+    max_rel: f64,
+    policy: RemovalPolicy,
+    most: usize,
+) -> (Vec<[f64; D]>, Vec<f64>, u32, f64) {
     if centers.is_empty() {
         return (centers, radii, 0, 0.0);
     }
@@ -560,6 +808,9 @@ pub fn remove_overlapping<const D: usize>(
     let mut gone = vec![false; centers.len()];
     let mut removed = 0;
     for (_, i, j) in pairs {
+        if removed as usize >= most {
+            break;
+        }
         let (i, j) = (i as usize, j as usize);
         if gone[i] || gone[j] {
             continue;
@@ -582,6 +833,32 @@ pub fn remove_overlapping<const D: usize>(
         }
     }
     (c2, r2, removed, worst)
+}
+
+/// Mean over the spheres of their relative overlaps, `Σ_pairs δ / (r_i + r_j)` divided by
+/// the number of spheres (the figure the paper and `verify.py` report).
+pub fn mean_overlap<const D: usize>(centers: &[[f64; D]], radii: &[f64]) -> f64 {
+    if centers.is_empty() {
+        return 0.0;
+    }
+    let list = crate::dem::NeighborList::build(centers, radii, 0.0);
+    let sum: f64 = (0..centers.len())
+        .into_par_iter()
+        .map(|i| {
+            let mut s = 0.0;
+            for &j in list.neighbors(i) {
+                let j = j as usize;
+                if j > i {
+                    let t = radii[i] + radii[j];
+                    s += ((t - norm(&sub(&centers[i], &centers[j]))) / t).max(0.0);
+                }
+            }
+            s
+        })
+        .collect::<Vec<f64>>()
+        .iter()
+        .sum();
+    sum / centers.len() as f64
 }
 
 /// Solid fraction of spheres (disks) in a container of measure `measure`.

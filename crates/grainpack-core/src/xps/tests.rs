@@ -34,6 +34,7 @@ fn params(relax: bool) -> XpsParams {
             stop_free: true,
             integrator: crate::dem::Integrator::Fire,
         }),
+        inflate: super::INFLATE_DEFAULT,
     }
 }
 
@@ -196,4 +197,42 @@ fn bad_parameters_are_refused() {
     let mut p = params(true);
     p.oddf = (0.3, 0.1);
     assert!(validate(&p).is_err());
+}
+
+#[test]
+fn inflation_grows_spheres_back_to_their_drawn_radii() {
+    // a box of a few hundred spheres: the rounds insert radii / 1.08, the inflation grows
+    // them to the distribution's range, without overlap, inside the box
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let field = Field3(&b);
+    let psd = uniform(0.05, 0.08, 3);
+    let mut with = params(true);
+    with.inflate = 1.08;
+    let p = pack::<3, _>(&field, &psd, &with, &mut rng_from_seed(4), &NoProgress).unwrap();
+    assert_valid(&p, &field, FINAL_OVERLAP_MAX);
+    assert_eq!(p.stats.inflate_reached, 1.0);
+    assert!(p.stats.inflate_stages > 0);
+    let eps = 1e-9;
+    assert!(p.radii.iter().all(|&r| r >= 0.05 * (1.0 - eps) && r <= 0.08 * (1.0 + eps)), "radii outside [0.05, 0.08]");
+    let bhd = crate::psd::fidelity(&psd, &p.radii).and_then(|f| f.bhattacharyya).unwrap();
+    assert!(bhd < 0.05, "BHD {bhd}");
+    // (whether it is denser than the paper's protocol depends on the container's size in
+    // spheres: BENCHMARKS.md; a floor here)
+    let fp = solid_fraction::<3>(&p.radii, 1.0);
+    assert!(fp > 0.5, "solid fraction {fp}");
+    // without inflation nothing is scaled
+    let mut without = params(true);
+    without.inflate = 1.0;
+    let q = pack::<3, _>(&field, &psd, &without, &mut rng_from_seed(4), &NoProgress).unwrap();
+    assert_eq!(q.stats.inflate_stages, 0);
+    assert_valid(&q, &field, FINAL_OVERLAP_MAX);
+}
+
+#[test]
+fn inflation_factor_is_checked() {
+    for bad in [0.99, INFLATE_MAX + 0.01, f64::NAN] {
+        let mut p = params(true);
+        p.inflate = bad;
+        assert!(validate(&p).is_err(), "inflate {bad} accepted");
+    }
 }

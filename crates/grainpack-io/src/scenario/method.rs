@@ -51,8 +51,17 @@ const AF_KEYS: [&str; 12] = [
     "room_rejections",
     "wall_candidates",
 ];
-const XPS_KEYS: [&str; 8] =
-    ["insertions", "grid", "cooling_k", "radius_tolerance", "overlap_tolerance", "oddf", "sdf_resolution", "relax"];
+const XPS_KEYS: [&str; 9] = [
+    "insertions",
+    "grid",
+    "cooling_k",
+    "radius_tolerance",
+    "overlap_tolerance",
+    "oddf",
+    "sdf_resolution",
+    "relax",
+    "inflate",
+];
 
 /// XProtoSphere parameters (seed paper, Algorithms 2 and 3); every field has the paper's
 /// default, see [`XpsSpec::default`].
@@ -76,6 +85,11 @@ pub struct XpsSpec {
     pub sdf_resolution: Option<u32>,
     /// The final relaxation.
     pub relax: RelaxSpec,
+    /// Compression by inflation (grainpack's addition): the rounds insert radii divided
+    /// by this factor and the relaxation grows them back once the rounds stall; 1 = the
+    /// paper's protocol (default `grainpack_core::xps::INFLATE_DEFAULT`; used only with
+    /// relaxation).
+    pub inflate: f64,
     /// Metric contact threshold relative to `r_i + r_j` (default 0.05), as for the
     /// advancing front.
     pub contact_tolerance: f64,
@@ -116,6 +130,7 @@ impl Default for XpsSpec {
             oddf: Oddf { min: 0.04, max: 0.2 },
             sdf_resolution: None,
             relax: RelaxSpec { steps: 1000, stiffness: None, damping: 0.2, restitution: 0.5, integrator: Integrator::Fire },
+            inflate: grainpack_core::xps::INFLATE_DEFAULT,
             contact_tolerance: grainpack_core::tolerance::METRIC_CONTACT_REL,
         }
     }
@@ -351,6 +366,14 @@ fn parse_xps(s: &mut Section<'_>, p: &mut Problems) -> Option<XpsSpec> {
     }
     if let Some(n) = s.int(p, "sdf_resolution", 2, u32::MAX as i64) {
         x.sdf_resolution = Some(n as u32);
+    }
+    if let Some(v) = s.f64(p, "inflate") {
+        let max = grainpack_core::xps::INFLATE_MAX;
+        if (1.0..=max).contains(&v) {
+            x.inflate = v;
+        } else {
+            p.push(s.key("inflate"), format!("must lie in [1, {max}] (a radius factor; 1 = off), found {v}"));
+        }
     }
     if let Some(mut o) = s.table(p, "oddf") {
         if let Some(v) = fraction(&mut o, p, "min", true) {

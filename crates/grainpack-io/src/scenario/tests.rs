@@ -308,6 +308,7 @@ fn malformed_scenarios_name_file_key_and_problem() {
             "method.relax.integrator",
             "unknown relaxation integrator `verlet` (allowed: fire, paper)",
         ),
+        (m3("inflate = 0.9"), none, "method.inflate", "must lie in [1, 1.5] (a radius factor; 1 = off), found 0.9"),
         (m3("variant = \"AFMesh\""), none, "method.variant", "belongs to algorithm = \"advancing-front\""),
         (m3("grid = 1.5"), none, "method.grid", "expected an integer, found a float (1.5)"),
         (
