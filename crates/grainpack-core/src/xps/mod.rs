@@ -108,8 +108,8 @@ pub const INFLATE_STEP_MAX: f64 = 0.02;
 /// Default inflation factor (radius): the rounds at the shrunk radii stop near solid
 /// fraction 0.52-0.60, and growing them by `1.08³ ≈ 1.26` passes jamming for most
 /// distributions, so the inflation ends jammed (see [`INFLATE_JAMMED`]): measured on
-/// xps-box-3d, porosity 0.392 against 0.401 without; 1.04 stopped short of jamming (0.414)
-/// and 1.12 removed too much (0.462).
+/// xps-box-3d, porosity 0.394 against 0.401 without; 1.04 stops short of jamming (0.417),
+/// 1.12 gains little more (0.392) for more removals.
 pub const INFLATE_DEFAULT: f64 = 1.08;
 /// Largest inflation factor a scenario may ask for.
 pub const INFLATE_MAX: f64 = 1.5;
