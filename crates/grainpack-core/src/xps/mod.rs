@@ -609,7 +609,16 @@ pub fn pack<const D: usize, F: Field<D>>(
                         break;
                     }
                     if withdrawn as f64 > WITHDRAW_SHARE_MAX * inserted as f64 && inflating {
-                        // near jamming: the inflation takes over (or, after it, the end)
+                        // near jamming: the inflation takes over (or, after it, the end).
+                        // After the inflation such a round goes back to the state before
+                        // it: what it leaves overlapping cost the clean-up far more spheres
+                        // than it kept (bunny C with radii x2: 7,798 removed)
+                        if phase == 1 {
+                            if let Some((c, r)) = saved {
+                                run.centers = c;
+                                run.radii = r;
+                            }
+                        }
                         run.stats.time_relax_s += t2.elapsed().as_secs_f64();
                         run.stats.withdrawn_per_round.push(withdrawn as u32);
                         run.stats.overlap_tolerance_per_round.push(xi);
