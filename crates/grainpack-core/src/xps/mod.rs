@@ -108,14 +108,16 @@ pub const INFLATE_STEP_MAX: f64 = 0.02;
 /// Default inflation factor (radius): the rounds at the shrunk radii stop near solid
 /// fraction 0.52-0.60, and growing them by `1.08³ ≈ 1.26` passes jamming for most
 /// distributions, so the inflation ends jammed (see [`INFLATE_JAMMED`]): measured on
-/// xps-box-3d, porosity 0.394 against 0.401 without; 1.04 stops short of jamming (0.417),
-/// 1.12 gains little more (0.392) for more removals.
+/// xps-box-3d, porosity 0.391 against 0.401 without; 1.04 stopped short of jamming (0.417),
+/// 1.12 gained little more (0.392, one commit earlier) for more removals.
 pub const INFLATE_DEFAULT: f64 = 1.08;
 /// Largest inflation factor a scenario may ask for.
 pub const INFLATE_MAX: f64 = 1.5;
 /// An inflation stage whose relaxation leaves a pair overlapping by more than this
-/// (relative to `r_i + r_j`) has met jamming: the smaller sphere of every such pair goes
-/// (the refill rounds at the end put small spheres back where there is room).
+/// (relative to `r_i + r_j`) has met jamming: the smaller spheres of the worst such pairs
+/// go, [`INFLATE_REMOVE_SHARE`] at a time (the refill rounds at the end put small spheres
+/// back where there is room). Only the worst pair counts: a packing compressed evenly just
+/// below it escapes the test (BENCHMARKS.md, bunny C with radii x2).
 pub const INFLATE_JAMMED: f64 = 1e-3;
 /// At jamming, one removal takes at most this share of the spheres (those of the worst
 /// pairs) before the stage relaxes again.
@@ -297,6 +299,17 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
         cell_origin(&self.lo, &self.n, self.cell, id)
     }
 
+    /// Remove the smaller sphere of the worst pairs overlapping by more than `max_rel`, at
+    /// most `share` of the spheres (at least one). Returns how many went.
+    fn drop_worst(&mut self, max_rel: f64, share: f64) -> u32 {
+        let most = ((share * self.radii.len() as f64).ceil() as usize).max(1);
+        let (c, r, removed, _) =
+            remove_worst(std::mem::take(&mut self.centers), std::mem::take(&mut self.radii), max_rel, Smaller, most);
+        self.centers = c;
+        self.radii = r;
+        removed
+    }
+
     /// Count the spheres per bin of the distribution (at their drawn radii).
     fn recount(&mut self) {
         if self.scale == 1.0 {
@@ -388,18 +401,10 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
         let mut step = INFLATE_STEP;
         // the rounds may end with stuck pairs (up to WITHDRAW_ABOVE): they go first, so that
         // a jam below means the growth
-        let st = relax_tail(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0);
+        let st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
         self.stats.relax_steps += st.steps as u64;
         if st.max_overlap_end > INFLATE_JAMMED && !progress.cancelled() {
-            let (c2, r2, removed, _) = remove_overlapping(
-                std::mem::take(&mut self.centers),
-                std::mem::take(&mut self.radii),
-                INFLATE_JAMMED,
-                Smaller,
-            );
-            self.centers = c2;
-            self.radii = r2;
-            self.stats.inflate_removed += removed;
+            self.stats.inflate_removed += self.drop_worst(INFLATE_JAMMED, 1.0);
         }
         let mut done = true;
         while self.scale < 1.0 {
@@ -408,7 +413,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             let saved = (self.centers.clone(), self.radii.clone(), self.scale);
             self.radii.iter_mut().for_each(|r| *r *= f);
             self.scale = next;
-            let mut st = relax_tail(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0);
+            let mut st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
             self.stats.relax_steps += st.steps as u64;
             self.stats.inflate_stages += 1;
             let mut stage_steps = st.steps;
@@ -417,18 +422,8 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
                 if st.max_overlap_end <= INFLATE_JAMMED || progress.cancelled() {
                     break;
                 }
-                let most = ((INFLATE_REMOVE_SHARE * self.radii.len() as f64).ceil() as usize).max(1);
-                let (c2, r2, removed, _) = remove_worst(
-                    std::mem::take(&mut self.centers),
-                    std::mem::take(&mut self.radii),
-                    INFLATE_JAMMED,
-                    Smaller,
-                    most,
-                );
-                self.centers = c2;
-                self.radii = r2;
-                self.stats.inflate_removed += removed;
-                st = relax_tail(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0);
+                self.stats.inflate_removed += self.drop_worst(INFLATE_JAMMED, INFLATE_REMOVE_SHARE);
+                st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
                 self.stats.relax_steps += st.steps as u64;
                 stage_steps += st.steps;
             }
@@ -665,24 +660,14 @@ pub fn pack<const D: usize, F: Field<D>>(
         if !partial && !run.centers.is_empty() && dem.steps > 0 {
             let t2 = Instant::now();
             for pass in 0..FINAL_PASSES {
-                let st = relax_final(&mut run.centers, &run.radii, field, dem, progress);
+                let st = relax_with(&mut run.centers, &run.radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, false);
                 run.stats.relax_steps += st.steps as u64;
                 run.stats.energy_start_last = st.energy_start;
                 run.stats.energy_end_last = st.energy_end;
                 if st.max_overlap_end <= FINAL_OVERLAP_MAX || pass + 1 == FINAL_PASSES || progress.cancelled() {
                     break;
                 }
-                let most = ((FINAL_REMOVE_SHARE * run.radii.len() as f64).ceil() as usize).max(1);
-                let (c2, r2, removed, _) = remove_worst(
-                    std::mem::take(&mut run.centers),
-                    std::mem::take(&mut run.radii),
-                    FINAL_OVERLAP_MAX,
-                    Smaller,
-                    most,
-                );
-                run.centers = c2;
-                run.radii = r2;
-                run.stats.removed_overlapping += removed;
+                run.stats.removed_overlapping += run.drop_worst(FINAL_OVERLAP_MAX, FINAL_REMOVE_SHARE);
             }
             // a jammed packing keeps small overlaps on most contacts (its pressure): every
             // radius gives up a few times their mean (at most UNLOAD_MAX, never below the
@@ -694,7 +679,7 @@ pub fn pack<const D: usize, F: Field<D>>(
                 run.stats.unload = u;
                 let floor = run.r_min;
                 run.radii.iter_mut().for_each(|r| *r = (*r * (1.0 - u)).max(floor.min(*r)));
-                let st = relax_final(&mut run.centers, &run.radii, field, dem, progress);
+                let st = relax_with(&mut run.centers, &run.radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, false);
                 run.stats.relax_steps += st.steps as u64;
             }
             run.stats.time_relax_s += t2.elapsed().as_secs_f64();
@@ -724,6 +709,8 @@ pub fn pack<const D: usize, F: Field<D>>(
     Ok(XpsPacking { centers: run.centers, radii: run.radii, partial, stats: run.stats })
 }
 
+/// Relax `centers` (Algorithm 2 lines 4-9) ending with [`crate::dem::EXACT_TAIL_STEPS`]
+/// exact-wall steps and stopping when stalled.
 fn relax_all<const D: usize, F: Field<D>>(
     centers: &mut Vec<[f64; D]>,
     radii: &[f64],
@@ -731,35 +718,22 @@ fn relax_all<const D: usize, F: Field<D>>(
     dem: &DemParams,
     progress: &dyn Progress,
 ) -> crate::dem::RelaxStats {
-    relax_tail(centers, radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS)
+    relax_with(centers, radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, true)
 }
 
-/// [`relax_all`] without the stall stop: the final relaxation spends its whole budget on
-/// the last overlaps.
-fn relax_final<const D: usize, F: Field<D>>(
-    centers: &mut Vec<[f64; D]>,
-    radii: &[f64],
-    field: &F,
-    dem: &DemParams,
-    progress: &dyn Progress,
-) -> crate::dem::RelaxStats {
-    let mut r = Relaxation::new(std::mem::take(centers), radii, field, *dem);
-    let st = r.run_with_tail(progress, crate::dem::EXACT_TAIL_STEPS, false);
-    *centers = r.x;
-    st
-}
-
-/// [`relax_all`] with `tail` exact-wall steps at the end.
-fn relax_tail<const D: usize, F: Field<D>>(
+/// [`relax_all`] with `tail` exact-wall steps at the end and the stall stop on or off
+/// (off: the final relaxation spends its whole budget on the last overlaps).
+fn relax_with<const D: usize, F: Field<D>>(
     centers: &mut Vec<[f64; D]>,
     radii: &[f64],
     field: &F,
     dem: &DemParams,
     progress: &dyn Progress,
     tail: u32,
+    stall_stop: bool,
 ) -> crate::dem::RelaxStats {
     let mut r = Relaxation::new(std::mem::take(centers), radii, field, *dem);
-    let st = r.run_with_tail(progress, tail, true);
+    let st = r.run_with_tail(progress, tail, stall_stop);
     *centers = r.x;
     st
 }
