@@ -47,11 +47,22 @@ pub const WALL_PROJECTIONS: u32 = 16;
 pub const EXACT_TAIL_STEPS: u32 = 20;
 /// Steps between two checks of the stopping criterion.
 pub const CHECK_EVERY: u32 = 10;
+/// Particles per chunk of the per-step sums (fixed, so that the sums do not depend on the
+/// number of threads).
+pub const SUM_CHUNK: usize = 1024;
 /// A relaxation stops early when its largest overlap has not fallen by [`STALL_GAIN`]
 /// (relative) over this many steps: a jammed packing keeps its overlaps however long it
 /// relaxes, and the callers (withdrawal, inflation) deal with what is left.
 pub const STALL_STEPS: u32 = 200;
 pub const STALL_GAIN: f64 = 0.02;
+
+/// How one step turns forces into velocities (the integrator, with FIRE's state for the
+/// step).
+#[derive(Clone, Copy)]
+enum Kick {
+    Paper,
+    Fire { restart: bool, dt: f64, alpha: f64, mix: f64 },
+}
 
 /// Relaxation parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -110,6 +121,9 @@ pub struct RelaxStats {
     pub neighbor_rebuilds: u32,
     pub max_overlap_start: f64,
     pub max_overlap_end: f64,
+    /// Mean over the particles of `Σ_pairs δ / (r_i + r_j)` at the end (the pressure a
+    /// jammed packing keeps; each pair counted once).
+    pub mean_overlap_end: f64,
     pub energy_start: f64,
     pub energy_end: f64,
 }
@@ -138,6 +152,9 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     fire_dt: f64,
     fire_alpha: f64,
     fire_positive: u32,
+    /// The step's forces and whether each particle touches another (kept between steps
+    /// to save the allocation).
+    forces: Vec<([f64; D], bool)>,
 }
 
 impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
@@ -159,6 +176,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             fire_dt: dt,
             fire_alpha: fire::ALPHA_START,
             fire_positive: 0,
+            forces: Vec::new(),
             x_at_build: x.clone(),
             x,
             v: vec![[0.0; D]; n],
@@ -226,12 +244,40 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                 for &j in self.list.neighbors(i) {
                     let j = j as usize;
                     let s = self.radii[i] + self.radii[j];
-                    let d = norm(&sub(&self.x[j], &self.x[i]));
-                    m = m.max((s - d) / s);
+                    let dij = sub(&self.x[j], &self.x[i]);
+                    let d2 = dot(&dij, &dij);
+                    if d2 < s * s {
+                        m = m.max((s - d2.sqrt()) / s);
+                    }
                 }
                 m
             })
             .reduce(|| 0.0, f64::max)
+    }
+
+    /// Mean relative overlap per particle, `Σ_pairs δ / (r_i + r_j) / n`.
+    pub fn mean_overlap(&self) -> f64 {
+        if self.x.is_empty() {
+            return 0.0;
+        }
+        let sum: f64 = (0..self.x.len())
+            .into_par_iter()
+            .map(|i| {
+                let mut s = 0.0;
+                for &j in self.list.neighbors(i) {
+                    let j = j as usize;
+                    if j > i {
+                        let t = self.radii[i] + self.radii[j];
+                        s += ((t - norm(&sub(&self.x[j], &self.x[i]))) / t).max(0.0);
+                    }
+                }
+                s
+            })
+            // (summed in order: a parallel sum's rounding would depend on the scheduling)
+            .collect::<Vec<f64>>()
+            .iter()
+            .sum();
+        sum / self.x.len() as f64
     }
 
     /// One step: forces (Eq. 7), damped accelerations (Eq. 8), advance, boundary (Eq. 9).
@@ -248,29 +294,60 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         self.step_inner();
     }
 
-    /// Eq. 7: the elastic force on every particle and whether it touches another.
-    fn forces(&self) -> Vec<([f64; D], bool)> {
-        (0..self.x.len())
-            .into_par_iter()
-            .map(|i| {
-                let xi = self.x[i];
-                let ri = self.radii[i];
-                let mut f = [0.0; D];
-                let mut touching = false;
-                for &j in self.list.neighbors(i) {
-                    let j = j as usize;
-                    let dij = sub(&self.x[j], &xi);
-                    let d = norm(&dij);
-                    let pen = ri + self.radii[j] - d;
-                    if pen > 0.0 && d > 0.0 {
-                        touching = true;
-                        let k = self.pair_k(i, j);
-                        f = axpy(&f, -k * pen / d, &dij);
+    /// Eq. 7: the elastic force on particle `i` and whether it touches another.
+    #[inline]
+    fn force_on(&self, i: usize) -> ([f64; D], bool) {
+        let xi = self.x[i];
+        let ri = self.radii[i];
+        let mut f = [0.0; D];
+        let mut touching = false;
+        for &j in self.list.neighbors(i) {
+            let j = j as usize;
+            let dij = sub(&self.x[j], &xi);
+            let s = ri + self.radii[j];
+            let d2 = dot(&dij, &dij);
+            // most list entries are within the skin only: no square root for them
+            if d2 < s * s && d2 > 0.0 {
+                let d = d2.sqrt();
+                touching = true;
+                let k = self.pair_k(i, j);
+                f = axpy(&f, -k * (s - d) / d, &dij);
+            }
+        }
+        (f, touching)
+    }
+
+    /// Forces on every particle into `self.forces`, with the sums FIRE needs:
+    /// `[Σ F·v, Σ |v₀|², Σ v₀·a, Σ |a|²]`, `v₀` the velocity of a particle that keeps it.
+    /// Summed per fixed chunk, then the chunks in order: the same figures whatever the
+    /// number of threads.
+    fn gather(&mut self) -> [f64; 4] {
+        let mut buf = std::mem::take(&mut self.forces);
+        buf.resize(self.x.len(), ([0.0; D], false));
+        let this = &*self;
+        let parts: Vec<[f64; 4]> = buf
+            .par_chunks_mut(SUM_CHUNK)
+            .enumerate()
+            .map(|(c, chunk)| {
+                let mut sums = [0.0; 4];
+                for (k, slot) in chunk.iter_mut().enumerate() {
+                    let i = c * SUM_CHUNK + k;
+                    let (f, touching) = this.force_on(i);
+                    *slot = (f, touching);
+                    let v = &this.v[i];
+                    let a: [f64; D] = std::array::from_fn(|q| f[q] / this.mass[i]);
+                    sums[0] += dot(&f, v);
+                    if touching || !this.params.stop_free {
+                        sums[1] += dot(v, v);
+                        sums[2] += dot(v, &a);
                     }
+                    sums[3] += dot(&a, &a);
                 }
-                (f, touching)
+                sums
             })
-            .collect()
+            .collect();
+        self.forces = buf;
+        parts.iter().fold([0.0; 4], |s, p| std::array::from_fn(|q| s[q] + p[q]))
     }
 
     /// Eq. 9 for particle `i` at the new position `x` with velocity `v`. At an edge or a
@@ -313,39 +390,30 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     }
 
     fn step_inner(&mut self) {
-        let forces = self.forces();
-        let updated: Vec<([f64; D], [f64; D])> = match self.params.integrator {
-            Integrator::Paper => {
-                let dt = self.dt;
-                let lambda = self.params.damping;
-                let this = &*self;
-                forces
-                    .par_iter()
-                    .enumerate()
-                    .map(|(i, &(f, touching))| {
-                        // no free flight: a particle that touches nothing stops
-                        let mut v = if touching || !this.params.stop_free { this.v[i] } else { [0.0; D] };
-                        for a in 0..D {
-                            let acc = f[a] / this.mass[i];
-                            let s = acc * (v[a] + 0.5 * acc * dt);
-                            let damped = acc * (1.0 - lambda * s.signum() * (s != 0.0) as i32 as f64);
-                            v[a] += damped * dt;
-                        }
-                        let mut x = axpy(&this.x[i], dt, &v);
-                        this.wall(i, &mut x, &mut v);
-                        (x, v)
-                    })
-                    .collect()
+        let sums = self.gather();
+        let kick = match self.params.integrator {
+            Integrator::Paper => Kick::Paper,
+            Integrator::Fire => {
+                let (restart, dt, alpha, mix) = self.fire_control(sums);
+                Kick::Fire { restart, dt, alpha, mix }
             }
-            Integrator::Fire => self.fire_update(&forces),
         };
-        for (i, (x, v)) in updated.into_iter().enumerate() {
-            self.x[i] = x;
-            self.v[i] = v;
-        }
-        // Verlet list still valid?
+        let (mut xs, mut vs) = (std::mem::take(&mut self.x), std::mem::take(&mut self.v));
         let half = 0.5 * self.skin;
-        let moved = (0..self.x.len()).into_par_iter().any(|i| norm(&sub(&self.x[i], &self.x_at_build[i])) > half);
+        let this = &*self;
+        // advance, walls (Eq. 9), and whether the Verlet list is still valid
+        let moved = xs
+            .par_iter_mut()
+            .zip(vs.par_iter_mut())
+            .enumerate()
+            .map(|(i, (x, v))| {
+                let (mut xn, mut vn) = this.advance(kick, i, x, v);
+                this.wall(i, &mut xn, &mut vn);
+                (*x, *v) = (xn, vn);
+                norm(&sub(&xn, &this.x_at_build[i])) > half
+            })
+            .reduce(|| false, |a, b| a || b);
+        (self.x, self.v) = (xs, vs);
         if moved {
             self.list = NeighborList::build(&self.x, self.radii, self.skin);
             self.x_at_build.clone_from(&self.x);
@@ -354,12 +422,43 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         }
     }
 
-    /// One FIRE step (semi-implicit Euler): new positions and velocities.
-    fn fire_update(&mut self, forces: &[([f64; D], bool)]) -> Vec<([f64; D], [f64; D])> {
+    /// Particle `i`'s new position and velocity (before the walls) from its force, at
+    /// position `x` with velocity `v`.
+    #[inline]
+    fn advance(&self, kick: Kick, i: usize, x: &[f64; D], v: &[f64; D]) -> ([f64; D], [f64; D]) {
+        let (f, touching) = &self.forces[i];
+        let a: [f64; D] = std::array::from_fn(|k| f[k] / self.mass[i]);
+        // no free flight: a particle that touches nothing stops (keeps the holes)
+        let keeps = *touching || !self.params.stop_free;
+        match kick {
+            Kick::Paper => {
+                // Eq. 8
+                let (dt, lambda) = (self.dt, self.params.damping);
+                let mut v = if keeps { *v } else { [0.0; D] };
+                for k in 0..D {
+                    let s = a[k] * (v[k] + 0.5 * a[k] * dt);
+                    let damped = a[k] * (1.0 - lambda * s.signum() * (s != 0.0) as i32 as f64);
+                    v[k] += damped * dt;
+                }
+                (axpy(x, dt, &v), v)
+            }
+            Kick::Fire { restart, dt, alpha, mix } => {
+                let v0 = if restart || !keeps { [0.0; D] } else { *v };
+                let kicked = axpy(&v0, dt, &a);
+                let vn: [f64; D] = std::array::from_fn(|k| (1.0 - alpha) * kicked[k] + mix * a[k]);
+                // FIRE 2.0: on a restart, half a step back along the old velocity
+                let x0 = if restart { axpy(x, -0.5 * dt, v) } else { *x };
+                (axpy(&x0, dt, &vn), vn)
+            }
+        }
+    }
+
+    /// FIRE's global control from the step's sums ([`Relaxation::gather`]): whether it
+    /// restarts, the time step, the mixing factor α and the force weight of the mix,
+    /// `α |v| / |a|` over the kicked velocities.
+    fn fire_control(&mut self, sums: [f64; 4]) -> (bool, f64, f64, f64) {
         use fire::*;
-        // sums in index order, so that they do not depend on the number of threads
-        let terms: Vec<f64> = forces.par_iter().zip(&self.v).map(|((f, _), v)| dot(f, v)).collect();
-        let power: f64 = terms.iter().sum();
+        let [power, vv0, va0, aa] = sums;
         let restart = power <= 0.0;
         if restart {
             self.fire_positive = 0;
@@ -373,34 +472,10 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             }
         }
         let (dt, alpha) = (self.fire_dt, self.fire_alpha);
-        let this = &*self;
-        // kick
-        let kicked: Vec<([f64; D], [f64; D])> = forces
-            .par_iter()
-            .enumerate()
-            .map(|(i, &(f, touching))| {
-                let a: [f64; D] = std::array::from_fn(|k| f[k] / this.mass[i]);
-                // as with Eq. 8: a particle that touches nothing stops (keeps the holes)
-                let free = this.params.stop_free && !touching;
-                let v0 = if restart || free { [0.0; D] } else { this.v[i] };
-                (axpy(&v0, dt, &a), a)
-            })
-            .collect();
-        let (vv, aa) = kicked.iter().fold((0.0, 0.0), |s, (v, a)| (s.0 + dot(v, v), s.1 + dot(a, a)));
+        // |v₀ + dt a|² summed, expanded (a restart zeroes every v₀)
+        let vv = if restart { dt * dt * aa } else { (vv0 + 2.0 * dt * va0 + dt * dt * aa).max(0.0) };
         let mix = if aa > 0.0 { alpha * (vv / aa).sqrt() } else { 0.0 };
-        // mix, drift, walls
-        kicked
-            .par_iter()
-            .enumerate()
-            .map(|(i, (v, a))| {
-                let mut v: [f64; D] = std::array::from_fn(|k| (1.0 - alpha) * v[k] + mix * a[k]);
-                // FIRE 2.0: on a restart, half a step back along the old velocity
-                let x0 = if restart { axpy(&this.x[i], -0.5 * dt, &this.v[i]) } else { this.x[i] };
-                let mut x = axpy(&x0, dt, &v);
-                this.wall(i, &mut x, &mut v);
-                (x, v)
-            })
-            .collect()
+        (restart, dt, alpha, mix)
     }
 
     /// Run up to `params.steps` steps, stopping early when overlaps are resolved or when
@@ -450,6 +525,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         st.steps = steps;
         st.neighbor_rebuilds = self.rebuilds;
         st.max_overlap_end = self.max_overlap();
+        st.mean_overlap_end = self.mean_overlap();
         st.energy_end = self.energy();
         st
     }

@@ -116,14 +116,42 @@ pub const INFLATE_MAX: f64 = 1.5;
 /// An inflation stage whose relaxation leaves a pair overlapping by more than this
 /// (relative to `r_i + r_j`) has met jamming: the smaller spheres of the worst such pairs
 /// go, [`INFLATE_REMOVE_SHARE`] at a time (the refill rounds at the end put small spheres
-/// back where there is room). Only the worst pair counts: a packing compressed evenly just
-/// below it escapes the test (BENCHMARKS.md, bunny C with radii x2).
+/// back where there is room).
 pub const INFLATE_JAMMED: f64 = 1e-3;
+/// A stage still overlapping by more than this after its [`INFLATE_RETRIES`] does not grow
+/// the next one (which only removes and relaxes). Between [`INFLATE_JAMMED`] and this the
+/// inflation goes on compressed: the final relaxation clears such overlaps (xps-box-3d's
+/// stages end at up to 2.3e-3, and holding there cost it 0.017 of porosity).
+pub const INFLATE_HOLD: f64 = 3e-3;
+/// Most such stages in one inflation (each removes up to `(1 + INFLATE_RETRIES)` times
+/// [`INFLATE_REMOVE_SHARE`] of the spheres); past it the final passes deal with the rest.
+pub const INFLATE_HOLDS_MAX: u32 = 64;
 /// At jamming, one removal takes at most this share of the spheres (those of the worst
 /// pairs) before the stage relaxes again.
 pub const INFLATE_REMOVE_SHARE: f64 = 0.005;
 /// Removal-and-relax retries of one jammed inflation stage.
 pub const INFLATE_RETRIES: u32 = 4;
+
+/// The inflation's jamming thresholds (the constants above; tests change them to reach, in a
+/// few hundred spheres, states that only large packings meet with the defaults).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct InflateLimits {
+    pub jammed: f64,
+    pub hold: f64,
+    pub retries: u32,
+    pub holds_max: u32,
+}
+
+impl Default for InflateLimits {
+    fn default() -> Self {
+        InflateLimits {
+            jammed: INFLATE_JAMMED,
+            hold: INFLATE_HOLD,
+            retries: INFLATE_RETRIES,
+            holds_max: INFLATE_HOLDS_MAX,
+        }
+    }
+}
 /// An inflation stage's relaxation stops once every overlap is below this (relative to
 /// `r_i + r_j`): the next stage adds [`INFLATE_STEP`] anyway.
 pub const INFLATE_STAGE_STOP: f64 = 1e-4;
@@ -205,6 +233,11 @@ pub struct XpsStats {
     pub inflate_stages: u32,
     pub inflate_removed: u32,
     pub inflate_steps_per_stage: Vec<u32>,
+    /// Stages that did not grow the radii (the one before was still jammed).
+    pub inflate_held: u32,
+    /// Largest and mean (per sphere) relative overlap each stage ended with.
+    pub inflate_max_overlap_per_stage: Vec<f64>,
+    pub inflate_mean_overlap_per_stage: Vec<f64>,
     /// Radius factor reached by inflation (1 when it completed, or without inflation).
     pub inflate_reached: f64,
     /// Solid fraction when the rounds stopped and after the inflation.
@@ -273,6 +306,19 @@ fn cell_origin<const D: usize>(lo: &[f64; D], n: &[usize; D], cell: f64, id: usi
     })
 }
 
+/// Morton (Z-order) key of grid cell `c`: the bits of its coordinates interleaved, so that
+/// spheres sorted by it lie near their neighbours in memory.
+fn morton<const D: usize>(c: [u64; D]) -> u64 {
+    let bits = 64 / D as u32;
+    let mut key = 0u64;
+    for b in 0..bits {
+        for (a, &v) in c.iter().enumerate() {
+            key |= ((v >> b) & 1) << (b as usize * D + a);
+        }
+    }
+    key
+}
+
 /// The state of one packing: the container, the prototype grid and the spheres so far.
 struct Run<'a, const D: usize, F: Field<D>> {
     field: &'a F,
@@ -308,6 +354,26 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
         self.centers = c;
         self.radii = r;
         removed
+    }
+
+    /// Reorder the spheres along a Z-order curve of the prototype grid (ties keep their
+    /// order). The relaxations gather each sphere's neighbours: in insertion order
+    /// (each round by radius) they are scattered over memory, and past a few tens of
+    /// thousands of spheres most of a step is cache misses.
+    fn sort_spatially(&mut self) {
+        let (lo, cell) = (self.lo, self.cell);
+        let mut keyed: Vec<(u64, [f64; D], f64)> = self
+            .centers
+            .iter()
+            .zip(&self.radii)
+            .map(|(c, &r)| {
+                let k: [u64; D] = std::array::from_fn(|a| ((c[a] - lo[a]) / cell).max(0.0) as u64);
+                (morton(k), *c, r)
+            })
+            .collect();
+        keyed.sort_by_key(|e| e.0);
+        self.centers = keyed.iter().map(|e| e.1).collect();
+        self.radii = keyed.iter().map(|e| e.2).collect();
     }
 
     /// Count the spheres per bin of the distribution (at their drawn radii).
@@ -393,41 +459,57 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
     /// [`INFLATE_STEP`] at a time, relaxing after each stage; at jamming the smaller sphere
     /// of each pair the relaxation cannot separate goes. Returns false when interrupted
     /// (the packing is then the last completed stage's, its radii still scaled).
-    fn inflate(&mut self, dem: &DemParams, progress: &dyn Progress) -> bool {
+    fn inflate(&mut self, dem: &DemParams, lim: InflateLimits, progress: &dyn Progress) -> bool {
         let t = Instant::now();
         // stages stop at a looser overlap than the rounds, and only the final relaxation
         // asks for exact walls
         let stage_dem = DemParams { stop_overlap: dem.stop_overlap.max(INFLATE_STAGE_STOP), ..*dem };
         let mut step = INFLATE_STEP;
+        self.sort_spatially();
         // the rounds may end with stuck pairs (up to WITHDRAW_ABOVE): they go first, so that
         // a jam below means the growth
         let st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
         self.stats.relax_steps += st.steps as u64;
-        if st.max_overlap_end > INFLATE_JAMMED && !progress.cancelled() {
-            self.stats.inflate_removed += self.drop_worst(INFLATE_JAMMED, 1.0);
+        if st.max_overlap_end > lim.jammed && !progress.cancelled() {
+            self.stats.inflate_removed += self.drop_worst(lim.jammed, 1.0);
         }
         let mut done = true;
-        while self.scale < 1.0 {
-            let next = (self.scale * (1.0 + step)).min(1.0);
-            let f = next / self.scale;
+        // a stage still jammed after its retries does not grow the next one: it only
+        // removes and relaxes, until the packing has room again (growing a jammed packing
+        // only compresses it: bunny C with radii x3 ended its inflation with pairs 2.8%
+        // overlapping and lost a third of its spheres in the clean-up)
+        let mut held = false;
+        // (also at the drawn radii: the last stage must not leave the packing jammed)
+        while self.scale < 1.0 || (held && self.stats.inflate_held < lim.holds_max) {
             let saved = (self.centers.clone(), self.radii.clone(), self.scale);
-            self.radii.iter_mut().for_each(|r| *r *= f);
-            self.scale = next;
-            let mut st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
+            let mut st = if held && self.stats.inflate_held < lim.holds_max {
+                self.stats.inflate_held += 1;
+                self.stats.inflate_removed += self.drop_worst(lim.jammed, INFLATE_REMOVE_SHARE);
+                relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true)
+            } else {
+                let next = (self.scale * (1.0 + step)).min(1.0);
+                let f = next / self.scale;
+                self.radii.iter_mut().for_each(|r| *r *= f);
+                self.scale = next;
+                relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true)
+            };
             self.stats.relax_steps += st.steps as u64;
             self.stats.inflate_stages += 1;
             let mut stage_steps = st.steps;
-            let jammed = st.max_overlap_end > INFLATE_JAMMED;
-            for _ in 0..INFLATE_RETRIES {
-                if st.max_overlap_end <= INFLATE_JAMMED || progress.cancelled() {
+            let jammed = st.max_overlap_end > lim.jammed;
+            for _ in 0..lim.retries {
+                if st.max_overlap_end <= lim.jammed || progress.cancelled() {
                     break;
                 }
-                self.stats.inflate_removed += self.drop_worst(INFLATE_JAMMED, INFLATE_REMOVE_SHARE);
+                self.stats.inflate_removed += self.drop_worst(lim.jammed, INFLATE_REMOVE_SHARE);
                 st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
                 self.stats.relax_steps += st.steps as u64;
                 stage_steps += st.steps;
             }
+            held = st.max_overlap_end > lim.hold;
             self.stats.inflate_steps_per_stage.push(stage_steps);
+            self.stats.inflate_max_overlap_per_stage.push(st.max_overlap_end);
+            self.stats.inflate_mean_overlap_per_stage.push(st.mean_overlap_end);
             // the growth rate follows how hard the stage was
             if jammed {
                 step = INFLATE_STEP;
@@ -452,6 +534,18 @@ pub fn pack<const D: usize, F: Field<D>>(
     field: &F,
     psd: &Psd,
     params: &XpsParams,
+    rng: &mut Rng,
+    progress: &dyn Progress,
+) -> Result<XpsPacking<D>, CoreError> {
+    pack_with(field, psd, params, InflateLimits::default(), rng, progress)
+}
+
+/// [`pack`] with the given inflation thresholds.
+pub(crate) fn pack_with<const D: usize, F: Field<D>>(
+    field: &F,
+    psd: &Psd,
+    params: &XpsParams,
+    limits: InflateLimits,
     rng: &mut Rng,
     progress: &dyn Progress,
 ) -> Result<XpsPacking<D>, CoreError> {
@@ -532,7 +626,7 @@ pub fn pack<const D: usize, F: Field<D>>(
                 break;
             }
             if let Some(dem) = &params.relax {
-                partial = !run.inflate(dem, progress);
+                partial = !run.inflate(dem, limits, progress);
                 run.recount();
             }
             run.stats.solid_fraction_inflated = solid_fraction::<D>(&run.radii, field.measure());
@@ -557,6 +651,7 @@ pub fn pack<const D: usize, F: Field<D>>(
             });
             // the state before the round: an interrupted relaxation goes back to it (its
             // overlaps would cost far more spheres in the clean-up than the round added)
+            run.sort_spatially();
             let saved = params.relax.is_some().then(|| (run.centers.clone(), run.radii.clone()));
             let inserted = run.insert(round, xi, cap, rng);
             round += 1;
@@ -660,7 +755,8 @@ pub fn pack<const D: usize, F: Field<D>>(
         if !partial && !run.centers.is_empty() && dem.steps > 0 {
             let t2 = Instant::now();
             for pass in 0..FINAL_PASSES {
-                let st = relax_with(&mut run.centers, &run.radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, false);
+                let st =
+                    relax_with(&mut run.centers, &run.radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, false);
                 run.stats.relax_steps += st.steps as u64;
                 run.stats.energy_start_last = st.energy_start;
                 run.stats.energy_end_last = st.energy_end;
@@ -679,7 +775,8 @@ pub fn pack<const D: usize, F: Field<D>>(
                 run.stats.unload = u;
                 let floor = run.r_min;
                 run.radii.iter_mut().for_each(|r| *r = (*r * (1.0 - u)).max(floor.min(*r)));
-                let st = relax_with(&mut run.centers, &run.radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, false);
+                let st =
+                    relax_with(&mut run.centers, &run.radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, false);
                 run.stats.relax_steps += st.steps as u64;
             }
             run.stats.time_relax_s += t2.elapsed().as_secs_f64();

@@ -236,3 +236,45 @@ fn inflation_factor_is_checked() {
         assert!(validate(&p).is_err(), "inflate {bad} accepted");
     }
 }
+
+#[test]
+fn a_jammed_inflation_stops_growing_until_it_has_room() {
+    // a narrow distribution inflated 1.25x: the rounds at radii / 1.25 hold more volume
+    // than jammed spheres at the drawn radii can, so the inflation jams long before the
+    // end. A few hundred spheres relax out of it within a stage's retries (only large
+    // packings stay jammed, BENCHMARKS.md); here relaxations are short and there are no
+    // retries, so that the holding stages are what clears the jam. A stage
+    // left jammed must not be grown again (that only compresses the packing until the
+    // clean-up loses most of it)
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let field = Field3(&b);
+    let psd = uniform(0.07, 0.075, 3);
+    let mut p = params(true);
+    p.inflate = 1.25;
+    p.relax.as_mut().unwrap().steps = 80;
+    let lim = super::InflateLimits { jammed: INFLATE_JAMMED, hold: INFLATE_JAMMED, retries: 0, holds_max: 1000 };
+    let k = super::pack_with::<3, _>(&field, &psd, &p, lim, &mut rng_from_seed(2), &NoProgress).unwrap();
+    assert_valid(&k, &field, FINAL_OVERLAP_MAX);
+    let s = &k.stats;
+    assert_eq!(s.inflate_reached, 1.0);
+    assert!(s.inflate_held > 0, "no stage held");
+    assert!(s.inflate_held < lim.holds_max);
+    assert_eq!(s.inflate_max_overlap_per_stage.len(), s.inflate_stages as usize);
+    let last = *s.inflate_max_overlap_per_stage.last().unwrap();
+    assert!(last <= lim.hold, "the inflation ended at overlap {last}");
+    let fp = solid_fraction::<3>(&k.radii, 1.0);
+    assert!(fp > 0.5, "solid fraction {fp} (removed {}, refilled {})", s.removed_overlapping, s.refilled);
+    assert!(s.removed_overlapping <= 2, "the clean-up removed {}", s.removed_overlapping);
+}
+
+#[test]
+fn morton_keys_interleave_the_cell_coordinates() {
+    assert_eq!(super::morton([1u64, 0, 0]), 1);
+    assert_eq!(super::morton([0u64, 1, 0]), 2);
+    assert_eq!(super::morton([0u64, 0, 1]), 4);
+    assert_eq!(super::morton([3u64, 0, 0]), 0b1001);
+    assert_eq!(super::morton([1u64, 1]), 0b11);
+    assert_eq!(super::morton([2u64, 1]), 0b110);
+    // neighbouring cells of a 2x2x2 block come before the next block
+    assert!(super::morton([1u64, 1, 1]) < super::morton([2u64, 0, 0]));
+}
