@@ -257,27 +257,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
 
     /// Mean relative overlap per particle, `Σ_pairs δ / (r_i + r_j) / n`.
     pub fn mean_overlap(&self) -> f64 {
-        if self.x.is_empty() {
-            return 0.0;
-        }
-        let sum: f64 = (0..self.x.len())
-            .into_par_iter()
-            .map(|i| {
-                let mut s = 0.0;
-                for &j in self.list.neighbors(i) {
-                    let j = j as usize;
-                    if j > i {
-                        let t = self.radii[i] + self.radii[j];
-                        s += ((t - norm(&sub(&self.x[j], &self.x[i]))) / t).max(0.0);
-                    }
-                }
-                s
-            })
-            // (summed in order: a parallel sum's rounding would depend on the scheduling)
-            .collect::<Vec<f64>>()
-            .iter()
-            .sum();
-        sum / self.x.len() as f64
+        self.list.mean_overlap(&self.x, self.radii)
     }
 
     /// One step: forces (Eq. 7), damped accelerations (Eq. 8), advance, boundary (Eq. 9).

@@ -55,6 +55,32 @@ impl NeighborList {
         NeighborList { start, ids }
     }
 
+    /// Mean over the particles `x` (with `radii`, the ones the list was built for) of
+    /// their relative overlaps, `Σ_pairs δ / (r_i + r_j) / n`, each pair counted once.
+    pub fn mean_overlap<const D: usize>(&self, x: &[[f64; D]], radii: &[f64]) -> f64 {
+        if x.is_empty() {
+            return 0.0;
+        }
+        let sum: f64 = (0..x.len())
+            .into_par_iter()
+            .map(|i| {
+                let mut s = 0.0;
+                for &j in self.neighbors(i) {
+                    let j = j as usize;
+                    if j > i {
+                        let t = radii[i] + radii[j];
+                        s += ((t - norm(&sub(&x[j], &x[i]))) / t).max(0.0);
+                    }
+                }
+                s
+            })
+            // (summed in order: a parallel sum's rounding would depend on the scheduling)
+            .collect::<Vec<f64>>()
+            .iter()
+            .sum();
+        sum / x.len() as f64
+    }
+
     /// Neighbours of particle `i`.
     #[inline]
     pub fn neighbors(&self, i: usize) -> &[u32] {

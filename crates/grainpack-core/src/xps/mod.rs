@@ -482,17 +482,16 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
         // (also at the drawn radii: the last stage must not leave the packing jammed)
         while self.scale < 1.0 || (held && self.stats.inflate_held < lim.holds_max) {
             let saved = (self.centers.clone(), self.radii.clone(), self.scale);
-            let mut st = if held && self.stats.inflate_held < lim.holds_max {
+            if held && self.stats.inflate_held < lim.holds_max {
                 self.stats.inflate_held += 1;
                 self.stats.inflate_removed += self.drop_worst(lim.jammed, INFLATE_REMOVE_SHARE);
-                relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true)
             } else {
                 let next = (self.scale * (1.0 + step)).min(1.0);
                 let f = next / self.scale;
                 self.radii.iter_mut().for_each(|r| *r *= f);
                 self.scale = next;
-                relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true)
-            };
+            }
+            let mut st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
             self.stats.relax_steps += st.steps as u64;
             self.stats.inflate_stages += 1;
             let mut stage_steps = st.steps;
@@ -918,27 +917,7 @@ pub fn remove_worst<const D: usize>(
 /// Mean over the spheres of their relative overlaps, `Σ_pairs δ / (r_i + r_j)` divided by
 /// the number of spheres (the figure the paper and `verify.py` report).
 pub fn mean_overlap<const D: usize>(centers: &[[f64; D]], radii: &[f64]) -> f64 {
-    if centers.is_empty() {
-        return 0.0;
-    }
-    let list = crate::dem::NeighborList::build(centers, radii, 0.0);
-    let sum: f64 = (0..centers.len())
-        .into_par_iter()
-        .map(|i| {
-            let mut s = 0.0;
-            for &j in list.neighbors(i) {
-                let j = j as usize;
-                if j > i {
-                    let t = radii[i] + radii[j];
-                    s += ((t - norm(&sub(&centers[i], &centers[j]))) / t).max(0.0);
-                }
-            }
-            s
-        })
-        .collect::<Vec<f64>>()
-        .iter()
-        .sum();
-    sum / centers.len() as f64
+    crate::dem::NeighborList::build(centers, radii, 0.0).mean_overlap(centers, radii)
 }
 
 /// Solid fraction of spheres (disks) in a container of measure `measure`.
