@@ -4,7 +4,9 @@
 # scenarios: xps-box-3d, xps-armadillo-small, xps-bunny-A/B/C as written, each timed with
 #            /usr/bin/time -v and checked with ../shared/tools/verify.py;
 # meshes:    every mesh of ../shared/data/meshes/ with distribution A scaled by 1.78 (about
-#            50,000 spheres in the bunny at fit = 1): packs, or is refused with its defect.
+#            50,000 spheres in the bunny at fit = 1): packs, or is refused with its defect
+#            (a mesh refused because its parts overlap is then packed with
+#            domain.allow_self_intersection = true, for the record).
 # Needs a release build and a Python with numpy, scipy, trimesh, rtree (.venv by default).
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -71,6 +73,16 @@ TOML
             summary "$d" "$name"
         else
             echo "$name: refused: $(cat "$d/stderr")"
+            if grep -q "intersects itself" "$d/stderr"; then
+                # for the record: packed anyway (verify.py's closest-face sign calls the
+                # spheres beside a buried surface outside)
+                a="$d-allowed"
+                mkdir -p "$a"
+                if "$BIN" run "$d/scenario.toml" --out "$a" --quiet --set domain.allow_self_intersection=true 2> "$a/stderr"; then
+                    "$PY" "$SHARED/tools/verify.py" "$d/scenario.toml" "$a/particles.csv" --json > "$a/verify.json"
+                    summary "$a" "$name (allow_self_intersection)"
+                fi
+            fi
         fi
     done
 fi

@@ -15,7 +15,7 @@ import subprocess
 
 import pytest
 
-from conftest import run_grainpack, verify
+from conftest import SHARED, run_grainpack, verify
 
 MEAN_OVERLAP_MAX = 1e-5
 OUTSIDE_MAX = 0.01
@@ -96,3 +96,51 @@ def test_same_seed_same_spheres(binary, shared, tmp_path):
     run_grainpack(binary, scen, tmp_path / "a", *sets)
     run_grainpack(binary, scen, tmp_path / "b", *sets)
     assert (tmp_path / "a" / "particles.csv").read_bytes() == (tmp_path / "b" / "particles.csv").read_bytes()
+
+
+MESHES = sorted(p.name for p in (SHARED / "data" / "meshes").glob("*") if p.suffix in (".obj", ".stl", ".ply"))
+
+
+@pytest.mark.parametrize("name", MESHES or ["(no ../shared)"])
+def test_every_mesh_packs_or_is_refused_with_its_defect(binary, shared, tmp_path, name):
+    """Large spheres, two short rounds: every mesh loads, and either packs inside (by the
+    checker) or is refused with exit code 2 and a message naming the file and the defect.
+    A mesh refused because its parts overlap packs once the scenario accepts that."""
+    mesh = shared / "data" / "meshes" / name
+    scen = tmp_path / "mesh.toml"
+    scen.write_text(f"""
+name = "sweep-{mesh.stem}"
+dimension = 3
+seed = 1
+[domain]
+type = "mesh"
+file = "{mesh}"
+fit = 1.0
+[radii]
+type = "uniform"
+min = 0.03
+max = 0.04
+[method]
+algorithm = "xprotosphere"
+insertions = 2
+relax = {{ steps = 100 }}
+""")
+    p = run_grainpack(binary, scen, tmp_path / "out", check=False)
+    assert "Traceback" not in p.stderr and "panicked" not in p.stderr, p.stderr
+    if p.returncode == 0:
+        metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
+        assert metrics["n"] > 0 and metrics["mesh"]["self_intersecting_pairs"] == 0
+        v = verify(shared, scen, tmp_path / "out" / "particles.csv")
+        assert v["containment"]["worst_rel"] <= OUTSIDE_MAX, v["containment"]
+        return
+    assert p.returncode == 2, p.stderr
+    assert name in p.stderr, p.stderr
+    assert "not closed" in p.stderr or "intersects itself" in p.stderr, p.stderr
+    if "intersects itself" in p.stderr:
+        assert "allow_self_intersection" in p.stderr
+        q = run_grainpack(binary, scen, tmp_path / "allowed", "domain.allow_self_intersection=true")
+        metrics = json.loads((tmp_path / "allowed" / "metrics.json").read_text())
+        assert metrics["n"] > 0 and metrics["mesh"]["self_intersecting_pairs"] > 0
+        # grainpack's own exact test (the checker's closest-face sign calls spheres beside
+        # a buried surface outside)
+        assert metrics["containment_worst_rel"] <= 1e-6, q.stderr

@@ -8,7 +8,7 @@ use crate::readers::mesh::{apply_fit_scale, read_mesh};
 use crate::runner::{build_domain_2d, RunOutput};
 use crate::scenario::{DomainSpec, Scenario, XpsSpec};
 use grainpack_core::dem::DemParams;
-use grainpack_core::domain3::{Box3, Cylinder3, Domain3, MeshReport, MeshSdf, Sphere3};
+use grainpack_core::domain3::{Box3, Cylinder3, Domain3, MeshDefect, MeshReport, MeshSdf, Sphere3};
 use grainpack_core::progress::Progress;
 use grainpack_core::psd::{fidelity, Psd};
 use grainpack_core::xps::field::{DiscreteField2, Field, Field3};
@@ -76,13 +76,18 @@ pub fn build_domain_3d(scenario: &Scenario, spec: &XpsSpec, psd: &Psd) -> Result
         DomainSpec::Cylinder { center, radius, height } => {
             Ok(plain(Box::new(Cylinder3::new(*center, *radius, *height).map_err(core)?)))
         }
-        DomainSpec::Mesh { file: path, fit, scale, allow_open } => {
+        DomainSpec::Mesh { file: path, fit, scale, allow_open, allow_self_intersection } => {
             let bad = |m: String| GrainpackError::unsupported(&file, "domain.file", format!("{}: {m}", path.display()));
             let loaded = read_mesh(path).map_err(bad)?;
             let mut mesh = loaded.mesh;
             apply_fit_scale(&mut mesh, *fit, *scale).map_err(bad)?;
             let mut report = mesh.check_and_repair(*allow_open).map_err(|e| bad(e.to_string()))?;
             report.welded_vertices = loaded.welded;
+            let crossing = mesh.self_intersections();
+            report.self_intersecting_pairs = crossing.pairs;
+            if let (Some(at), false) = (crossing.at, *allow_self_intersection) {
+                return Err(bad(MeshDefect::SelfIntersecting { pairs: crossing.pairs, at }.to_string()));
+            }
             let (lo, hi) = mesh.bounds();
             let ext = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
             let cells = resolution(spec, ext, psd.r_min(), SDF_CELL_PER_RMIN_3D, SDF_CELLS_3D);

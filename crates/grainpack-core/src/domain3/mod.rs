@@ -8,6 +8,7 @@
 mod box3;
 mod cylinder3;
 mod mesh_sdf;
+mod self_intersection;
 mod sphere3;
 mod triangle;
 mod trimesh;
@@ -16,6 +17,7 @@ mod winding;
 pub use box3::Box3;
 pub use cylinder3::Cylinder3;
 pub use mesh_sdf::{MeshSdf, SdfBuildStats};
+pub use self_intersection::{triangles_cross, SelfIntersections};
 pub use sphere3::Sphere3;
 pub use triangle::{closest_point_on_triangle, TriangleFeature};
 pub use trimesh::{MeshDefect, MeshReport, TriMesh};

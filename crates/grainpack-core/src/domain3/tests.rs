@@ -224,3 +224,44 @@ fn primitives_are_exact() {
     assert!(g[0] < -0.99);
     assert!(Box3::new([0.0; 3], [0.0, 1.0, 1.0]).is_err());
 }
+
+/// Two unit cubes as one mesh, the second moved by `shift`.
+fn two_cubes(shift: [f64; 3]) -> TriMesh {
+    let a = cube_mesh(1.0);
+    let mut v = a.vertices.clone();
+    v.extend(a.vertices.iter().map(|p| add(*p, shift)));
+    let mut t = a.triangles.clone();
+    t.extend(a.triangles.iter().map(|tr| tr.map(|i| i + 8)));
+    TriMesh { vertices: v, triangles: t }
+}
+
+#[test]
+fn overlapping_parts_are_found_and_apart_ones_are_not() {
+    let mut one = cube_mesh(1.0);
+    one.check_and_repair(false).unwrap();
+    assert_eq!(one.self_intersections().pairs, 0);
+    // two separate cubes: closed, no crossing
+    let mut apart = two_cubes([1.5, 0.2, 0.3]);
+    apart.check_and_repair(false).unwrap();
+    assert_eq!(apart.self_intersections(), crate::domain3::SelfIntersections { pairs: 0, at: None });
+    // pushed into each other: the faces cross along the overlap's edges
+    let mut overlapping = two_cubes([0.5, 0.25, 0.35]);
+    let rep = overlapping.check_and_repair(false).unwrap();
+    assert!(rep.closed);
+    let s = overlapping.self_intersections();
+    assert!(s.pairs >= 4, "{s:?}");
+    let at = s.at.unwrap();
+    // the crossing lies on both cubes' surfaces
+    let on_surface = |p: [f64; 3], lo: f64, hi: f64, sh: [f64; 3]| {
+        let q = sub(p, sh);
+        q.iter().all(|&c| c >= lo - 1e-9 && c <= hi + 1e-9)
+            && q.iter().any(|&c| (c - lo).abs() < 1e-9 || (c - hi).abs() < 1e-9)
+    };
+    assert!(on_surface(at, 0.0, 1.0, [0.0; 3]) && on_surface(at, 0.0, 1.0, [0.5, 0.25, 0.35]), "{at:?}");
+    let err = MeshDefect::SelfIntersecting { pairs: s.pairs, at };
+    assert!(err.to_string().contains("intersects itself") && err.to_string().contains("allow_self_intersection"));
+    // touching along a face plane (coplanar, no crossing) is not an intersection
+    let mut touching = two_cubes([1.0, 0.3, 0.3]);
+    touching.check_and_repair(false).unwrap();
+    assert_eq!(touching.self_intersections().pairs, 0);
+}

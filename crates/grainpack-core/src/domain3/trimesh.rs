@@ -32,6 +32,12 @@ pub enum MeshDefect {
     NotOrientable { edges: usize },
     #[error("the mesh encloses no volume (signed volume {volume:e})")]
     NoVolume { volume: f64 },
+    #[error(
+        "the mesh intersects itself: {pairs} pairs of triangles cross (one at ({:.6}, {:.6}, {:.6})), so parts of it \
+         overlap and its inside is ambiguous; repair it (a boolean union of the parts), or set \
+         domain.allow_self_intersection = true to pack it with every surface, buried ones too, as a wall", at[0], at[1], at[2]
+    )]
+    SelfIntersecting { pairs: usize, at: [f64; 3] },
 }
 
 /// What the checks found and repaired.
@@ -50,6 +56,8 @@ pub struct MeshReport {
     /// True when the whole mesh was wound inward and was flipped.
     pub flipped: bool,
     pub closed: bool,
+    /// Pairs of triangles that cross each other (0 when not checked or none).
+    pub self_intersecting_pairs: usize,
     pub boundary_edges: usize,
     pub nonmanifold_edges: usize,
     /// Enclosed volume after the repairs (positive).

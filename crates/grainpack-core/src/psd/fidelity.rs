@@ -90,6 +90,16 @@ pub struct PsdFidelity {
     /// `max_offset_from_values`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_offset_from_values: Option<f64>,
+    /// grainpack's addition, any basis: the Kolmogorov-Smirnov distance between the number
+    /// CDF of the radii and the target's, `max |F_n(x) - F(x)|` over the target's
+    /// quantiles at `k / 1000` (continuous targets only; `None` for `discrete` and
+    /// `constant`). The bins above cannot see a drift inside a bin; this can.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ks_number: Option<f64>,
+    /// grainpack's addition: the mean particle measure (`π r²` or `4/3 π r³`) of the radii
+    /// over the target's expectation. 1 when the sizes follow the target; a container holds
+    /// about `1 / ratio` times the count the target implies.
+    pub mean_measure_ratio: f64,
     /// Radii more than `eps = 1e-9 (e_last - e_0)` outside the bin range (they still count,
     /// clipped into the end bins). Discrete targets: radii farther than
     /// `1e-9 · max(values)` from every value.
@@ -106,6 +116,33 @@ fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 
 /// Bins of the continuous laws.
 const CONTINUOUS_BINS: usize = 40;
+/// Quantiles at which [`PsdFidelity::ks_number`] compares the CDFs.
+const KS_POINTS: usize = 1000;
+
+/// `max_k |F_n(q(k / KS_POINTS)) - k / KS_POINTS|`, `q` the target's inverse CDF.
+fn ks_number(psd: &Psd, radii: &[f64]) -> Option<f64> {
+    if matches!(psd.spec().distribution, RadiusDistribution::Discrete { .. } | RadiusDistribution::Constant { .. }) {
+        return None;
+    }
+    let mut r = radii.to_vec();
+    r.sort_by(f64::total_cmp);
+    let n = r.len() as f64;
+    let d = (1..KS_POINTS)
+        .map(|k| {
+            let u = k as f64 / KS_POINTS as f64;
+            let x = psd.quantile(u);
+            (r.partition_point(|&v| v <= x) as f64 / n - u).abs()
+        })
+        .fold(0.0, f64::max);
+    Some(d)
+}
+
+/// Mean particle measure of `radii` over the target's.
+fn mean_measure_ratio(psd: &Psd, radii: &[f64]) -> f64 {
+    let (k, c) = if psd.dimension() == 2 { (2, std::f64::consts::PI) } else { (3, 4.0 / 3.0 * std::f64::consts::PI) };
+    let mean = radii.iter().map(|r| c * r.powi(k)).sum::<f64>() / radii.len() as f64;
+    mean / psd.mean_measure()
+}
 
 impl Psd {
     /// The target bins and expected fractions of the ORIGINAL specification, as
@@ -243,6 +280,8 @@ pub fn fidelity(psd: &Psd, radii: &[f64]) -> Option<PsdFidelity> {
             kullback_leibler: None,
             max_abs_fraction_error: Some(max_abs),
             max_offset_from_values: max_offset,
+            ks_number: ks_number(psd, radii),
+            mean_measure_ratio: mean_measure_ratio(psd, radii),
             outside_range: outside,
         });
     }
@@ -262,6 +301,8 @@ pub fn fidelity(psd: &Psd, radii: &[f64]) -> Option<PsdFidelity> {
         kullback_leibler: Some(kl(&f, e)),
         max_abs_fraction_error: None,
         max_offset_from_values: max_offset,
+        ks_number: ks_number(psd, radii),
+        mean_measure_ratio: mean_measure_ratio(psd, radii),
         outside_range: outside,
     })
 }

@@ -554,3 +554,31 @@ fn fidelity_reproduces_verify_py() {
     );
     mass(Uniform { min: 0.2, max: 1.2 }, Basis::Volume, 2, 0.2, 1.2, 1.210373063202024, 0.1443367359497001, 40);
 }
+
+#[test]
+fn ks_and_mean_measure_see_a_drift_inside_the_bins() {
+    let spec = PsdSpec {
+        distribution: RadiusDistribution::Histogram { edges: vec![1.0, 2.0, 3.0], weights: vec![0.9, 0.1] },
+        basis: Basis::Number,
+    };
+    let psd = Psd::new(spec, 3).unwrap();
+    let n = 10_000;
+    // the target's own quantiles: every measure close to perfect
+    let exact: Vec<f64> = (0..n).map(|i| psd.quantile((i as f64 + 0.5) / n as f64)).collect();
+    let f = fidelity(&psd, &exact).unwrap();
+    assert!(f.ks_number.unwrap() < 2e-3, "{f:?}");
+    assert!((f.mean_measure_ratio - 1.0).abs() < 1e-3, "{f:?}");
+    // the same bin counts, each radius moved to the top quarter of its bin: the bins see
+    // nothing, the CDF and the mean volume do
+    let top: Vec<f64> = exact.iter().map(|&r| r.floor() + 0.75 + 0.25 * r.fract()).collect();
+    let g = fidelity(&psd, &top).unwrap();
+    assert!(g.chi2 < 1e-6, "{g:?}");
+    assert!(g.ks_number.unwrap() > 0.5, "{g:?}");
+    assert!(g.mean_measure_ratio > 1.5, "{g:?}");
+    // no CDF distance for discrete sizes
+    let d = PsdSpec {
+        distribution: RadiusDistribution::Discrete { values: vec![1.0, 2.0], weights: vec![1.0, 1.0] },
+        basis: Basis::Number,
+    };
+    assert_eq!(fidelity(&Psd::new(d, 2).unwrap(), &[1.0, 2.0]).unwrap().ks_number, None);
+}

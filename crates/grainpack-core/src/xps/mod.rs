@@ -229,6 +229,11 @@ pub struct XpsStats {
     pub removed_overlapping: u32,
     /// Spheres the refill rounds after the clean-up inserted.
     pub refilled: u32,
+    /// Spheres the exact container test found across the wall after the final relaxation
+    /// (by more than [`CONTAINMENT_SLACK`] of the radius), and of those the ones that could
+    /// not be moved back inside and were removed ([`push_inside`]).
+    pub outside_after_relax: u32,
+    pub outside_removed: u32,
     /// Inflation stages run, and spheres they removed at jamming.
     pub inflate_stages: u32,
     pub inflate_removed: u32,
@@ -347,6 +352,12 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
 
     /// Remove the smaller sphere of the worst pairs overlapping by more than `max_rel`, at
     /// most `share` of the spheres (at least one). Returns how many went.
+    ///
+    /// Always the smaller: it frees the least volume that unjams the pair. Taking instead
+    /// the sphere whose fine size bin was fullest (to keep the distribution) cost the box
+    /// with distribution A 0.009 of porosity (0.364 against 0.355): a large sphere's hole is
+    /// more room than the jam needed, and the refill does not put that much volume back.
+    /// The distribution is restored by the fine-bin quotas of the rounds and the refill.
     fn drop_worst(&mut self, max_rel: f64, share: f64) -> u32 {
         let most = ((share * self.radii.len() as f64).ceil() as usize).max(1);
         let (c, r, removed, _) =
@@ -781,13 +792,20 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
             run.stats.time_relax_s += t2.elapsed().as_secs_f64();
         }
     }
+    if params.relax.is_some() && !run.centers.is_empty() {
+        let (c, r, outside, gone) = push_inside(run.centers, run.radii, field);
+        (run.centers, run.radii) = (c, r);
+        run.stats.outside_after_relax = outside;
+        run.stats.outside_removed = gone;
+    }
     let (c2, r2, removed, worst) = remove_overlapping(run.centers, run.radii, FINAL_OVERLAP_MAX, Smaller);
     run.centers = c2;
     run.radii = r2;
     run.stats.removed_overlapping += removed;
     run.stats.max_overlap_before_cleanup = worst;
-    // refill the holes the clean-up left, without overlap (nothing to relax)
-    if params.relax.is_some() && run.stats.removed_overlapping > 0 && !partial {
+    // refill the holes the inflation's removals and the clean-up left, without overlap
+    // (nothing to relax); the rounds' last relaxations also open room
+    if params.relax.is_some() && !partial {
         run.recount();
         for k in 0..REFILL_ROUNDS {
             if progress.cancelled() {
@@ -912,6 +930,46 @@ pub fn remove_worst<const D: usize>(
         }
     }
     (c2, r2, removed, worst)
+}
+
+/// Spheres across the wall of `field` by more than [`CONTAINMENT_SLACK`] of their radius
+/// (exact test) are moved inside along the exact gradient, up to
+/// [`crate::dem::WALL_PROJECTIONS`] times; those still across are removed. Returns the
+/// kept spheres, how many were across and how many went.
+///
+/// The relaxation's walls use the fast field and end with exact steps, which leaves every
+/// sphere inside almost everywhere; near a mesh's pinched vertex (cow.obj) a few spheres
+/// stayed 5% of their radius across. This makes containment an invariant of the result.
+pub fn push_inside<const D: usize, F: Field<D>>(
+    centers: Vec<[f64; D]>,
+    radii: Vec<f64>,
+    field: &F,
+) -> (Vec<[f64; D]>, Vec<f64>, u32, u32) {
+    let fixed: Vec<(bool, Option<[f64; D]>)> = centers
+        .par_iter()
+        .zip(&radii)
+        .map(|(c, &r)| {
+            let inside = |p: &[f64; D]| field.sdf_within(p, 2.0 * r);
+            let (d, _) = inside(c);
+            if d >= r * (1.0 - CONTAINMENT_SLACK) {
+                return (false, Some(*c));
+            }
+            let mut p = *c;
+            for _ in 0..crate::dem::WALL_PROJECTIONS {
+                let (d, g) = inside(&p);
+                if d >= r * (1.0 - CONTAINMENT_SLACK) {
+                    return (true, Some(p));
+                }
+                // a little past the wall, so that rounding does not leave it on the line
+                p = std::array::from_fn(|a| p[a] + (r - d + CONTAINMENT_SLACK * r) * g[a]);
+            }
+            (true, (inside(&p).0 >= r * (1.0 - CONTAINMENT_SLACK)).then_some(p))
+        })
+        .collect();
+    let outside = fixed.iter().filter(|f| f.0).count() as u32;
+    let removed = fixed.iter().filter(|f| f.1.is_none()).count() as u32;
+    let (c2, r2) = fixed.into_iter().zip(radii).filter_map(|((_, p), r)| p.map(|p| (p, r))).unzip();
+    (c2, r2, outside, removed)
 }
 
 /// Mean over the spheres of their relative overlaps, `Σ_pairs δ / (r_i + r_j)` divided by

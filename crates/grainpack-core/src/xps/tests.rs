@@ -278,3 +278,42 @@ fn morton_keys_interleave_the_cell_coordinates() {
     // neighbouring cells of a 2x2x2 block come before the next block
     assert!(super::morton([1u64, 1, 1]) < super::morton([2u64, 0, 0]));
 }
+
+#[test]
+fn sizes_follow_the_distribution_inside_its_bins() {
+    // distribution A's three bins: with only those bins as quotas, the largest candidates
+    // won each bin and the mean sphere volume came out 1.41 times the target's (KS 0.16);
+    // with the fine bins 1.16 (KS 0.11: the removals at jamming take small spheres)
+    let spec = PsdSpec {
+        distribution: RadiusDistribution::Histogram {
+            edges: vec![0.003, 0.006, 0.010, 0.015],
+            weights: vec![0.9, 0.09, 0.01],
+        },
+        basis: Basis::Number,
+    };
+    let psd = Psd::new(spec, 3).unwrap();
+    let b = Box3::new([0.0; 3], [0.12; 3]).unwrap();
+    let p = XpsParams { grid: 0, ..params(true) };
+    let out = pack::<3, _>(&Field3(&b), &psd, &p, &mut rng_from_seed(5), &NoProgress).unwrap();
+    let f = crate::psd::fidelity(&psd, &out.radii).unwrap();
+    assert!(out.radii.len() > 1000, "{}", out.radii.len());
+    assert!(f.ks_number.unwrap() < 0.14, "{f:?}");
+    assert!((f.mean_measure_ratio - 1.0).abs() < 0.25, "{f:?}");
+    assert!(f.bhattacharyya.unwrap() < 5e-3, "{f:?}");
+}
+
+#[test]
+fn spheres_across_the_wall_are_moved_inside_or_removed() {
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let field = Field3(&b);
+    let centers = vec![[0.5, 0.5, 0.5], [0.05, 0.5, 0.5], [0.5, 0.99, 0.5], [0.5, 0.5, 0.5]];
+    let radii = vec![0.1, 0.1, 0.1, 0.6];
+    let (c, r, outside, removed) = push_inside(centers, radii, &field);
+    // the first stays, the next two are moved in, the last cannot fit at all
+    assert_eq!((outside, removed), (3, 1));
+    assert_eq!(r, vec![0.1, 0.1, 0.1]);
+    assert_eq!(c[0], [0.5, 0.5, 0.5]);
+    for (p, &ri) in c.iter().zip(&r) {
+        assert!(field.sdf_exact(p).0 >= ri * (1.0 - CONTAINMENT_SLACK), "{p:?}");
+    }
+}

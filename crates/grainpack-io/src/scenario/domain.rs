@@ -22,8 +22,9 @@ pub enum DomainSpec {
     Image { file: PathBuf, solid: Solid, pixel_size: f64, raw: Option<RawLayout> },
     /// The inside of a triangle mesh (3D). `fit` scales the mesh uniformly about its origin
     /// so that the longest side of its bounding box equals `fit`; `scale` multiplies
-    /// coordinates; at most one of them is set. `allow_open` accepts meshes with holes.
-    Mesh { file: PathBuf, fit: Option<f64>, scale: Option<f64>, allow_open: bool },
+    /// coordinates; at most one of them is set. `allow_open` accepts meshes with holes,
+    /// `allow_self_intersection` meshes whose parts overlap.
+    Mesh { file: PathBuf, fit: Option<f64>, scale: Option<f64>, allow_open: bool, allow_self_intersection: bool },
 }
 
 /// Where a polygon's outline comes from.
@@ -471,6 +472,7 @@ fn parse_mesh(s: &mut Section<'_>, cx: &DomainContext<'_>, p: &mut Problems) -> 
     let fit = positive(s, p, "fit", false);
     let scale = positive(s, p, "scale", false);
     let allow_open = s.bool(p, "allow_open");
+    let allow_self_intersection = s.bool(p, "allow_self_intersection");
     if s.table_has("fit") && s.table_has("scale") {
         p.push(s.key("scale"), "give either fit or scale, not both");
         return None;
@@ -480,7 +482,13 @@ fn parse_mesh(s: &mut Section<'_>, cx: &DomainContext<'_>, p: &mut Problems) -> 
     if !(fit_ok && scale_ok) {
         return None;
     }
-    Some(DomainSpec::Mesh { file: file?, fit, scale, allow_open: allow_open.unwrap_or(false) })
+    Some(DomainSpec::Mesh {
+        file: file?,
+        fit,
+        scale,
+        allow_open: allow_open.unwrap_or(false),
+        allow_self_intersection: allow_self_intersection.unwrap_or(false),
+    })
 }
 
 /// The lower-cased extension of a path given as text.

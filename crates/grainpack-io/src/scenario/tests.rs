@@ -109,7 +109,7 @@ fn shared_scenarios_carry_their_values() {
     let bunny = load("xps-bunny-A.toml");
     assert_eq!(bunny.dimension, 3);
     match &bunny.domain.spec {
-        DomainSpec::Mesh { file, fit, scale, allow_open } => {
+        DomainSpec::Mesh { file, fit, scale, allow_open, .. } => {
             assert!(file.ends_with("bunny_xprotosphere.obj") && file.is_file());
             assert_eq!((*fit, *scale, *allow_open), (Some(1.0), None, false));
         }
@@ -474,7 +474,8 @@ fn files_resolve_from_the_scenario_folder() {
     fs::write(
         &path,
         format!(
-            "dimension = 3\n[domain]\ntype = \"mesh\"\nfile = \"../shape.obj\"\nscale = 2\nallow_open = true\n{RADII}"
+            "dimension = 3\n[domain]\ntype = \"mesh\"\nfile = \"../shape.obj\"\nscale = 2\nallow_open = true\n\
+             allow_self_intersection = true\n{RADII}"
         ),
     )
     .unwrap();
@@ -484,9 +485,9 @@ fn files_resolve_from_the_scenario_folder() {
     assert_eq!(sc.base_dir, sub);
     assert_eq!(sc.display_file(), path.display().to_string());
     match &sc.domain.spec {
-        DomainSpec::Mesh { file, fit, scale, allow_open } => {
+        DomainSpec::Mesh { file, fit, scale, allow_open, allow_self_intersection } => {
             assert_eq!(fs::canonicalize(file).unwrap(), fs::canonicalize(dir.path().join("shape.obj")).unwrap());
-            assert_eq!((*fit, *scale, *allow_open), (None, Some(2.0), true));
+            assert_eq!((*fit, *scale, *allow_open, *allow_self_intersection), (None, Some(2.0), true, true));
         }
         other => panic!("{other:?}"),
     }
