@@ -4,7 +4,8 @@
 # scenarios: xps-box-3d, xps-armadillo-small, xps-bunny-A/B/C as written, each timed with
 #            /usr/bin/time -v and checked with ../shared/tools/verify.py;
 # meshes:    every mesh of ../shared/data/meshes/ with distribution A scaled by 1.78 (about
-#            50,000 spheres in the bunny at fit = 1): packs, or is refused with its defect
+#            35,000 spheres in the bunny at fit = 1 when the sizes follow the target; the
+#            issue's 50,000 needs about 1.58): packs, or is refused with its defect
 #            (a mesh refused because its parts overlap is then packed with
 #            domain.allow_self_intersection = true, for the record).
 # Needs a release build and a Python with numpy, scipy, trimesh, rtree (.venv by default).

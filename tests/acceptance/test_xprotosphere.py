@@ -66,11 +66,10 @@ def test_bunny_2d_or_polygons_not_yet_available(binary, shared, tmp_path):
     check(shared, scen, tmp_path)
 
 
-def test_open_mesh_is_refused_with_the_defect(binary, shared, tmp_path):
-    scen = tmp_path / "suzanne.toml"
-    mesh = shared / "data" / "meshes" / "suzanne.obj"
-    scen.write_text(f"""
-name = "suzanne"
+def mesh_scenario(path, mesh, r_min, r_max, method=""):
+    """A scenario file at `path` packing `mesh` (fit 1) with uniform radii; returns `path`."""
+    path.write_text(f"""
+name = "mesh-{mesh.stem}"
 dimension = 3
 seed = 1
 [domain]
@@ -79,11 +78,17 @@ file = "{mesh}"
 fit = 1.0
 [radii]
 type = "uniform"
-min = 0.02
-max = 0.03
+min = {r_min}
+max = {r_max}
 [method]
 algorithm = "xprotosphere"
+{method}
 """)
+    return path
+
+
+def test_open_mesh_is_refused_with_the_defect(binary, shared, tmp_path):
+    scen = mesh_scenario(tmp_path / "suzanne.toml", shared / "data" / "meshes" / "suzanne.obj", 0.02, 0.03)
     p = run_grainpack(binary, scen, tmp_path / "out", check=False)
     assert p.returncode == 2, p.stderr
     assert "suzanne.obj" in p.stderr and "not closed" in p.stderr and "allow_open" in p.stderr, p.stderr
@@ -107,24 +112,7 @@ def test_every_mesh_packs_or_is_refused_with_its_defect(binary, shared, tmp_path
     checker) or is refused with exit code 2 and a message naming the file and the defect.
     A mesh refused because its parts overlap packs once the scenario accepts that."""
     mesh = shared / "data" / "meshes" / name
-    scen = tmp_path / "mesh.toml"
-    scen.write_text(f"""
-name = "sweep-{mesh.stem}"
-dimension = 3
-seed = 1
-[domain]
-type = "mesh"
-file = "{mesh}"
-fit = 1.0
-[radii]
-type = "uniform"
-min = 0.03
-max = 0.04
-[method]
-algorithm = "xprotosphere"
-insertions = 2
-relax = {{ steps = 100 }}
-""")
+    scen = mesh_scenario(tmp_path / "mesh.toml", mesh, 0.03, 0.04, "insertions = 2\nrelax = { steps = 100 }")
     p = run_grainpack(binary, scen, tmp_path / "out", check=False)
     assert "Traceback" not in p.stderr and "panicked" not in p.stderr, p.stderr
     if p.returncode == 0:

@@ -141,8 +141,9 @@ impl TriMesh {
                 let cell_id = bucket[0].0;
                 let mut out = Vec::new();
                 for (m, &(_, i)) in bucket.iter().enumerate() {
+                    // (sorted by triangle within the bucket: i < j)
                     for &(_, j) in &bucket[m + 1..] {
-                        let (i, j) = (i.min(j) as usize, i.max(j) as usize);
+                        let (i, j) = (i as usize, j as usize);
                         let (a, b) = (&boxes[i], &boxes[j]);
                         if (0..3).any(|k| a.0[k] > b.1[k] || b.0[k] > a.1[k]) {
                             continue;
@@ -156,7 +157,7 @@ impl TriMesh {
                             continue;
                         }
                         if let Some(x) = triangles_cross(tri(i), tri(j)) {
-                            out.push(((i.min(j)) as u32, x));
+                            out.push((i as u32, x));
                         }
                     }
                 }

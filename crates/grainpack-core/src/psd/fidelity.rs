@@ -139,7 +139,7 @@ fn ks_number(psd: &Psd, radii: &[f64]) -> Option<f64> {
 
 /// Mean particle measure of `radii` over the target's.
 fn mean_measure_ratio(psd: &Psd, radii: &[f64]) -> f64 {
-    let (k, c) = if psd.dimension() == 2 { (2, std::f64::consts::PI) } else { (3, 4.0 / 3.0 * std::f64::consts::PI) };
+    let (k, c) = (i32::from(psd.dimension()), super::sampler::unit_measure(psd.dimension()));
     let mean = radii.iter().map(|r| c * r.powi(k)).sum::<f64>() / radii.len() as f64;
     mean / psd.mean_measure()
 }

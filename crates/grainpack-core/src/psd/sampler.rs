@@ -175,7 +175,7 @@ impl Table {
 }
 
 /// Measure of a particle of radius 1: π (disk) or 4π/3 (sphere).
-fn unit_measure(dimension: u8) -> f64 {
+pub(crate) fn unit_measure(dimension: u8) -> f64 {
     if dimension == 2 {
         std::f64::consts::PI
     } else {

@@ -938,32 +938,29 @@ pub fn remove_worst<const D: usize>(
 /// kept spheres, how many were across and how many went.
 ///
 /// The relaxation's walls use the fast field and end with exact steps, which leaves every
-/// sphere inside almost everywhere; near a mesh's pinched vertex (cow.obj) a few spheres
-/// stayed 5% of their radius across. This makes containment an invariant of the result.
+/// sphere inside almost everywhere; on cow.obj (whose parts overlap) one sphere stayed 5%
+/// of its radius across. This makes containment an invariant of the result.
 pub fn push_inside<const D: usize, F: Field<D>>(
     centers: Vec<[f64; D]>,
     radii: Vec<f64>,
     field: &F,
 ) -> (Vec<[f64; D]>, Vec<f64>, u32, u32) {
+    let moves = crate::dem::WALL_PROJECTIONS as usize;
+    // per sphere: whether it was across, and where it ends (None: removed)
     let fixed: Vec<(bool, Option<[f64; D]>)> = centers
         .par_iter()
         .zip(&radii)
         .map(|(c, &r)| {
-            let inside = |p: &[f64; D]| field.sdf_within(p, 2.0 * r);
-            let (d, _) = inside(c);
-            if d >= r * (1.0 - CONTAINMENT_SLACK) {
-                return (false, Some(*c));
-            }
             let mut p = *c;
-            for _ in 0..crate::dem::WALL_PROJECTIONS {
-                let (d, g) = inside(&p);
+            for k in 0..=moves {
+                let (d, g) = field.sdf_within(&p, 2.0 * r);
                 if d >= r * (1.0 - CONTAINMENT_SLACK) {
-                    return (true, Some(p));
+                    return (k > 0, Some(p));
                 }
                 // a little past the wall, so that rounding does not leave it on the line
                 p = std::array::from_fn(|a| p[a] + (r - d + CONTAINMENT_SLACK * r) * g[a]);
             }
-            (true, (inside(&p).0 >= r * (1.0 - CONTAINMENT_SLACK)).then_some(p))
+            (true, None)
         })
         .collect();
     let outside = fixed.iter().filter(|f| f.0).count() as u32;
