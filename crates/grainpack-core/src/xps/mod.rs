@@ -116,19 +116,25 @@ pub const INFLATE_MAX: f64 = 1.5;
 /// An inflation stage whose relaxation leaves a pair overlapping by more than this
 /// (relative to `r_i + r_j`) has met jamming: the smaller spheres of the worst such pairs
 /// go, [`INFLATE_REMOVE_SHARE`] at a time (the refill rounds at the end put small spheres
-/// back where there is room).
-pub const INFLATE_JAMMED: f64 = 1e-3;
+/// back where there is room). At 1e-3 the box with distribution A (side 0.25) came out at
+/// porosity 0.355; at 3e-3 (with [`INFLATE_HOLD`] 6e-3) at 0.353, and 0.349 with the
+/// smaller [`INFLATE_REMOVE_SHARE`]: the final relaxation clears what is left below it.
+pub const INFLATE_JAMMED: f64 = 3e-3;
 /// A stage still overlapping by more than this after its [`INFLATE_RETRIES`] does not grow
 /// the next one (which only removes and relaxes). Between [`INFLATE_JAMMED`] and this the
 /// inflation goes on compressed: the final relaxation clears such overlaps (xps-box-3d's
 /// stages end at up to 2.3e-3, and holding there cost it 0.017 of porosity).
-pub const INFLATE_HOLD: f64 = 3e-3;
+pub const INFLATE_HOLD: f64 = 6e-3;
 /// Most such stages in one inflation (each removes up to `(1 + INFLATE_RETRIES)` times
 /// [`INFLATE_REMOVE_SHARE`] of the spheres); past it the final passes deal with the rest.
-pub const INFLATE_HOLDS_MAX: u32 = 64;
+/// (A quarter of the spheres may have to go when the rounds overshoot: bunny B lost 24%.)
+pub const INFLATE_HOLDS_MAX: u32 = 256;
 /// At jamming, one removal takes at most this share of the spheres (those of the worst
-/// pairs) before the stage relaxes again.
-pub const INFLATE_REMOVE_SHARE: f64 = 0.005;
+/// pairs) before the stage relaxes again. Smaller shares remove fewer spheres for the same
+/// growth (each relaxation spreads the relief of the last removals before the next pick):
+/// on the box with distribution A, 0.5% removed 2,863 spheres (porosity 0.355), 0.2% 2,729
+/// (0.352) and 0.1% 2,598 (0.349), for more stages (20, 28, 44; wall time 1.7 times 0.5%'s).
+pub const INFLATE_REMOVE_SHARE: f64 = 0.001;
 /// Removal-and-relax retries of one jammed inflation stage.
 pub const INFLATE_RETRIES: u32 = 4;
 
