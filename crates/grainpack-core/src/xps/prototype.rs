@@ -6,7 +6,10 @@
 //!   prototype is smaller than its target `r'`, towards it while larger;
 //! * Eq. 5: `ε(t) = ε(t-1) / (1 + k t)`, `ε(0) = 1`;
 //! * converged when `|r' - r| < tol r'`; given up when the walk leaves the container or
-//!   enters a sphere, or after [`MAX_ITERATIONS`].
+//!   enters a sphere, or after [`MAX_ITERATIONS`];
+//! * grainpack's addition: a prototype drawn outside the container (its grid cell only
+//!   reaches into it) is first moved `r' - D(p)` along the gradient, to `r'` inside a flat
+//!   wall, instead of being given up at once.
 //!
 //! On the first insertion the distance is the randomly offset field of Eq. 6 (section 4.2):
 //! `D' = min(D, O^u, O^l)` with `O^u = ⌈D / s⌉ s - D`, `O^l = D - ⌊D / s⌋ s` and
@@ -108,6 +111,14 @@ impl<const D: usize, F: Field<D>> WalkContext<'_, D, F> {
         let reach = SEARCH_REACH_REL * target;
         let shrink = self.overlap * target;
         let mut p = proto.p;
+        // a prototype drawn outside the container (its cell only reaches into it) starts
+        // from the wall's inside instead, `r'` deep along the gradient: in a container a
+        // few cells across most draws fall outside, and an octahedron three cells wide that
+        // fits the sphere twice over got none in three rounds
+        let (d0, g0) = self.field.sdf(&p);
+        if d0 < 0.0 {
+            p = axpy(&p, target - d0, &g0);
+        }
         let mut lr = 1.0f64;
         for t in 0..MAX_ITERATIONS {
             let (r, g) = self.distance(&p, reach, proto.offset_spacing, shrink);

@@ -67,6 +67,13 @@ fn a_prototype_walks_to_its_target_radius() {
     }
     // a target larger than the container cannot converge
     assert!(ctx.walk(&Prototype { p: [0.0; 3], target: 1.5, offset_spacing: None }).is_none());
+    // a prototype drawn outside (its cell only reaches into the container) starts inside
+    for start in [[1.1, 0.0, 0.0], [0.0, -0.8, 0.8], [3.0, 3.0, 3.0]] {
+        let (p, r) = ctx
+            .walk(&Prototype { p: start, target: 0.3, offset_spacing: None })
+            .unwrap_or_else(|| panic!("from {start:?} does not converge"));
+        assert!((r / 0.3 - 1.0).abs() < 0.01 && (ball.signed_distance(p) - r).abs() < 1e-12, "from {start:?}: r {r}");
+    }
 }
 
 #[test]
