@@ -3,9 +3,9 @@
 #   scripts/bench_xps.sh [scenarios|meshes|all] [OUT_DIR]
 # scenarios: xps-box-3d, xps-armadillo-small, xps-bunny-A/B/C as written, each timed with
 #            /usr/bin/time -v and checked with ../shared/tools/verify.py;
-# meshes:    every mesh of ../shared/data/meshes/ with distribution A scaled by 1.78 (about
-#            35,000 spheres in the bunny at fit = 1 when the sizes follow the target; the
-#            issue's 50,000 needs about 1.58): packs, or is refused with its defect
+# meshes:    every mesh of ../shared/data/meshes/ with distribution A scaled by 1.58 (about
+#            50,000 spheres in the bunny at fit = 1 when the sizes follow the target, as the
+#            issue asks; 1.78 until 2026-12-17): packs, or is refused with its defect
 #            (a mesh refused because its parts overlap is then packed with
 #            domain.allow_self_intersection = true, for the record).
 # Needs a release build and a Python with numpy, scipy, trimesh, rtree (.venv by default).
@@ -62,7 +62,7 @@ file = "$(realpath "$m")"
 fit = 1.0
 [radii]
 type = "histogram"
-edges   = [0.00534, 0.01068, 0.0178, 0.0267]
+edges   = [0.00474, 0.00948, 0.0158, 0.0237]
 weights = [0.90, 0.09, 0.01]
 [method]
 algorithm = "xprotosphere"
