@@ -138,7 +138,7 @@ pub const INFLATE_REMOVE_SHARE: f64 = 0.001;
 /// Removal-and-relax retries of one jammed inflation stage.
 pub const INFLATE_RETRIES: u32 = 4;
 
-/// The inflation's jamming thresholds (the constants above; tests change them to reach, in a
+/// The inflation's jamming limits (the constants above; tests change them to reach, in a
 /// few hundred spheres, states that only large packings meet with the defaults).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct InflateLimits {
@@ -146,6 +146,8 @@ pub(crate) struct InflateLimits {
     pub hold: f64,
     pub retries: u32,
     pub holds_max: u32,
+    /// [`INFLATE_REMOVE_SHARE`].
+    pub remove_share: f64,
 }
 
 impl Default for InflateLimits {
@@ -155,6 +157,7 @@ impl Default for InflateLimits {
             hold: INFLATE_HOLD,
             retries: INFLATE_RETRIES,
             holds_max: INFLATE_HOLDS_MAX,
+            remove_share: INFLATE_REMOVE_SHARE,
         }
     }
 }
@@ -501,7 +504,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             let saved = (self.centers.clone(), self.radii.clone(), self.scale);
             if held && self.stats.inflate_held < lim.holds_max {
                 self.stats.inflate_held += 1;
-                self.stats.inflate_removed += self.drop_worst(lim.jammed, INFLATE_REMOVE_SHARE);
+                self.stats.inflate_removed += self.drop_worst(lim.jammed, lim.remove_share);
             } else {
                 let next = (self.scale * (1.0 + step)).min(1.0);
                 let f = next / self.scale;
@@ -517,7 +520,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
                 if st.max_overlap_end <= lim.jammed || progress.cancelled() {
                     break;
                 }
-                self.stats.inflate_removed += self.drop_worst(lim.jammed, INFLATE_REMOVE_SHARE);
+                self.stats.inflate_removed += self.drop_worst(lim.jammed, lim.remove_share);
                 st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
                 self.stats.relax_steps += st.steps as u64;
                 stage_steps += st.steps;

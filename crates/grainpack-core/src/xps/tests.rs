@@ -259,8 +259,8 @@ fn a_jammed_inflation_stops_growing_until_it_has_room() {
     let mut p = params(true);
     p.inflate = 1.25;
     p.relax.as_mut().unwrap().steps = 80;
-    // (thresholds of its own: 80-step final relaxations clear what a 1e-3 hold leaves)
-    let lim = super::InflateLimits { jammed: 1e-3, hold: 1e-3, retries: 0, holds_max: 1000 };
+    // (limits of its own: 80-step final relaxations clear what a 1e-3 hold leaves)
+    let lim = super::InflateLimits { jammed: 1e-3, hold: 1e-3, retries: 0, holds_max: 1000, remove_share: 0.005 };
     let k = super::pack_with::<3, _>(&field, &psd, &p, lim, &mut rng_from_seed(2), &NoProgress).unwrap();
     assert_valid(&k, &field, FINAL_OVERLAP_MAX);
     let s = &k.stats;
@@ -272,9 +272,7 @@ fn a_jammed_inflation_stops_growing_until_it_has_room() {
     assert!(last <= lim.hold, "the inflation ended at overlap {last}");
     let fp = solid_fraction::<3>(&k.radii, 1.0);
     assert!(fp > 0.5, "solid fraction {fp} (removed {}, refilled {})", s.removed_overlapping, s.refilled);
-    // (without the hold the clean-up lost a third of the spheres; here at most 1%)
-    let n = k.radii.len();
-    assert!(s.removed_overlapping as usize * 100 <= n, "the clean-up removed {} of {n}", s.removed_overlapping);
+    assert!(s.removed_overlapping <= 2, "the clean-up removed {}", s.removed_overlapping);
 }
 
 #[test]
