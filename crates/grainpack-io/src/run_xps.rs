@@ -92,7 +92,8 @@ pub fn build_domain_3d(scenario: &Scenario, spec: &XpsSpec, psd: &Psd) -> Result
             let ext = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
             let cells = resolution(spec, ext, psd.r_min(), SDF_CELL_PER_RMIN_3D, SDF_CELLS_3D);
             let band = SDF_BAND_PER_RMAX * psd.r_max() + ext / cells as f64;
-            let sdf = MeshSdf::build(mesh, cells, band, report.closed);
+            let mut sdf = MeshSdf::build(mesh, cells, band, report.closed);
+            sdf.set_wall_lists(report.self_intersecting_pairs == 0);
             if sdf.max_distance() < psd.r_min() {
                 return Err(bad(format!(
                     "the mesh is too thin for the smallest radius {} (its deepest point is {:.3e} from the surface)",

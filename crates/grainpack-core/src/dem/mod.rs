@@ -148,6 +148,8 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     /// Per particle: farther from the wall than it can move before the next neighbour
     /// list (so its wall test is skipped until then).
     wall_clear: Vec<bool>,
+    /// The wall lists (a Verlet list against the boundary's pieces, meshes only).
+    walls: WallLists,
     /// FIRE state: time step, mixing factor, steps since the power was last negative.
     fire_dt: f64,
     fire_alpha: f64,
@@ -171,8 +173,10 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         let n = x.len();
         let wall_margin = WALL_MARGIN_REL * r_ref;
         let wall_clear = Self::clear_of_walls(field, &x, radii, skin, wall_margin);
+        let walls = WallLists::build(field, &x, radii, skin, &wall_clear);
         Relaxation {
             wall_clear,
+            walls,
             fire_dt: dt,
             fire_alpha: fire::ALPHA_START,
             fire_positive: 0,
@@ -342,11 +346,18 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         }
         let ri = self.radii[i];
         for _ in 0..WALL_PROJECTIONS {
-            let (mut sd, mut g) = self.field.sdf_capped(x, ri + self.wall_margin);
-            if self.exact_walls && sd < ri + self.wall_margin {
-                // near the wall: the exact distance (meshes: closest triangle)
-                (sd, g) = self.field.sdf_within(x, ri);
-            }
+            let (sd, g) = match self.walls.listed(self.field, i, x, &self.x_at_build[i], ri, self.skin) {
+                Some(Some(near)) => near,
+                Some(None) => return,
+                None => {
+                    let (mut sd, mut g) = self.field.sdf_capped(x, ri + self.wall_margin);
+                    if self.exact_walls && sd < ri + self.wall_margin {
+                        // near the wall: the exact distance (meshes: closest triangle)
+                        (sd, g) = self.field.sdf_within(x, ri);
+                    }
+                    (sd, g)
+                }
+            };
             if sd >= ri {
                 return;
             }
@@ -398,6 +409,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             self.list = NeighborList::build(&self.x, self.radii, self.skin);
             self.x_at_build.clone_from(&self.x);
             self.wall_clear = Self::clear_of_walls(self.field, &self.x, self.radii, self.skin, self.wall_margin);
+            self.walls = WallLists::build(self.field, &self.x, self.radii, self.skin, &self.wall_clear);
             self.rebuilds += 1;
         }
     }
@@ -508,5 +520,85 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         st.mean_overlap_end = self.mean_overlap();
         st.energy_end = self.energy();
         st
+    }
+}
+
+/// Per particle near a mesh wall, the wall's triangles within its radius plus half the
+/// skin of where it was at the last neighbour list, and within the skin of the nearest
+/// one's distance: until it moves farther than half the skin, every triangle that can be
+/// the nearest within its radius is in its list, so the nearest of them is the exact
+/// distance wherever the sphere touches the wall. Written here because the mesh
+/// field's fast query (the closest triangles of the 27 grid nodes around the sphere)
+/// gathers from a grid far larger than the caches and cost a bunny relaxation most of
+/// its time, and is exact only near the surface.
+#[derive(Debug, Default)]
+struct WallLists {
+    /// Whether particle `i` has a list (inside the container at the last neighbour list,
+    /// not clear of the wall, and the container has pieces).
+    listed: Vec<bool>,
+    /// Compressed rows: particle `i`'s pieces are `pieces[start[i]..start[i + 1]]`.
+    start: Vec<u32>,
+    pieces: Vec<u32>,
+}
+
+impl WallLists {
+    fn build<const D: usize, F: Field<D>>(field: &F, x: &[[f64; D]], radii: &[f64], skin: f64, clear: &[bool]) -> Self {
+        let half = 0.5 * skin;
+        let rows: Vec<Option<Vec<u32>>> = x
+            .par_iter()
+            .zip(radii)
+            .zip(clear)
+            .map_init(Vec::new, |buf, ((p, &r), &c)| {
+                // a sphere smaller than half the skin could cross the wall unseen
+                // (pieces within the skin of the nearest: one of them stays the nearest while
+                // the sphere moves up to half the skin)
+                if c || r < half || !field.pieces_within(p, r + half, skin, buf) {
+                    return None;
+                }
+                // only spheres whose centre is inside (exactly signed by the pieces when
+                // the wall is within reach); a centre outside keeps the general query
+                let inside = match field.nearest_piece(p, buf, f64::INFINITY) {
+                    Some((sd, _)) => sd > 0.0,
+                    None => field.sdf(p).0 > 0.0,
+                };
+                inside.then(|| buf.clone())
+            })
+            .collect();
+        let mut w = WallLists {
+            listed: Vec::with_capacity(x.len()),
+            start: Vec::with_capacity(x.len() + 1),
+            pieces: Vec::new(),
+        };
+        w.start.push(0);
+        for row in rows {
+            w.listed.push(row.is_some());
+            if let Some(r) = row {
+                w.pieces.extend_from_slice(&r);
+            }
+            w.start.push(w.pieces.len() as u32);
+        }
+        w
+    }
+
+    /// Particle `i`'s wall from its list at `x`: `Some(Some(distance, gradient))` when a
+    /// piece is within `r` (exact), `Some(None)` when none is (inside and clear of the
+    /// wall), `None` when it has no list or has moved too far for it.
+    #[inline]
+    fn listed<const D: usize, F: Field<D>>(
+        &self,
+        field: &F,
+        i: usize,
+        x: &[f64; D],
+        at_build: &[f64; D],
+        r: f64,
+        skin: f64,
+    ) -> Option<Option<(f64, [f64; D])>> {
+        if !self.listed.get(i).copied().unwrap_or(false) || norm(&sub(x, at_build)) > 0.5 * skin {
+            return None;
+        }
+        let pieces = &self.pieces[self.start[i] as usize..self.start[i + 1] as usize];
+        // the centre was inside at the list and has moved at most half the skin: it is
+        // still inside wherever the wall is farther than that (no pseudo-normal needed)
+        Some(field.nearest_piece(x, pieces, 0.5 * skin).filter(|(sd, _)| sd.abs() <= r))
     }
 }

@@ -2,7 +2,7 @@
 //! no sphere leaves the container.
 
 use super::*;
-use crate::domain3::{Box3, Domain3, Sphere3};
+use crate::domain3::{Box3, Domain3, MeshSdf, Sphere3};
 use crate::progress::NoProgress;
 use crate::xps::field::Field3;
 
@@ -169,4 +169,31 @@ fn relaxation_does_not_depend_on_the_thread_count() {
         let three = run(3, integ);
         assert!(one.iter().zip(&three).all(|(a, b)| a.iter().zip(b).all(|(u, v)| u.to_bits() == v.to_bits())), "{integ:?}");
     }
+}
+
+/// A cube mesh (its field and wall lists) and the analytic box it bounds give the same
+/// relaxation: the wall lists are exact where a sphere touches the wall. The spheres are
+/// crowded into the cube so that many press on its faces, edges and corners.
+#[test]
+fn wall_lists_of_a_mesh_match_the_exact_box() {
+    let mut m = crate::domain3::tests::cube_mesh(1.0);
+    m.check_and_repair(false).unwrap();
+    let mesh = MeshSdf::build(m, 32, 0.3, true);
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let (fm, fb) = (Field3(&mesh), Field3(&b));
+    let (x, r) = random_box_packing(0.62, 5);
+    let mut rm = Relaxation::new(x.clone(), &r, &fm, params(400));
+    let mut rb = Relaxation::new(x, &r, &fb, params(400));
+    assert!(rm.walls.listed.iter().filter(|&&l| l).count() > 20, "few spheres near the walls have lists");
+    for _ in 0..400 {
+        rm.step();
+        rb.step();
+        for (p, &ri) in rm.x.iter().zip(&r) {
+            assert!(b.signed_distance(*p) >= ri * (1.0 - 1e-9), "sphere left the cube mesh: {p:?} r {ri}");
+        }
+    }
+    let worst = rm.x.iter().zip(&rb.x).map(|(p, q)| norm(&sub(p, q))).fold(0.0, f64::max);
+    // (rounding differs between the closest points and the box's planes, and grows a little
+    // over the steps: 4e-9 here)
+    assert!(worst < 1e-7, "mesh and box relaxations differ by {worst}");
 }

@@ -58,8 +58,20 @@ pub struct MeshSdf {
     edge_n: Vec<[[f64; 3]; 3]>,
     vert_n: Vec<[f64; 3]>,
     closed: bool,
+    /// Whether [`Domain3::pieces_within`] offers triangles (see [`MeshSdf::set_wall_lists`]).
+    wall_lists: bool,
     volume: f64,
     max_distance: f64,
+    /// The mesh's bounding box, kept: the exact search and `bounding_box` are on the
+    /// relaxation's hot path, and recomputing it from the vertices (as every wall query
+    /// near a mesh once did) cost a bunny relaxation nearly all of its time.
+    bounds: ([f64; 3], [f64; 3]),
+    /// Per triangle its three vertices, side by side: the wall queries read a few
+    /// triangles each, and one 72-byte read beats four scattered ones.
+    corners: Vec<[[f64; 3]; 3]>,
+    /// Per triangle a ball around it (centroid, farthest vertex): a triangle whose ball is
+    /// farther than the nearest one found so far is skipped.
+    balls: Vec<([f64; 3], f64)>,
     /// Triangles by bucket (compressed rows) for exact distances near the surface.
     bucket: f64,
     bn: [usize; 3],
@@ -88,6 +100,17 @@ impl MeshSdf {
         let (face_n, edge_n, vert_n) = pseudo_normals(&mesh);
         let mut f = MeshSdf {
             volume: mesh.signed_volume().abs(),
+            bounds: (lo, hi),
+            corners: mesh.triangles.iter().map(|t| t.map(|i| mesh.vertices[i as usize])).collect(),
+            balls: mesh
+                .triangles
+                .iter()
+                .map(|t| {
+                    let v = t.map(|i| mesh.vertices[i as usize]);
+                    let c = scale(add(add(v[0], v[1]), v[2]), 1.0 / 3.0);
+                    (c, v.iter().map(|&q| norm(sub(q, c))).fold(0.0, f64::max))
+                })
+                .collect(),
             mesh,
             origin,
             h,
@@ -98,6 +121,7 @@ impl MeshSdf {
             edge_n,
             vert_n,
             closed,
+            wall_lists: closed,
             max_distance: 0.0,
             bucket: 0.0,
             bn: [0; 3],
@@ -124,7 +148,7 @@ impl MeshSdf {
 
     /// Bucket every triangle into the cells of side `cell` that its bounding box meets.
     fn build_buckets(&mut self, cell: f64) {
-        let (lo, hi) = self.mesh.bounds();
+        let (lo, hi) = self.bounds;
         let bn: [usize; 3] = std::array::from_fn(|a| (((hi[a] - lo[a]) / cell).ceil() as usize).max(1));
         let key = |x: f64, a: usize| (((x - lo[a]) / cell).floor().max(0.0) as usize).min(bn[a] - 1);
         let mut pairs: Vec<(u32, u32)> = Vec::new();
@@ -161,7 +185,7 @@ impl MeshSdf {
     /// The exact closest triangle among those within `reach` of `p`: (squared distance,
     /// triangle, closest point, feature), if any.
     fn exact_closest(&self, p: [f64; 3], reach: f64) -> Option<(f64, u32, [f64; 3], TriangleFeature)> {
-        let (lo, _) = self.mesh.bounds_cached();
+        let lo = self.bounds.0;
         let cell = self.bucket;
         let rng = |a: usize| -> Option<(usize, usize)> {
             let l = ((p[a] - reach - lo[a]) / cell).floor();
@@ -191,6 +215,93 @@ impl MeshSdf {
             }
         }
         best
+    }
+
+    /// Every triangle within `reach` of `p` and within `slack` of the nearest one's
+    /// distance (exact point-triangle distances over the buckets the ball meets), into
+    /// `out` in index order, each once. (With `slack` = ∞: all triangles within `reach`.)
+    pub fn triangles_within(&self, p: [f64; 3], reach: f64, slack: f64, out: &mut Vec<u32>) {
+        let mut found: Vec<(u32, f64)> = Vec::new();
+        self.triangles_within_into(p, reach, &mut found);
+        let nearest = found.iter().map(|f| f.1).fold(f64::INFINITY, f64::min);
+        out.clear();
+        out.extend(found.iter().filter(|f| f.1 <= nearest + slack).map(|f| f.0));
+        // a triangle is in every bucket its box meets
+        out.sort_unstable();
+        out.dedup();
+    }
+
+    /// (triangle, distance) for every triangle within `reach` of `p`, repeats included.
+    fn triangles_within_into(&self, p: [f64; 3], reach: f64, out: &mut Vec<(u32, f64)>) {
+        out.clear();
+        let lo = self.bounds.0;
+        let cell = self.bucket;
+        let rng = |a: usize| -> Option<(usize, usize)> {
+            let l = ((p[a] - reach - lo[a]) / cell).floor();
+            let u = ((p[a] + reach - lo[a]) / cell).floor();
+            if u < 0.0 || l > (self.bn[a] - 1) as f64 {
+                return None;
+            }
+            Some((l.max(0.0) as usize, (u as usize).min(self.bn[a] - 1)))
+        };
+        let (Some(ri), Some(rj), Some(rk)) = (rng(0), rng(1), rng(2)) else {
+            return;
+        };
+        let reach2 = reach * reach;
+        for k in rk.0..=rk.1 {
+            for j in rj.0..=rj.1 {
+                let row = (k * self.bn[1] + j) * self.bn[0];
+                let s = self.bstart[row + ri.0] as usize;
+                let e = self.bstart[row + ri.1 + 1] as usize;
+                for &t in &self.btris[s..e] {
+                    let (a, b, c) = self.tri_verts(t);
+                    let v = sub(p, super::closest_point_on_triangle(p, a, b, c).0);
+                    let d2 = dot(v, v);
+                    if d2 <= reach2 {
+                        out.push((t, d2.sqrt()));
+                    }
+                }
+            }
+        }
+    }
+
+    /// The signed distance and gradient to the nearest of `tris`, signed by the
+    /// angle-weighted pseudo-normal of its closest feature where it is nearer than
+    /// `signed_within` (positive beyond: the caller knows `p` is inside there): exact (sign
+    /// included, on a closed mesh) whenever the mesh's closest triangle to `p` is among them.
+    pub fn nearest_of(&self, p: [f64; 3], tris: &[u32], signed_within: f64) -> Option<(f64, [f64; 3])> {
+        let mut best: Option<(f64, u32, [f64; 3], TriangleFeature)> = None;
+        for &t in tris {
+            if let Some(bb) = best {
+                // (a margin far above rounding: a skipped triangle is surely farther)
+                let (c, r) = self.balls[t as usize];
+                let lower = norm(sub(p, c)) - r;
+                if lower > 0.0 && lower * lower > bb.0 * (1.0 + 1e-9) + 1e-300 {
+                    continue;
+                }
+            }
+            let (a, b, c) = self.tri_verts(t);
+            let (q, f) = super::closest_point_on_triangle(p, a, b, c);
+            let v = sub(p, q);
+            let d2 = dot(v, v);
+            if best.is_none_or(|bb| d2 < bb.0) {
+                best = Some((d2, t, q, f));
+            }
+        }
+        let (d2, t, q, f) = best?;
+        let d = d2.sqrt();
+        let v = sub(p, q);
+        let sign = if d <= signed_within { self.pseudo_sign(t, f, v) } else { 1.0 };
+        let g = if d > 1e-12 * self.h { scale(v, sign / d) } else { scale(self.face_n[t as usize], -1.0) };
+        Some((sign * d, g))
+    }
+
+    /// Offer (or not) the mesh's triangles to the relaxation's wall lists, which sign by the
+    /// closest feature's pseudo-normal at any distance. On by default for closed meshes;
+    /// a mesh whose parts overlap is signed by ray parity instead, which the pseudo-normals
+    /// of buried surfaces contradict, so it is packed with the grid queries.
+    pub fn set_wall_lists(&mut self, on: bool) {
+        self.wall_lists = on && self.closed;
     }
 
     /// The signed distance and gradient, exact wherever the surface is within the reach of
@@ -248,8 +359,8 @@ impl MeshSdf {
         ]
     }
     fn tri_verts(&self, t: u32) -> ([f64; 3], [f64; 3], [f64; 3]) {
-        let t = self.mesh.triangles[t as usize];
-        (self.mesh.vertices[t[0] as usize], self.mesh.vertices[t[1] as usize], self.mesh.vertices[t[2] as usize])
+        let [a, b, c] = self.corners[t as usize];
+        (a, b, c)
     }
     /// Grid index range `[lo, hi]` along axis `a` of the nodes in `[x0, x1]`, if any.
     fn range(&self, a: usize, x0: f64, x1: f64) -> Option<(usize, usize)> {
@@ -599,6 +710,17 @@ impl Domain3 for MeshSdf {
     fn exact_within(&self, p: [f64; 3], reach: f64) -> (f64, [f64; 3]) {
         MeshSdf::exact_within(self, p, reach)
     }
+    fn pieces_within(&self, p: [f64; 3], reach: f64, slack: f64, out: &mut Vec<u32>) -> bool {
+        // an open mesh's pseudo-normals do not sign (its nodes use the winding number)
+        if !self.wall_lists {
+            return false;
+        }
+        self.triangles_within(p, reach, slack, out);
+        true
+    }
+    fn nearest_piece(&self, p: [f64; 3], pieces: &[u32], signed_within: f64) -> Option<(f64, [f64; 3])> {
+        self.nearest_of(p, pieces, signed_within)
+    }
     fn distance_capped(&self, p: [f64; 3], cap: f64) -> (f64, [f64; 3]) {
         // trilinear interpolation of a 1-Lipschitz field from exact corner values errs by
         // at most the cell diagonal (< 2 h); corners beyond the band are at least `band`
@@ -618,7 +740,7 @@ impl Domain3 for MeshSdf {
         self.distance_gradient(p)
     }
     fn bounding_box(&self) -> ([f64; 3], [f64; 3]) {
-        self.mesh.bounds_cached()
+        self.bounds
     }
     fn volume(&self) -> f64 {
         self.volume

@@ -64,6 +64,23 @@ pub trait Domain3: Send + Sync {
     fn distance_capped(&self, p: [f64; 3], _cap: f64) -> (f64, [f64; 3]) {
         self.distance_gradient(p)
     }
+    /// The pieces of the boundary (a mesh's triangles) within `reach` of `p` and within
+    /// `slack` of the nearest one's distance, into `out` (cleared first), for
+    /// [`Domain3::nearest_piece`]: from any point within `slack / 2` of `p`, the boundary's
+    /// nearest piece is among them wherever it is nearer than `reach - slack / 2`. False
+    /// where the domain has no such pieces (exact primitives: their distance is already
+    /// cheap) or cannot sign from them (open meshes); callers then use the distance queries
+    /// above.
+    fn pieces_within(&self, _p: [f64; 3], _reach: f64, _slack: f64, _out: &mut Vec<u32>) -> bool {
+        false
+    }
+    /// The signed distance and gradient to the nearest of `pieces` (from
+    /// [`Domain3::pieces_within`]), `None` if there are none. Exact whenever the boundary's
+    /// closest piece to `p` is among them. Beyond `signed_within` from it the sign is taken
+    /// as inside (for callers that know it; `f64::INFINITY` always signs).
+    fn nearest_piece(&self, _p: [f64; 3], _pieces: &[u32], _signed_within: f64) -> Option<(f64, [f64; 3])> {
+        None
+    }
     /// A box `(min, max)` that contains the whole domain.
     fn bounding_box(&self) -> ([f64; 3], [f64; 3]);
     /// Volume of the domain.
@@ -102,4 +119,4 @@ pub(crate) fn norm(a: [f64; 3]) -> f64 {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

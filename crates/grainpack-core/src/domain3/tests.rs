@@ -132,6 +132,69 @@ fn torus_field_matches_brute_force() {
     check_field(torus(1.0, 0.35, 24, 12), 40, 0.3, 2000, 3);
 }
 
+/// `triangles_within` is the brute-force set, and the nearest of it is the exact signed
+/// distance (pseudo-normal sign at any distance within the reach) with a unit gradient
+/// that points from the closest point.
+fn check_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64) {
+    mesh.check_and_repair(false).expect("test mesh is closed");
+    let reference = mesh.clone();
+    let sdf = MeshSdf::build(mesh, cells, 0.2, true);
+    let (lo, hi) = reference.bounds();
+    let ext = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
+    let mut rng = rng_from_seed(seed);
+    let mut out = Vec::new();
+    let mut near = 0;
+    for _ in 0..samples {
+        let p: [f64; 3] =
+            std::array::from_fn(|a| lo[a] - 0.1 * (hi[a] - lo[a]) + rng.random::<f64>() * 1.2 * (hi[a] - lo[a]));
+        let reach = ext * (0.01 + 0.2 * rng.random::<f64>());
+        let slack = if rng.random::<f64>() < 0.5 { f64::INFINITY } else { reach * rng.random::<f64>() };
+        assert!(Domain3::pieces_within(&sdf, p, reach, slack, &mut out));
+        let dist = |t: u32| {
+            let v = reference.triangles[t as usize].map(|i| reference.vertices[i as usize]);
+            norm(sub(p, closest_point_on_triangle(p, v[0], v[1], v[2]).0))
+        };
+        let nearest = (0..reference.triangles.len() as u32).map(dist).fold(f64::INFINITY, f64::min);
+        let want: Vec<u32> =
+            (0..reference.triangles.len() as u32).filter(|&t| dist(t) <= reach && dist(t) <= nearest + slack).collect();
+        assert_eq!(out, want, "triangles within {reach} (slack {slack}) of {p:?}");
+        let exact = brute(&reference, p);
+        // (inside points far from the wall are signed without the pseudo-normal)
+        let signed_within = if exact > 0.0 { 0.5 * reach * rng.random::<f64>() } else { f64::INFINITY };
+        match Domain3::nearest_piece(&sdf, p, &out, signed_within) {
+            None => assert!(exact.abs() > reach, "no piece but the surface is {exact} from {p:?}"),
+            Some((d, g)) => {
+                near += 1;
+                assert!((d - exact).abs() < 1e-12, "at {p:?}: {d} vs {exact}");
+                assert!((norm(g) - 1.0).abs() < 1e-9);
+                // one step back along the gradient reaches the surface
+                if exact.abs() > 1e-9 {
+                    let q = [p[0] - d * g[0], p[1] - d * g[1], p[2] - d * g[2]];
+                    assert!(brute(&reference, q).abs() < 1e-9, "closest point of {p:?}");
+                }
+            }
+        }
+    }
+    assert!(near * 4 > samples, "only {near} of {samples} points near the surface");
+}
+
+#[test]
+fn pieces_within_reach_give_the_exact_distance() {
+    check_pieces(cube_mesh(1.0), 24, 400, 11);
+    check_pieces(icosphere(0.5, 2), 32, 400, 12);
+    check_pieces(torus(1.0, 0.35, 24, 12), 40, 400, 13);
+}
+
+#[test]
+fn open_meshes_offer_no_pieces() {
+    let mut m = cube_mesh(1.0);
+    m.triangles.pop();
+    let sdf = MeshSdf::build(m, 16, 0.3, false);
+    assert!(!Domain3::pieces_within(&sdf, [0.5, 0.5, 0.1], 0.2, f64::INFINITY, &mut Vec::new()));
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    assert!(!b.pieces_within([0.5, 0.5, 0.1], 0.2, f64::INFINITY, &mut Vec::new()));
+}
+
 #[test]
 fn gradient_points_inward_at_the_wall() {
     let mut m = icosphere(1.0, 2);

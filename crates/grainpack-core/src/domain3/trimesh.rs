@@ -116,12 +116,6 @@ impl TriMesh {
         (lo, hi)
     }
 
-    /// Bounding box (the same as [`TriMesh::bounds`]; meshes are not edited after the
-    /// field is built, so callers on hot paths may use this name for clarity).
-    pub fn bounds_cached(&self) -> ([f64; 3], [f64; 3]) {
-        self.bounds()
-    }
-
     /// Signed enclosed volume (positive for outward normals), by the divergence theorem.
     pub fn signed_volume(&self) -> f64 {
         self.triangles
