@@ -182,58 +182,10 @@ impl MeshSdf {
         self.bucket = cell;
     }
 
-    /// The exact closest triangle among those within `reach` of `p`: (squared distance,
-    /// triangle, closest point, feature), if any.
-    fn exact_closest(&self, p: [f64; 3], reach: f64) -> Option<(f64, u32, [f64; 3], TriangleFeature)> {
-        let lo = self.bounds.0;
-        let cell = self.bucket;
-        let rng = |a: usize| -> Option<(usize, usize)> {
-            let l = ((p[a] - reach - lo[a]) / cell).floor();
-            let u = ((p[a] + reach - lo[a]) / cell).floor();
-            if u < 0.0 || l > (self.bn[a] - 1) as f64 {
-                return None;
-            }
-            Some((l.max(0.0) as usize, (u as usize).min(self.bn[a] - 1)))
-        };
-        let (ri, rj, rk) = (rng(0)?, rng(1)?, rng(2)?);
-        let mut best: Option<(f64, u32, [f64; 3], TriangleFeature)> = None;
-        let reach2 = reach * reach;
-        for k in rk.0..=rk.1 {
-            for j in rj.0..=rj.1 {
-                let row = (k * self.bn[1] + j) * self.bn[0];
-                let s = self.bstart[row + ri.0] as usize;
-                let e = self.bstart[row + ri.1 + 1] as usize;
-                for &t in &self.btris[s..e] {
-                    let (a, b, c) = self.tri_verts(t);
-                    let (q, f) = super::closest_point_on_triangle(p, a, b, c);
-                    let v = sub(p, q);
-                    let d2 = dot(v, v);
-                    if d2 <= reach2 && best.is_none_or(|bb| d2 < bb.0 || (d2 == bb.0 && t < bb.1)) {
-                        best = Some((d2, t, q, f));
-                    }
-                }
-            }
-        }
-        best
-    }
-
-    /// Every triangle within `reach` of `p` and within `slack` of the nearest one's
-    /// distance (exact point-triangle distances over the buckets the ball meets), into
-    /// `out` in index order, each once. (With `slack` = ∞: all triangles within `reach`.)
-    pub fn triangles_within(&self, p: [f64; 3], reach: f64, slack: f64, out: &mut Vec<u32>) {
-        let mut found: Vec<(u32, f64)> = Vec::new();
-        self.triangles_within_into(p, reach, &mut found);
-        let nearest = found.iter().map(|f| f.1).fold(f64::INFINITY, f64::min);
-        out.clear();
-        out.extend(found.iter().filter(|f| f.1 <= nearest + slack).map(|f| f.0));
-        // a triangle is in every bucket its box meets
-        out.sort_unstable();
-        out.dedup();
-    }
-
-    /// (triangle, distance) for every triangle within `reach` of `p`, repeats included.
-    fn triangles_within_into(&self, p: [f64; 3], reach: f64, out: &mut Vec<(u32, f64)>) {
-        out.clear();
+    /// Calls `visit(triangle, squared distance, closest point, feature)` for every
+    /// triangle within `reach` of `p`, bucket by bucket (a triangle in several buckets is
+    /// visited once for each).
+    fn for_each_within(&self, p: [f64; 3], reach: f64, mut visit: impl FnMut(u32, f64, [f64; 3], TriangleFeature)) {
         let lo = self.bounds.0;
         let cell = self.bucket;
         let rng = |a: usize| -> Option<(usize, usize)> {
@@ -255,14 +207,41 @@ impl MeshSdf {
                 let e = self.bstart[row + ri.1 + 1] as usize;
                 for &t in &self.btris[s..e] {
                     let (a, b, c) = self.tri_verts(t);
-                    let v = sub(p, super::closest_point_on_triangle(p, a, b, c).0);
+                    let (q, f) = super::closest_point_on_triangle(p, a, b, c);
+                    let v = sub(p, q);
                     let d2 = dot(v, v);
                     if d2 <= reach2 {
-                        out.push((t, d2.sqrt()));
+                        visit(t, d2, q, f);
                     }
                 }
             }
         }
+    }
+
+    /// The exact closest triangle among those within `reach` of `p`: (squared distance,
+    /// triangle, closest point, feature), if any.
+    fn exact_closest(&self, p: [f64; 3], reach: f64) -> Option<(f64, u32, [f64; 3], TriangleFeature)> {
+        let mut best: Option<(f64, u32, [f64; 3], TriangleFeature)> = None;
+        self.for_each_within(p, reach, |t, d2, q, f| {
+            if best.is_none_or(|bb| d2 < bb.0 || (d2 == bb.0 && t < bb.1)) {
+                best = Some((d2, t, q, f));
+            }
+        });
+        best
+    }
+
+    /// Every triangle within `reach` of `p` and within `slack` of the nearest one's
+    /// distance (exact point-triangle distances over the buckets the ball meets), into
+    /// `out` in index order, each once. (With `slack` = ∞: all triangles within `reach`.)
+    pub fn triangles_within(&self, p: [f64; 3], reach: f64, slack: f64, out: &mut Vec<u32>) {
+        let mut found: Vec<(u32, f64)> = Vec::new();
+        self.for_each_within(p, reach, |t, d2, _, _| found.push((t, d2.sqrt())));
+        let nearest = found.iter().map(|f| f.1).fold(f64::INFINITY, f64::min);
+        out.clear();
+        out.extend(found.iter().filter(|f| f.1 <= nearest + slack).map(|f| f.0));
+        // a triangle is in every bucket its box meets
+        out.sort_unstable();
+        out.dedup();
     }
 
     /// The signed distance and gradient to the nearest of `tris`, signed by the
