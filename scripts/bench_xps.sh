@@ -7,7 +7,8 @@
 #            50,000 spheres in the bunny at fit = 1 when the sizes follow the target, as the
 #            issue asks; 1.78 until 2026-12-17): packs, or is refused with its defect
 #            (a mesh refused because its parts overlap is then packed with
-#            domain.allow_self_intersection = true, for the record).
+#            domain.allow_self_intersection = true, for the record, unless
+#            XPS_ALLOWED=0).
 # Needs a release build and a Python with numpy, scipy, trimesh, rtree (.venv by default).
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -74,7 +75,7 @@ TOML
             summary "$d" "$name"
         else
             echo "$name: refused: $(cat "$d/stderr")"
-            if grep -q "intersects itself" "$d/stderr"; then
+            if [ "${XPS_ALLOWED:-1}" != 0 ] && grep -q "intersects itself" "$d/stderr"; then
                 # for the record: packed anyway (verify.py's closest-face sign calls the
                 # spheres beside a buried surface outside)
                 a="$d-allowed"

@@ -66,12 +66,23 @@ pub const FINAL_OVERLAP_MAX: f64 = 1e-4;
 /// The relaxation after each round stops once every overlap is below this (relative to
 /// `r_i + r_j`); the final one goes on to [`RELAX_STOP_OVERLAP`].
 pub const ROUND_STOP_OVERLAP: f64 = 1e-5;
-/// Relax-and-remove passes of the final stage.
+/// Relax-and-relieve passes of the final stage.
 pub const FINAL_PASSES: u32 = 8;
-/// Between final passes, the worst pairs overlapping more than [`FINAL_OVERLAP_MAX`] lose
-/// their smaller sphere, at most this share of the spheres at a time: in a jammed packing
-/// one removal frees the neighbours of a few stuck pairs, which the next pass relaxes.
+/// Between final passes, the worst pairs overlapping more than [`FINAL_OVERLAP_MAX`] that
+/// cannot be relieved by shrinking (see [`SHRINK_MARGIN`]) lose their smaller sphere, at
+/// most this share of the spheres at a time: in a jammed packing one removal frees the
+/// neighbours of a few stuck pairs, which the next pass relaxes.
 pub const FINAL_REMOVE_SHARE: f64 = 0.005;
+/// Between final passes, both spheres of a pair still overlapping by more than
+/// [`FINAL_OVERLAP_MAX`] shrink by the pair's relative overlap times this (together they
+/// give up the overlap and a little more), each by at most `radius_tolerance` in all
+/// (relative to its radius when the final passes begin) and never below the distribution's
+/// `r_min`; only a pair that cannot be relieved so loses a sphere (grainpack's addition:
+/// the sizes stay within the tolerance the insertion allows, and a removal gives up a whole
+/// sphere). On the box of side 0.25 with distribution A (one thread, two seeds): porosity
+/// 0.3496 and 0.3486 with removals only, 0.3478 and 0.3472 so (the first pass shrank 11,544
+/// of 13,755 spheres and removed none; 389 removed before).
+pub const SHRINK_MARGIN: f64 = 1.01;
 /// Relaxation stops once every overlap is below this (relative to `r_i + r_j`).
 pub const RELAX_STOP_OVERLAP: f64 = 1e-6;
 /// After a round's relaxation, a pair still overlapping by more than this (relative to
@@ -236,6 +247,10 @@ pub struct XpsStats {
     pub overlap_tolerance_per_round: Vec<f64>,
     /// Spheres the final clean-up removed.
     pub removed_overlapping: u32,
+    /// Shrinks of the final passes ([`SHRINK_MARGIN`]: a sphere shrunk in two passes counts
+    /// twice), and the largest relative shrink of one sphere over all of them.
+    pub final_shrunk: u32,
+    pub final_shrink_max: f64,
     /// Spheres the refill rounds after the clean-up inserted.
     pub refilled: u32,
     /// Spheres the exact container test found across the wall after the final relaxation
@@ -773,6 +788,10 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
     if let Some(dem) = &params.relax {
         if !partial && !run.centers.is_empty() && dem.steps > 0 {
             let t2 = Instant::now();
+            // how far each sphere may shrink (SHRINK_MARGIN), and the radii it started from
+            let tol = params.radius_tolerance;
+            let mut start: Vec<(f64, f64)> =
+                run.radii.iter().map(|&r| ((r * (1.0 - tol)).max(run.r_min.min(r)), r)).collect();
             for pass in 0..FINAL_PASSES {
                 let st =
                     relax_with(&mut run.centers, &run.radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, false);
@@ -782,8 +801,12 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                 if st.max_overlap_end <= FINAL_OVERLAP_MAX || pass + 1 == FINAL_PASSES || progress.cancelled() {
                     break;
                 }
-                run.stats.removed_overlapping += run.drop_worst(FINAL_OVERLAP_MAX, FINAL_REMOVE_SHARE);
+                let (shrunk, removed) =
+                    relieve_worst(&mut run.centers, &mut run.radii, &mut start, FINAL_OVERLAP_MAX, FINAL_REMOVE_SHARE);
+                run.stats.final_shrunk += shrunk;
+                run.stats.removed_overlapping += removed;
             }
+            run.stats.final_shrink_max = run.radii.iter().zip(&start).map(|(&r, s)| 1.0 - r / s.1).fold(0.0, f64::max);
             // a jammed packing keeps small overlaps on most contacts (its pressure): every
             // radius gives up a few times their mean (at most UNLOAD_MAX, never below the
             // distribution's r_min), and a last relaxation lets the packing settle unloaded
@@ -830,6 +853,77 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
         }
     }
     Ok(XpsPacking { centers: run.centers, radii: run.radii, partial, stats: run.stats })
+}
+
+/// One relief between the final passes of [`pack`] ([`SHRINK_MARGIN`]): every sphere of a
+/// pair overlapping by more than `max_rel` (relative to `r_i + r_j`) shrinks by the
+/// largest relative overlap of its pairs (times the margin) if that keeps it at or above
+/// its floor `start[k].0`; the smaller sphere of the worst pairs of which a sphere cannot
+/// shrink so goes, at most `share` of the spheres (at least one). `start` is filtered with
+/// the spheres (`.1` rides along). Returns how many shrank and how many went.
+pub(crate) fn relieve_worst<const D: usize>(
+    centers: &mut Vec<[f64; D]>,
+    radii: &mut Vec<f64>,
+    start: &mut Vec<(f64, f64)>,
+    max_rel: f64,
+    share: f64,
+) -> (u32, u32) {
+    if centers.is_empty() {
+        return (0, 0);
+    }
+    let list = crate::dem::NeighborList::build(centers, radii, 0.0);
+    let (cs, rs): (&[[f64; D]], &[f64]) = (centers, radii);
+    let mut pairs: Vec<(f64, u32, u32)> = (0..cs.len())
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            list.neighbors(i).iter().filter(move |&&j| (j as usize) > i).filter_map(move |&j| {
+                let s = rs[i] + rs[j as usize];
+                let rel = (s - norm(&sub(&cs[i], &cs[j as usize]))) / s;
+                (rel > max_rel).then_some((rel, i as u32, j))
+            })
+        })
+        .collect();
+    pairs.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    // each sphere's relative shrink: the largest of its pairs'
+    let mut need = vec![0.0f64; rs.len()];
+    for &(rel, i, j) in &pairs {
+        for k in [i as usize, j as usize] {
+            need[k] = need[k].max(rel * SHRINK_MARGIN);
+        }
+    }
+    let can = |k: usize| rs[k] * (1.0 - need[k]) >= start[k].0;
+    let most = ((share * rs.len() as f64).ceil() as usize).max(1);
+    let mut gone = vec![false; rs.len()];
+    let mut removed = 0u32;
+    for &(_, i, j) in &pairs {
+        let (i, j) = (i as usize, j as usize);
+        if gone[i] || gone[j] || (can(i) && can(j)) {
+            continue;
+        }
+        if removed as usize >= most {
+            break;
+        }
+        let k = if rs[i] < rs[j] || (rs[i] == rs[j] && i > j) { i } else { j };
+        gone[k] = true;
+        removed += 1;
+    }
+    let mut shrunk = 0u32;
+    let n = rs.len();
+    let (mut c2, mut r2, mut f2) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    for k in (0..n).filter(|&k| !gone[k]) {
+        let mut r = rs[k];
+        if need[k] > 0.0 && can(k) {
+            r *= 1.0 - need[k];
+            shrunk += 1;
+        }
+        c2.push(cs[k]);
+        r2.push(r);
+        f2.push(start[k]);
+    }
+    *centers = c2;
+    *radii = r2;
+    *start = f2;
+    (shrunk, removed)
 }
 
 /// Relax `centers` (Algorithm 2 lines 4-9) ending with [`crate::dem::EXACT_TAIL_STEPS`]

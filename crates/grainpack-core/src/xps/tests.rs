@@ -291,7 +291,10 @@ fn morton_keys_interleave_the_cell_coordinates() {
 fn sizes_follow_the_distribution_inside_its_bins() {
     // distribution A's three bins: with only those bins as quotas, the largest candidates
     // won each bin and the mean sphere volume came out 1.41 times the target's (KS 0.16);
-    // with the fine bins 1.16 (KS 0.11: the removals at jamming take small spheres)
+    // with the fine bins 1.16 (KS 0.11: the removals at jamming take small spheres), 1.20
+    // and 0.131 after the smaller removals at jamming, 1.21 and 0.142 with the final
+    // passes' shrinks (SHRINK_MARGIN: radii up to 1% smaller, which moves the number CDF
+    // by up to 0.018 here)
     let spec = PsdSpec {
         distribution: RadiusDistribution::Histogram {
             edges: vec![0.003, 0.006, 0.010, 0.015],
@@ -305,7 +308,7 @@ fn sizes_follow_the_distribution_inside_its_bins() {
     let out = pack::<3, _>(&Field3(&b), &psd, &p, &mut rng_from_seed(5), &NoProgress).unwrap();
     let f = crate::psd::fidelity(&psd, &out.radii).unwrap();
     assert!(out.radii.len() > 1000, "{}", out.radii.len());
-    assert!(f.ks_number.unwrap() < 0.14, "{f:?}");
+    assert!(f.ks_number.unwrap() < 0.15, "{f:?}");
     assert!((f.mean_measure_ratio - 1.0).abs() < 0.25, "{f:?}");
     assert!(f.bhattacharyya.unwrap() < 5e-3, "{f:?}");
 }
@@ -323,5 +326,57 @@ fn spheres_across_the_wall_are_moved_inside_or_removed() {
     assert_eq!(c[0], [0.5, 0.5, 0.5]);
     for (p, &ri) in c.iter().zip(&r) {
         assert!(field.sdf_exact(p).0 >= ri * (1.0 - CONTAINMENT_SLACK), "{p:?}");
+    }
+}
+
+/// The final passes' relief: a pair within the shrink budget gives up its overlap with
+/// both spheres, a pair beyond it loses its smaller sphere, floors hold, and every pair
+/// that overlapped either lost a sphere or no longer overlaps (random clusters).
+#[test]
+fn relief_shrinks_within_the_budget_or_removes_the_smaller() {
+    // rel overlap 0.4%, budget 1%: both shrink, nothing goes
+    let mut c = vec![[0.0, 0.0, 0.0], [0.0, 0.0, 2.0 * (1.0 - 0.004)]];
+    let mut r = vec![1.0, 1.0];
+    let mut start: Vec<(f64, f64)> = r.iter().map(|&r| (0.99 * r, r)).collect();
+    let (shrunk, removed) = relieve_worst(&mut c, &mut r, &mut start, 1e-4, 0.5);
+    assert_eq!((shrunk, removed), (2, 0));
+    assert!(r[0] + r[1] < norm(&sub(&c[0], &c[1])), "still overlapping: {r:?}");
+    assert!(r.iter().zip(&start).all(|(r, s)| *r >= s.0));
+    // rel overlap 3% between a small and a large sphere: the small one goes
+    let mut c = vec![[0.0, 0.0, 0.0], [0.0, 0.0, 1.5 * (1.0 - 0.03)]];
+    let mut r = vec![1.0, 0.5];
+    let mut start: Vec<(f64, f64)> = r.iter().map(|&r| (0.99 * r, r)).collect();
+    let (shrunk, removed) = relieve_worst(&mut c, &mut r, &mut start, 1e-4, 0.5);
+    assert_eq!((shrunk, removed, r.clone(), start.len()), (0, 1, vec![1.0], 1));
+
+    let mut rng = rng_from_seed(7);
+    for case in 0..40 {
+        let n = 30 + case * 5;
+        let mut c: Vec<[f64; 3]> = (0..n).map(|_| std::array::from_fn(|_| rng.random::<f64>() * 6.0)).collect();
+        let mut r: Vec<f64> = (0..n).map(|_| 0.5 + 0.5 * rng.random::<f64>()).collect();
+        let tol = 0.005 + 0.03 * rng.random::<f64>();
+        let mut start: Vec<(f64, f64)> = r.iter().map(|&r| ((1.0 - tol) * r, r)).collect();
+        // a tag per sphere to follow it through the filter
+        start.iter_mut().enumerate().for_each(|(k, s)| s.1 = k as f64);
+        let tags_before = start.clone();
+        let (c0, r0) = (c.clone(), r.clone());
+        let (_, removed) = relieve_worst(&mut c, &mut r, &mut start, 1e-4, 1.0);
+        let kept: Vec<usize> = start.iter().map(|s| s.1 as usize).collect();
+        assert_eq!(kept.len() + removed as usize, n);
+        let mut at = vec![usize::MAX; n];
+        kept.iter().enumerate().for_each(|(new, &old)| at[old] = new);
+        for (new, &old) in kept.iter().enumerate() {
+            assert_eq!(c[new], c0[old]);
+            assert!(r[new] <= r0[old] && r[new] >= tags_before[old].0, "case {case}: floor broken");
+        }
+        for i in 0..n {
+            for j in i + 1..n {
+                let d = norm(&sub(&c0[i], &c0[j]));
+                if (r0[i] + r0[j] - d) / (r0[i] + r0[j]) <= 1e-4 || at[i] == usize::MAX || at[j] == usize::MAX {
+                    continue;
+                }
+                assert!(r[at[i]] + r[at[j]] < d, "case {case}: pair {i},{j} kept and still overlapping");
+            }
+        }
     }
 }
