@@ -868,22 +868,8 @@ pub(crate) fn relieve_worst<const D: usize>(
     max_rel: f64,
     share: f64,
 ) -> (u32, u32) {
-    if centers.is_empty() {
-        return (0, 0);
-    }
-    let list = crate::dem::NeighborList::build(centers, radii, 0.0);
     let (cs, rs): (&[[f64; D]], &[f64]) = (centers, radii);
-    let mut pairs: Vec<(f64, u32, u32)> = (0..cs.len())
-        .into_par_iter()
-        .flat_map_iter(|i| {
-            list.neighbors(i).iter().filter(move |&&j| (j as usize) > i).filter_map(move |&j| {
-                let s = rs[i] + rs[j as usize];
-                let rel = (s - norm(&sub(&cs[i], &cs[j as usize]))) / s;
-                (rel > max_rel).then_some((rel, i as u32, j))
-            })
-        })
-        .collect();
-    pairs.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let pairs = overlapping_pairs(cs, rs, max_rel);
     // each sphere's relative shrink: the largest of its pairs'
     let mut need = vec![0.0f64; rs.len()];
     for &(rel, i, j) in &pairs {
@@ -903,7 +889,7 @@ pub(crate) fn relieve_worst<const D: usize>(
         if removed as usize >= most {
             break;
         }
-        let k = if rs[i] < rs[j] || (rs[i] == rs[j] && i > j) { i } else { j };
+        let k = smaller_of(rs, i, j);
         gone[k] = true;
         removed += 1;
     }
@@ -955,6 +941,38 @@ fn relax_with<const D: usize, F: Field<D>>(
     st
 }
 
+/// Every pair overlapping by more than `max_rel` (relative to `r_i + r_j`) as
+/// `(relative overlap, i, j)` with `i < j`, the largest overlaps first (ties by index, so
+/// the order does not depend on the thread count).
+fn overlapping_pairs<const D: usize>(centers: &[[f64; D]], radii: &[f64], max_rel: f64) -> Vec<(f64, u32, u32)> {
+    if centers.is_empty() {
+        return Vec::new();
+    }
+    let list = crate::dem::NeighborList::build(centers, radii, 0.0);
+    let mut pairs: Vec<(f64, u32, u32)> = (0..centers.len())
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            let list = &list;
+            list.neighbors(i).iter().filter(move |&&j| (j as usize) > i).filter_map(move |&j| {
+                let s = radii[i] + radii[j as usize];
+                let rel = (s - norm(&sub(&centers[i], &centers[j as usize]))) / s;
+                (rel > max_rel).then_some((rel, i as u32, j))
+            })
+        })
+        .collect();
+    pairs.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    pairs
+}
+
+/// The smaller sphere of pair `(i, j)`; of two equal ones the later.
+fn smaller_of(radii: &[f64], i: usize, j: usize) -> usize {
+    if radii[i] < radii[j] || (radii[i] == radii[j] && i > j) {
+        i
+    } else {
+        j
+    }
+}
+
 /// Which sphere of an overlapping pair [`remove_overlapping`] removes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RemovalPolicy {
@@ -986,25 +1004,8 @@ pub fn remove_worst<const D: usize>(
     policy: RemovalPolicy,
     most: usize,
 ) -> (Vec<[f64; D]>, Vec<f64>, u32, f64) {
-    if centers.is_empty() {
-        return (centers, radii, 0, 0.0);
-    }
-    let list = crate::dem::NeighborList::build(&centers, &radii, 0.0);
-    let mut pairs: Vec<(f64, u32, u32)> = (0..centers.len())
-        .into_par_iter()
-        .flat_map_iter(|i| {
-            let centers = &centers;
-            let radii = &radii;
-            list.neighbors(i).iter().filter(move |&&j| (j as usize) > i).filter_map(move |&j| {
-                let s = radii[i] + radii[j as usize];
-                let d = norm(&sub(&centers[i], &centers[j as usize]));
-                let rel = (s - d) / s;
-                (rel > max_rel).then_some((rel, i as u32, j))
-            })
-        })
-        .collect();
-    let worst = pairs.iter().map(|p| p.0).fold(0.0, f64::max);
-    pairs.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let pairs = overlapping_pairs(&centers, &radii, max_rel);
+    let worst = pairs.first().map_or(0.0, |p| p.0);
     let mut gone = vec![false; centers.len()];
     let mut removed = 0;
     for (_, i, j) in pairs {
@@ -1016,8 +1017,7 @@ pub fn remove_worst<const D: usize>(
             continue;
         }
         let k = match policy {
-            Smaller if radii[i] < radii[j] || (radii[i] == radii[j] && i > j) => i,
-            Smaller => j,
+            Smaller => smaller_of(&radii, i, j),
             RemovalPolicy::Newest { from } if i.max(j) >= from => i.max(j),
             RemovalPolicy::Newest { .. } => continue,
         };
