@@ -27,17 +27,23 @@
 //! first round whose spheres mostly stick (the insert-and-relax protocol jams near solid
 //! fraction 0.6 however long it runs); the relaxation then grows every sphere back to its
 //! drawn radius in stages, and at jamming removes the smaller spheres of the worst pairs a
-//! few at a time (`Run::inflate`). Rounds at the drawn radii and the final clean-up follow.
+//! few at a time (`Run::inflate`); after every growth and before every removal the
+//! compressed spheres trade radii with smaller ones where that lowers the overlap energy
+//! ([`swap`], which keeps the radii's multiset). Rounds at the drawn radii and the final
+//! clean-up follow; the spheres then grow back into what room the clean-up freed
+//! ([`regrow`]).
 //!
 //! Randomness: positions, targets and offsets are drawn from the caller's generator in cell
 //! order before the parallel walk; the walk and the relaxation are per-particle
-//! computations collected in index order, so a seed gives the same spheres whatever the
+//! computations collected in index order, and the swaps are sequential with a generator of
+//! their own (one draw from the caller's), so a seed gives the same spheres whatever the
 //! number of threads.
 
 pub mod field;
 pub mod insertion;
 pub mod prototype;
 pub mod sphere_index;
+pub mod swap;
 pub mod targets;
 #[cfg(test)]
 mod tests;
@@ -251,6 +257,12 @@ pub struct XpsStats {
     /// twice), and the largest relative shrink of one sphere over all of them.
     pub final_shrunk: u32,
     pub final_shrink_max: f64,
+    /// Radius swaps of the inflation ([`swap`]; after every growth and before every removal).
+    pub swapped: u64,
+    /// Spheres that grew back into free room after the final passes ([`regrow`]), and the
+    /// solid fraction that added.
+    pub regrown: u32,
+    pub regrow_solid_fraction: f64,
     /// Spheres the refill rounds after the clean-up inserted.
     pub refilled: u32,
     /// Spheres the exact container test found across the wall after the final relaxation
@@ -367,6 +379,8 @@ struct Run<'a, const D: usize, F: Field<D>> {
     centers: Vec<[f64; D]>,
     radii: Vec<f64>,
     stats: XpsStats,
+    /// The radius swaps' own generator (drawn once from the caller's when inflating).
+    swap_rng: Option<Rng>,
 }
 
 impl<const D: usize, F: Field<D>> Run<'_, D, F> {
@@ -383,12 +397,21 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
     /// more room than the jam needed, and the refill does not put that much volume back.
     /// The distribution is restored by the fine-bin quotas of the rounds and the refill.
     fn drop_worst(&mut self, max_rel: f64, share: f64) -> u32 {
+        self.swap();
         let most = ((share * self.radii.len() as f64).ceil() as usize).max(1);
         let (c, r, removed, _) =
             remove_worst(std::mem::take(&mut self.centers), std::mem::take(&mut self.radii), max_rel, Smaller, most);
         self.centers = c;
         self.radii = r;
         removed
+    }
+
+    /// One sweep of radius swaps ([`swap`]) while inflating.
+    fn swap(&mut self) {
+        if let Some(rng) = self.swap_rng.as_mut() {
+            let st = swap::swap_sweep(&self.centers, &mut self.radii, self.field, swap::SWAP_TRIES, rng);
+            self.stats.swapped += st.swapped as u64;
+        }
     }
 
     /// Reorder the spheres along a Z-order curve of the prototype grid (ties keep their
@@ -525,6 +548,8 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
                 let f = next / self.scale;
                 self.radii.iter_mut().for_each(|r| *r *= f);
                 self.scale = next;
+                // the grown packing's compressed spheres trade radii first (swap.rs)
+                self.swap();
             }
             let mut st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
             self.stats.relax_steps += st.steps as u64;
@@ -643,7 +668,12 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
         centers: Vec::new(),
         radii: Vec::new(),
         stats: XpsStats::default(),
+        swap_rng: None,
     };
+    if params.relax.is_some() && run.scale < 1.0 {
+        use rand::SeedableRng as _;
+        run.swap_rng = Some(Rng::seed_from_u64(rng.random::<u64>()));
+    }
     let mut partial = false;
     let mut stall = 0;
     // ξ in force: halved whenever a round's relaxation leaves too many spheres stuck
@@ -821,6 +851,13 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                     relax_with(&mut run.centers, &run.radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, false);
                 run.stats.relax_steps += st.steps as u64;
             }
+            // what the shrinks and the unload freed and nobody took, the spheres take back
+            if !progress.cancelled() {
+                let caps: Vec<f64> = start.iter().map(|s| s.1).collect();
+                let (grown, before, after) = regrow(&run.centers, &mut run.radii, &caps, field);
+                run.stats.regrown = grown;
+                run.stats.regrow_solid_fraction = (after - before) / field.measure();
+            }
             run.stats.time_relax_s += t2.elapsed().as_secs_f64();
         }
     }
@@ -911,6 +948,50 @@ pub(crate) fn relieve_worst<const D: usize>(
     *start = f2;
     (shrunk, removed)
 }
+
+/// Regrowth after the final passes: every sphere grows into the room around it, by at
+/// most half of each gap to a neighbour (so that two neighbours growing at once still do
+/// not touch) and never past the wall or its cap `caps[k]` (its radius before the final
+/// passes shrank it), a few times over. Returns how many grew and the measure before and after.
+pub(crate) fn regrow<const D: usize, F: Field<D>>(
+    centers: &[[f64; D]],
+    radii: &mut [f64],
+    caps: &[f64],
+    field: &F,
+) -> (u32, f64, f64) {
+    let before: f64 = radii.iter().map(|&r| ball_measure::<D>(r)).sum();
+    let room = radii.iter().zip(caps).map(|(r, c)| c - r).fold(0.0, f64::max);
+    if centers.is_empty() || !(room > 0.0) {
+        return (0, before, before);
+    }
+    let list = crate::dem::NeighborList::build(centers, radii, 2.0 * room);
+    let wall: Vec<f64> = centers.par_iter().zip(&*radii).map(|(c, &r)| field.sdf_within(c, r + room).0).collect();
+    let start = radii.to_vec();
+    for _ in 0..REGROW_ITERATIONS {
+        let r: &[f64] = radii;
+        let grow: Vec<f64> = (0..centers.len())
+            .into_par_iter()
+            .map(|i| {
+                let mut g = (caps[i] - r[i]).min(wall[i] - r[i]);
+                for &j in list.neighbors(i) {
+                    let j = j as usize;
+                    g = g.min(0.5 * (norm(&sub(&centers[i], &centers[j])) - r[i] - r[j]));
+                }
+                g.max(0.0) * REGROW_SHARE
+            })
+            .collect();
+        radii.iter_mut().zip(&grow).for_each(|(r, g)| *r += g);
+    }
+    let grown = radii.iter().zip(&start).filter(|(a, b)| a > b).count() as u32;
+    let after: f64 = radii.iter().map(|&r| ball_measure::<D>(r)).sum();
+    (grown, before, after)
+}
+
+/// Passes of [`regrow`] (each takes at most half the gaps left).
+pub const REGROW_ITERATIONS: u32 = 12;
+/// Share of its room a sphere takes in one pass of [`regrow`] (a little under all of it,
+/// so that rounding never closes a gap).
+pub const REGROW_SHARE: f64 = 1.0 - 1e-9;
 
 /// Relax `centers` (Algorithm 2 lines 4-9) ending with [`crate::dem::EXACT_TAIL_STEPS`]
 /// exact-wall steps and stopping when stalled.

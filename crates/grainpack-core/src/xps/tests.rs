@@ -380,3 +380,99 @@ fn relief_shrinks_within_the_budget_or_removes_the_smaller() {
         }
     }
 }
+
+/// Brute-force energy of [`swap`]: `Σ (δ / (r_i + r_j))²` over pairs, `(δ_w / 2 r)²` at the walls.
+fn swap_energy<F: Field<3>>(c: &[[f64; 3]], r: &[f64], field: &F) -> f64 {
+    let mut e = 0.0;
+    for i in 0..c.len() {
+        for j in i + 1..c.len() {
+            let (d, s) = (norm(&sub(&c[i], &c[j])), r[i] + r[j]);
+            if d < s {
+                e += ((s - d) / s).powi(2);
+            }
+        }
+        let w = field.sdf(&c[i]).0;
+        if w < r[i] {
+            e += ((r[i] - w) / (2.0 * r[i])).powi(2);
+        }
+    }
+    e
+}
+
+/// Radius swaps: a large sphere squeezed between two others trades radii with a small one
+/// rattling in a roomy cage; over random clusters the radii stay the same multiset, the
+/// centres do not move and the energy never rises; same seed, same swaps.
+#[test]
+fn swaps_keep_the_radii_and_lower_the_energy() {
+    let b = Box3::new([0.0; 3], [10.0; 3]).unwrap();
+    let field = Field3(&b);
+    // sphere 0 (radius 1) between 1 and 2 with 0.8 of room; sphere 3 (radius 0.5) alone
+    let c = vec![[5.0, 5.0, 5.0], [5.0, 5.0, 4.0], [5.0, 5.0, 6.0], [5.0, 5.0, 8.0]];
+    let mut r = vec![1.0, 0.2, 0.2, 0.5];
+    let before = swap_energy(&c, &r, &field);
+    let st = swap::swap_sweep(&c, &mut r, &field, 64, &mut rng_from_seed(1));
+    assert_eq!(st.swapped, 1);
+    assert_eq!(r, vec![0.5, 0.2, 0.2, 1.0]);
+    assert!(before > 0.0 && swap_energy(&c, &r, &field) == 0.0);
+
+    let mut rng = rng_from_seed(11);
+    for case in 0..30 {
+        let n = 40 + case * 7;
+        let c: Vec<[f64; 3]> = (0..n).map(|_| std::array::from_fn(|_| 0.3 + rng.random::<f64>() * 4.0)).collect();
+        let r0: Vec<f64> = (0..n).map(|_| 0.2 + 0.5 * rng.random::<f64>()).collect();
+        let field = Field3(&Box3::new([0.0; 3], [4.6; 3]).unwrap());
+        let mut r = r0.clone();
+        let seed = rng.random::<u64>();
+        let st = swap::swap_sweep(&c, &mut r, &field, swap::SWAP_TRIES, &mut rng_from_seed(seed));
+        let (e0, e1) = (swap_energy(&c, &r0, &field), swap_energy(&c, &r, &field));
+        assert!(e1 <= e0 * (1.0 + 1e-12), "case {case}: energy rose from {e0} to {e1}");
+        assert!(st.swapped == 0 || e1 < e0, "case {case}: {} swaps, no gain", st.swapped);
+        let (mut a, mut b) = (r0.clone(), r.clone());
+        a.sort_by(f64::total_cmp);
+        b.sort_by(f64::total_cmp);
+        assert_eq!(a, b, "case {case}: the radii changed");
+        let mut again = r0.clone();
+        swap::swap_sweep(&c, &mut again, &field, swap::SWAP_TRIES, &mut rng_from_seed(seed));
+        assert_eq!(again, r, "case {case}: not deterministic");
+    }
+}
+
+/// Regrowth: two spheres with a gap close it (each by half) up to their caps; over random
+/// clusters nothing grows past its cap or the wall, nothing shrinks, and no pair that did
+/// not overlap comes to overlap.
+#[test]
+fn regrowth_fills_gaps_within_the_caps() {
+    let b = Box3::new([0.0; 3], [10.0; 3]).unwrap();
+    let field = Field3(&b);
+    let c = vec![[5.0, 5.0, 4.0], [5.0, 5.0, 6.0]];
+    let mut r = vec![0.9, 0.9];
+    let (grown, before, after) = regrow(&c, &mut r, &[1.5, 0.95], &field);
+    assert_eq!(grown, 2);
+    assert!(after > before);
+    assert!(r[1] <= 0.95 && r[1] > 0.95 - 1e-12, "{r:?}");
+    // sphere 0 takes half the gap left at each pass: 0.05 / 2^11 is left after 12
+    assert!(r[0] + r[1] < 2.0 && r[0] + r[1] > 2.0 - 0.05 / 2f64.powi(10), "{r:?}");
+
+    let mut rng = rng_from_seed(5);
+    for case in 0..30 {
+        let n = 30 + case * 6;
+        let c: Vec<[f64; 3]> = (0..n).map(|_| std::array::from_fn(|_| 0.2 + rng.random::<f64>() * 4.2)).collect();
+        let r0: Vec<f64> = (0..n).map(|_| 0.2 + 0.3 * rng.random::<f64>()).collect();
+        let caps: Vec<f64> = r0.iter().map(|&r| r * (1.0 + 0.05 * rng.random::<f64>())).collect();
+        let field = Field3(&Box3::new([0.0; 3], [4.6; 3]).unwrap());
+        let mut r = r0.clone();
+        regrow(&c, &mut r, &caps, &field);
+        for i in 0..n {
+            assert!(r[i] >= r0[i] && r[i] <= caps[i], "case {case}: sphere {i} out of [r, cap]");
+            let w = field.sdf_exact(&c[i]).0;
+            assert!(w >= r0[i] || r[i] == r0[i], "case {case}: sphere {i} grew across the wall");
+            assert!(r[i] <= w.max(r0[i]), "case {case}: sphere {i} grew past the wall");
+            for j in i + 1..n {
+                let d = norm(&sub(&c[i], &c[j]));
+                if d >= r0[i] + r0[j] {
+                    assert!(r[i] + r[j] <= d, "case {case}: pair {i},{j} made to overlap");
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,172 @@
+//! Radius swaps at jamming: two spheres exchange their radii where that lowers the
+//! packing's overlap energy. The radii as a multiset do not change, so the size
+//! distribution is kept exactly, while a compressed sphere gives its place to a smaller
+//! one and takes a cage that had room for it.
+//!
+//! This is the zero-temperature form of the swap move of polydisperse glass simulations
+//! (Grigera and Parisi, *Phys. Rev. E* 63, 045102, 2001; Ninarello, Berthier and Coslovich,
+//! *Phys. Rev. X* 7, 021039, 2017), where exchanging diameters lets a packing reach
+//! densities that moving the particles alone does not. Here it runs between relaxations of
+//! a jammed stage, before any sphere is removed.
+//!
+//! Energy: `Σ (δ / (r_i + r_j))²` over overlapping pairs plus `(δ_w / 2 r)²` for a sphere
+//! across the wall by `δ_w` (the relative overlaps the jamming tests use). A pair's own
+//! overlap depends on `r_i + r_j` only, which a swap keeps, so the change of a swap is the
+//! change of the two spheres' energies against everything else.
+
+use super::field::Field;
+use super::sphere_index::{GrowingGrid, SphereIndex};
+use super::vector::{norm, sub};
+use crate::Rng;
+use rand::Rng as _;
+use rayon::prelude::*;
+
+/// Random partners tried for each compressed sphere.
+pub const SWAP_TRIES: u32 = 16;
+
+/// What one sweep did.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SwapStats {
+    /// Spheres with some overlap when the sweep began.
+    pub compressed: u32,
+    /// Swaps made.
+    pub swapped: u32,
+    /// Sum over the spheres of their energies (a pair counts twice) before and after.
+    pub energy_before: f64,
+    pub energy_after: f64,
+}
+
+/// The spheres around fixed centres, with radii that may be exchanged.
+struct Neighbourhood<'a, const D: usize> {
+    centers: &'a [[f64; D]],
+    /// The spheres at their radii when the sweep began (its classes bound those radii).
+    index: SphereIndex<D>,
+    /// Spheres that have grown since (the index would miss them) ...
+    grown: Vec<bool>,
+    /// ... kept in a grid of their own.
+    grown_grid: GrowingGrid<D>,
+    r_max: f64,
+    /// Signed distance of each centre to the wall (positive inside).
+    wall: Vec<f64>,
+}
+
+impl<const D: usize> Neighbourhood<'_, D> {
+    /// Energy of sphere `i` at radius `a` and at radius `b` against every sphere but `i`
+    /// and `skip` (with the current `radii`), from the spheres within `reach` of the
+    /// larger of the two spheres.
+    fn energies(&self, radii: &[f64], i: usize, skip: usize, a: f64, b: f64, reach: f64) -> (f64, f64) {
+        let c = &self.centers[i];
+        let (mut ea, mut eb) = (0.0, 0.0);
+        let mut visit = |k: usize, ck: &[f64; D]| {
+            let rk = radii[k];
+            let d = norm(&sub(c, ck));
+            for (r, e) in [(a, &mut ea), (b, &mut eb)] {
+                let s = r + rk;
+                if d < s {
+                    *e += ((s - d) / s).powi(2);
+                }
+            }
+        };
+        let q = a.max(b).max(reach);
+        self.index.for_each_candidate(c, q, |it| {
+            let k = it.id as usize;
+            if k != i && k != skip && !self.grown[k] {
+                visit(k, &it.c);
+            }
+            true
+        });
+        self.grown_grid.for_each_near(c, q + self.r_max, |k| {
+            let k = k as usize;
+            if k != i && k != skip {
+                visit(k, &self.centers[k]);
+            }
+            true
+        });
+        for (r, e) in [(a, &mut ea), (b, &mut eb)] {
+            if self.wall[i] < r {
+                *e += ((r - self.wall[i]) / (2.0 * r)).powi(2);
+            }
+        }
+        (ea, eb)
+    }
+}
+
+/// One sweep of swaps over `radii` (spheres at `centers` in `field`): each sphere that
+/// overlapped something when the sweep began, the most compressed first, draws `tries`
+/// partners uniformly from all spheres (a partner not smaller than it is skipped: the
+/// compressed sphere has to get smaller) and exchanges radii with the one that lowers the
+/// energy most, if any does. Centres do not move. Sequential, from `rng` alone: the same
+/// generator gives the same swaps whatever the thread count.
+pub fn swap_sweep<const D: usize, F: Field<D>>(
+    centers: &[[f64; D]],
+    radii: &mut [f64],
+    field: &F,
+    tries: u32,
+    rng: &mut Rng,
+) -> SwapStats {
+    let n = centers.len();
+    let mut stats = SwapStats::default();
+    if n < 2 {
+        return stats;
+    }
+    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    let mut lo = [f64::INFINITY; D];
+    let mut hi = [f64::NEG_INFINITY; D];
+    for p in centers {
+        for a in 0..D {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+    }
+    let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut hood = Neighbourhood {
+        centers,
+        index: SphereIndex::<D>::build(lo, hi, r_min, r_max, centers, radii),
+        grown: vec![false; n],
+        grown_grid: GrowingGrid::new(2.0 * r_max),
+        r_max,
+        wall: centers.par_iter().map(|c| field.sdf(c).0).collect(),
+    };
+    let start: Vec<f64> = (0..n)
+        .into_par_iter()
+        .map(|i| hood.energies(radii, i, usize::MAX, radii[i], radii[i], r_max).0)
+        .collect();
+    stats.energy_before = start.iter().sum();
+    let mut compressed: Vec<u32> = (0..n).filter(|&i| start[i] > 0.0).map(|i| i as u32).collect();
+    compressed.sort_by(|&a, &b| start[b as usize].total_cmp(&start[a as usize]).then(a.cmp(&b)));
+    stats.compressed = compressed.len() as u32;
+    for &i in &compressed {
+        let i = i as usize;
+        let mut best: Option<(f64, usize)> = None;
+        for _ in 0..tries {
+            let j = rng.random_range(0..n);
+            let (ri, rj) = (radii[i], radii[j]);
+            if rj >= ri || j == i {
+                continue;
+            }
+            let (ei_old, ei_new) = hood.energies(radii, i, j, ri, rj, 0.0);
+            if ei_old <= 0.0 {
+                break;
+            }
+            let (ej_old, ej_new) = hood.energies(radii, j, i, rj, ri, 0.0);
+            let delta = (ei_new + ej_new) - (ei_old + ej_old);
+            if delta < best.map_or(0.0, |b| b.0) {
+                best = Some((delta, j));
+            }
+        }
+        if let Some((_, j)) = best {
+            radii.swap(i, j);
+            // j took i's larger radius
+            if !hood.grown[j] {
+                hood.grown[j] = true;
+                hood.grown_grid.insert(j as u32, &centers[j]);
+            }
+            stats.swapped += 1;
+        }
+    }
+    let after: Vec<f64> =
+        (0..n).into_par_iter().map(|i| hood.energies(radii, i, usize::MAX, radii[i], radii[i], 0.0).0).collect();
+    // (summed in order: the figure does not depend on the thread count)
+    stats.energy_after = after.iter().sum();
+    stats
+}
