@@ -132,6 +132,7 @@ fn params(m: &Method) -> XpsParams {
             integrator: Integrator::Fire,
         }),
         inflate: m.inflate,
+        swap_tries: 0,
     }
 }
 

@@ -46,6 +46,7 @@ pub fn xps_params(spec: &XpsSpec) -> XpsParams {
             integrator: spec.relax.integrator,
         }),
         inflate: spec.inflate,
+        swap_tries: spec.swap_tries,
     }
 }
 

@@ -235,6 +235,10 @@ pub struct XpsParams {
     /// packing towards jamming the way Lubachevsky-Stillinger compression does. 1 = off
     /// (the paper's protocol).
     pub inflate: f64,
+    /// Radius swaps while inflating ([`swap`]): partners each compressed sphere tries after
+    /// every growth and before every removal; 0 = off (the default: on bunny-sized packings
+    /// the sequential sweeps cost more than the inflation itself).
+    pub swap_tries: u32,
 }
 
 /// Counters and timings of a run.
@@ -379,7 +383,8 @@ struct Run<'a, const D: usize, F: Field<D>> {
     centers: Vec<[f64; D]>,
     radii: Vec<f64>,
     stats: XpsStats,
-    /// The radius swaps' own generator (drawn once from the caller's when inflating).
+    /// The radius swaps' own generator (drawn once from the caller's when inflating with
+    /// swaps on).
     swap_rng: Option<Rng>,
 }
 
@@ -409,7 +414,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
     /// One sweep of radius swaps ([`swap`]) while inflating.
     fn swap(&mut self) {
         if let Some(rng) = self.swap_rng.as_mut() {
-            let st = swap::swap_sweep(&self.centers, &mut self.radii, self.field, swap::SWAP_TRIES, rng);
+            let st = swap::swap_sweep(&self.centers, &mut self.radii, self.field, self.params.swap_tries, rng);
             self.stats.swapped += st.swapped as u64;
         }
     }
@@ -670,7 +675,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
         stats: XpsStats::default(),
         swap_rng: None,
     };
-    if params.relax.is_some() && run.scale < 1.0 {
+    if params.relax.is_some() && run.scale < 1.0 && params.swap_tries > 0 {
         use rand::SeedableRng as _;
         run.swap_rng = Some(Rng::seed_from_u64(rng.random::<u64>()));
     }

@@ -21,7 +21,8 @@ use crate::Rng;
 use rand::Rng as _;
 use rayon::prelude::*;
 
-/// Random partners tried for each compressed sphere.
+/// Random partners tried for each compressed sphere (the `method.swap_tries` measured on
+/// the box with distribution A: 64 gave no more density for twice the time).
 pub const SWAP_TRIES: u32 = 16;
 
 /// What one sweep did.

@@ -35,6 +35,7 @@ fn params(relax: bool) -> XpsParams {
             integrator: crate::dem::Integrator::Fire,
         }),
         inflate: super::INFLATE_DEFAULT,
+        swap_tries: 0,
     }
 }
 

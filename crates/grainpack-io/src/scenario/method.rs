@@ -51,7 +51,7 @@ const AF_KEYS: [&str; 12] = [
     "room_rejections",
     "wall_candidates",
 ];
-const XPS_KEYS: [&str; 9] = [
+const XPS_KEYS: [&str; 10] = [
     "insertions",
     "grid",
     "cooling_k",
@@ -61,6 +61,7 @@ const XPS_KEYS: [&str; 9] = [
     "sdf_resolution",
     "relax",
     "inflate",
+    "swap_tries",
 ];
 
 /// XProtoSphere parameters (seed paper, Algorithms 2 and 3); every field has the paper's
@@ -90,6 +91,9 @@ pub struct XpsSpec {
     /// paper's protocol (default `grainpack_core::xps::INFLATE_DEFAULT`; used only with
     /// relaxation).
     pub inflate: f64,
+    /// Radius swaps while inflating (grainpack's addition): random smaller partners each
+    /// compressed sphere tries (`grainpack_core::xps::swap`); 0 = off (default).
+    pub swap_tries: u32,
     /// Metric contact threshold relative to `r_i + r_j` (default 0.05), as for the
     /// advancing front.
     pub contact_tolerance: f64,
@@ -131,6 +135,7 @@ impl Default for XpsSpec {
             sdf_resolution: None,
             relax: RelaxSpec { steps: 1000, stiffness: None, damping: 0.2, restitution: 0.5, integrator: Integrator::Fire },
             inflate: grainpack_core::xps::INFLATE_DEFAULT,
+            swap_tries: 0,
             contact_tolerance: grainpack_core::tolerance::METRIC_CONTACT_REL,
         }
     }
@@ -374,6 +379,9 @@ fn parse_xps(s: &mut Section<'_>, p: &mut Problems) -> Option<XpsSpec> {
         } else {
             p.push(s.key("inflate"), format!("must lie in [1, {max}] (a radius factor; 1 = off), found {v}"));
         }
+    }
+    if let Some(n) = s.int(p, "swap_tries", 0, 1024) {
+        x.swap_tries = n as u32;
     }
     if let Some(mut o) = s.table(p, "oddf") {
         if let Some(v) = fraction(&mut o, p, "min", true) {

@@ -309,6 +309,7 @@ fn malformed_scenarios_name_file_key_and_problem() {
             "unknown relaxation integrator `verlet` (allowed: fire, paper)",
         ),
         (m3("inflate = 0.9"), none, "method.inflate", "must lie in [1, 1.5] (a radius factor; 1 = off), found 0.9"),
+        (m3("swap_tries = 5000"), none, "method.swap_tries", "must be an integer between 0 and 1024, found 5000"),
         (m3("variant = \"AFMesh\""), none, "method.variant", "belongs to algorithm = \"advancing-front\""),
         (m3("grid = 1.5"), none, "method.grid", "expected an integer, found a float (1.5)"),
         (
