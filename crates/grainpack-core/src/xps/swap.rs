@@ -128,10 +128,8 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
         r_max,
         wall: centers.par_iter().map(|c| field.sdf(c).0).collect(),
     };
-    let start: Vec<f64> = (0..n)
-        .into_par_iter()
-        .map(|i| hood.energies(radii, i, usize::MAX, radii[i], radii[i], r_max).0)
-        .collect();
+    let start: Vec<f64> =
+        (0..n).into_par_iter().map(|i| hood.energies(radii, i, usize::MAX, radii[i], radii[i], r_max).0).collect();
     stats.energy_before = start.iter().sum();
     let mut compressed: Vec<u32> = (0..n).filter(|&i| start[i] > 0.0).map(|i| i as u32).collect();
     compressed.sort_by(|&a, &b| start[b as usize].total_cmp(&start[a as usize]).then(a.cmp(&b)));
