@@ -17,17 +17,7 @@ impl NeighborList {
         if x.is_empty() {
             return NeighborList { start: vec![0], ids: Vec::new() };
         }
-        let mut lo = [f64::INFINITY; D];
-        let mut hi = [f64::NEG_INFINITY; D];
-        for p in x {
-            for a in 0..D {
-                lo[a] = lo[a].min(p[a]);
-                hi[a] = hi[a].max(p[a]);
-            }
-        }
-        let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
-        let r_max = radii.iter().copied().fold(0.0, f64::max);
-        let index = SphereIndex::<D>::build(lo, hi, r_min, r_max, x, radii);
+        let index = SphereIndex::<D>::around(x, radii);
         let rows: Vec<Vec<u32>> = (0..x.len())
             .into_par_iter()
             .map(|i| {

@@ -48,6 +48,22 @@ fn class_bounds(r_min: f64, r_max: f64) -> Vec<f64> {
 }
 
 impl<const D: usize> SphereIndex<D> {
+    /// Index the spheres `centers`/`radii` over the box of their centres and the range of
+    /// their radii.
+    pub fn around(centers: &[[f64; D]], radii: &[f64]) -> Self {
+        let mut lo = [f64::INFINITY; D];
+        let mut hi = [f64::NEG_INFINITY; D];
+        for p in centers {
+            for a in 0..D {
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
+            }
+        }
+        let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
+        let r_max = radii.iter().copied().fold(0.0, f64::max);
+        Self::build(lo, hi, r_min, r_max, centers, radii)
+    }
+
     /// Index the spheres `centers`/`radii` (radii in `[r_min, r_max]`) over the box
     /// `[lo, hi]` (positions outside are clamped into the border cells).
     pub fn build(lo: [f64; D], hi: [f64; D], r_min: f64, r_max: f64, centers: &[[f64; D]], radii: &[f64]) -> Self {

@@ -32,9 +32,6 @@ pub struct SwapStats {
     pub compressed: u32,
     /// Swaps made.
     pub swapped: u32,
-    /// Sum over the spheres of their energies (a pair counts twice) before and after.
-    pub energy_before: f64,
-    pub energy_after: f64,
 }
 
 /// The spheres around fixed centres, with radii that may be exchanged.
@@ -53,9 +50,8 @@ struct Neighbourhood<'a, const D: usize> {
 
 impl<const D: usize> Neighbourhood<'_, D> {
     /// Energy of sphere `i` at radius `a` and at radius `b` against every sphere but `i`
-    /// and `skip` (with the current `radii`), from the spheres within `reach` of the
-    /// larger of the two spheres.
-    fn energies(&self, radii: &[f64], i: usize, skip: usize, a: f64, b: f64, reach: f64) -> (f64, f64) {
+    /// and `skip` (with the current `radii`).
+    fn energies(&self, radii: &[f64], i: usize, skip: usize, a: f64, b: f64) -> (f64, f64) {
         let c = &self.centers[i];
         let (mut ea, mut eb) = (0.0, 0.0);
         let mut visit = |k: usize, ck: &[f64; D]| {
@@ -68,7 +64,7 @@ impl<const D: usize> Neighbourhood<'_, D> {
                 }
             }
         };
-        let q = a.max(b).max(reach);
+        let q = a.max(b);
         self.index.for_each_candidate(c, q, |it| {
             let k = it.id as usize;
             if k != i && k != skip && !self.grown[k] {
@@ -111,26 +107,16 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
         return stats;
     }
     let r_max = radii.iter().copied().fold(0.0, f64::max);
-    let mut lo = [f64::INFINITY; D];
-    let mut hi = [f64::NEG_INFINITY; D];
-    for p in centers {
-        for a in 0..D {
-            lo[a] = lo[a].min(p[a]);
-            hi[a] = hi[a].max(p[a]);
-        }
-    }
-    let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
     let mut hood = Neighbourhood {
         centers,
-        index: SphereIndex::<D>::build(lo, hi, r_min, r_max, centers, radii),
+        index: SphereIndex::<D>::around(centers, radii),
         grown: vec![false; n],
         grown_grid: GrowingGrid::new(2.0 * r_max),
         r_max,
         wall: centers.par_iter().map(|c| field.sdf(c).0).collect(),
     };
     let start: Vec<f64> =
-        (0..n).into_par_iter().map(|i| hood.energies(radii, i, usize::MAX, radii[i], radii[i], r_max).0).collect();
-    stats.energy_before = start.iter().sum();
+        (0..n).into_par_iter().map(|i| hood.energies(radii, i, usize::MAX, radii[i], radii[i]).0).collect();
     let mut compressed: Vec<u32> = (0..n).filter(|&i| start[i] > 0.0).map(|i| i as u32).collect();
     compressed.sort_by(|&a, &b| start[b as usize].total_cmp(&start[a as usize]).then(a.cmp(&b)));
     stats.compressed = compressed.len() as u32;
@@ -143,11 +129,11 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
             if rj >= ri || j == i {
                 continue;
             }
-            let (ei_old, ei_new) = hood.energies(radii, i, j, ri, rj, 0.0);
+            let (ei_old, ei_new) = hood.energies(radii, i, j, ri, rj);
             if ei_old <= 0.0 {
                 break;
             }
-            let (ej_old, ej_new) = hood.energies(radii, j, i, rj, ri, 0.0);
+            let (ej_old, ej_new) = hood.energies(radii, j, i, rj, ri);
             let delta = (ei_new + ej_new) - (ei_old + ej_old);
             if delta < best.map_or(0.0, |b| b.0) {
                 best = Some((delta, j));
@@ -163,9 +149,5 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
             stats.swapped += 1;
         }
     }
-    let after: Vec<f64> =
-        (0..n).into_par_iter().map(|i| hood.energies(radii, i, usize::MAX, radii[i], radii[i], 0.0).0).collect();
-    // (summed in order: the figure does not depend on the thread count)
-    stats.energy_after = after.iter().sum();
     stats
 }
