@@ -27,8 +27,8 @@
 //! first round whose spheres mostly stick (the insert-and-relax protocol jams near solid
 //! fraction 0.6 however long it runs); the relaxation then grows every sphere back to its
 //! drawn radius in stages, and at jamming removes the smaller spheres of the worst pairs a
-//! few at a time (`Run::inflate`); with [`XpsParams::swap_tries`] above 0, after every
-//! growth and before every removal the compressed spheres trade radii with smaller ones
+//! few at a time (`Run::inflate`); after every growth and before every removal (unless
+//! [`XpsParams::swap_tries`] is 0) the compressed spheres trade radii with smaller ones
 //! where that lowers the overlap energy ([`swap`], which keeps the radii's multiset).
 //! Rounds at the drawn radii and the final
 //! clean-up follow; the spheres then grow back into what room the clean-up freed
@@ -36,9 +36,9 @@
 //!
 //! Randomness: positions, targets and offsets are drawn from the caller's generator in cell
 //! order before the parallel walk; the walk and the relaxation are per-particle
-//! computations collected in index order, and the swaps are sequential with a generator of
-//! their own (one draw from the caller's, only when they are on), so a seed gives the same spheres whatever the
-//! number of threads.
+//! computations collected in index order, and the swaps' proposals come from streams of a
+//! generator of their own (one draw from the caller's, only when they are on) and are made
+//! in a fixed order, so a seed gives the same spheres whatever the number of threads.
 
 pub mod field;
 pub mod insertion;
@@ -237,8 +237,8 @@ pub struct XpsParams {
     /// (the paper's protocol).
     pub inflate: f64,
     /// Radius swaps while inflating ([`swap`]): partners each compressed sphere tries after
-    /// every growth and before every removal; 0 = off (the default: on bunny-sized packings
-    /// the sequential sweeps cost more than the inflation itself).
+    /// every growth and before every removal; 0 = off. Scenarios default to
+    /// [`swap::SWAP_TRIES`].
     pub swap_tries: u32,
 }
 

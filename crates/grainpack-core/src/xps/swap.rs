@@ -18,11 +18,12 @@ use super::field::Field;
 use super::sphere_index::{GrowingGrid, SphereIndex};
 use super::vector::{norm, sub};
 use crate::Rng;
-use rand::Rng as _;
+use rand::{Rng as _, SeedableRng};
 use rayon::prelude::*;
 
-/// Random partners tried for each compressed sphere (the `method.swap_tries` measured on
-/// the box with distribution A: 64 gave no more density for twice the time).
+/// Random partners tried for each compressed sphere, the default of `method.swap_tries`
+/// (measured on a box of side 0.25 with distribution A, seed 1: porosity 0.3464 with 4,
+/// 0.3455 with 16, 0.3464 with 64 for 1.5 times the time; 0.3473 without swaps).
 pub const SWAP_TRIES: u32 = 16;
 
 /// What one sweep did.
@@ -86,14 +87,53 @@ impl<const D: usize> Neighbourhood<'_, D> {
         }
         (ea, eb)
     }
+
+    /// Spheres overlapping sphere `i` at radius `r` (with `radii`, none grown since the
+    /// sweep began): `(k, r_k, distance)`.
+    fn contacts(&self, radii: &[f64], i: usize, r: f64) -> Vec<(usize, f64, f64)> {
+        let c = &self.centers[i];
+        let mut out = Vec::new();
+        self.index.for_each_candidate(c, r, |it| {
+            let k = it.id as usize;
+            let d = norm(&sub(c, &it.c));
+            if k != i && d < r + radii[k] {
+                out.push((k, radii[k], d));
+            }
+            true
+        });
+        out
+    }
+
+    /// Energy of sphere `i` at radius `r` (at most the radius `around` was gathered at)
+    /// against the spheres of `around` but `skip`, and the wall.
+    fn energy_of(&self, around: &[(usize, f64, f64)], i: usize, skip: usize, r: f64) -> f64 {
+        let mut e = 0.0;
+        for &(k, rk, d) in around {
+            let s = r + rk;
+            if k != skip && d < s {
+                e += ((s - d) / s).powi(2);
+            }
+        }
+        if self.wall[i] < r {
+            e += ((r - self.wall[i]) / (2.0 * r)).powi(2);
+        }
+        e
+    }
 }
 
 /// One sweep of swaps over `radii` (spheres at `centers` in `field`): each sphere that
-/// overlapped something when the sweep began, the most compressed first, draws `tries`
-/// partners uniformly from all spheres (a partner not smaller than it is skipped: the
-/// compressed sphere has to get smaller) and exchanges radii with the one that lowers the
-/// energy most, if any does. Centres do not move. Sequential, from `rng` alone: the same
-/// generator gives the same swaps whatever the thread count.
+/// overlapped something when the sweep began draws `tries` partners uniformly from all
+/// spheres (a partner not smaller than it is skipped: the compressed sphere has to get
+/// smaller) and proposes the exchange that lowers the energy most, if any does. Centres do
+/// not move.
+///
+/// The proposals are evaluated in parallel against the radii the sweep began with, each
+/// sphere from its own stream of one generator drawn from `rng` (so the proposals do not
+/// depend on the thread count). They are then taken in order, the most compressed sphere
+/// first, each re-evaluated against the radii as the swaps before it left them and made
+/// only if it still lowers the energy. A partner already swapped is no longer smaller, so
+/// it is skipped. Measured on bunny A's inflation, the sequential sweep that tried every
+/// partner against the current radii spent 46% of the run in its energy sums on one core.
 pub fn swap_sweep<const D: usize, F: Field<D>>(
     centers: &[[f64; D]],
     radii: &mut [f64],
@@ -120,26 +160,44 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
     let mut compressed: Vec<u32> = (0..n).filter(|&i| start[i] > 0.0).map(|i| i as u32).collect();
     compressed.sort_by(|&a, &b| start[b as usize].total_cmp(&start[a as usize]).then(a.cmp(&b)));
     stats.compressed = compressed.len() as u32;
-    for &i in &compressed {
-        let i = i as usize;
-        let mut best: Option<(f64, usize)> = None;
-        for _ in 0..tries {
-            let j = rng.random_range(0..n);
-            let (ri, rj) = (radii[i], radii[j]);
-            if rj >= ri || j == i {
-                continue;
+    let key: <Rng as SeedableRng>::Seed = rng.random();
+    let frozen: &[f64] = radii;
+    let proposals: Vec<Option<usize>> = compressed
+        .par_iter()
+        .map(|&i| {
+            let i = i as usize;
+            let mut own = Rng::from_seed(key);
+            own.set_stream(i as u64);
+            let ri = frozen[i];
+            // i's overlaps at ri (a partner's smaller radius overlaps a subset of them)
+            let around = hood.contacts(frozen, i, ri);
+            let mut best: Option<(f64, usize)> = None;
+            for _ in 0..tries {
+                let j = own.random_range(0..n);
+                let rj = frozen[j];
+                if rj >= ri || j == i {
+                    continue;
+                }
+                let ei_old = hood.energy_of(&around, i, j, ri);
+                let ei_new = hood.energy_of(&around, i, j, rj);
+                let (ej_old, ej_new) = hood.energies(frozen, j, i, rj, ri);
+                let delta = (ei_new + ej_new) - (ei_old + ej_old);
+                if delta < best.map_or(0.0, |b| b.0) {
+                    best = Some((delta, j));
+                }
             }
-            let (ei_old, ei_new) = hood.energies(radii, i, j, ri, rj);
-            if ei_old <= 0.0 {
-                break;
-            }
-            let (ej_old, ej_new) = hood.energies(radii, j, i, rj, ri);
-            let delta = (ei_new + ej_new) - (ei_old + ej_old);
-            if delta < best.map_or(0.0, |b| b.0) {
-                best = Some((delta, j));
-            }
+            best.map(|b| b.1)
+        })
+        .collect();
+    for (&i, j) in compressed.iter().zip(proposals) {
+        let (i, Some(j)) = (i as usize, j) else { continue };
+        let (ri, rj) = (radii[i], radii[j]);
+        if rj >= ri {
+            continue;
         }
-        if let Some((_, j)) = best {
+        let (ei_old, ei_new) = hood.energies(radii, i, j, ri, rj);
+        let (ej_old, ej_new) = hood.energies(radii, j, i, rj, ri);
+        if (ei_new + ej_new) - (ei_old + ej_old) < 0.0 {
             radii.swap(i, j);
             // j took i's larger radius
             if !hood.grown[j] {

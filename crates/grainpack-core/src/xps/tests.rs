@@ -402,7 +402,8 @@ fn swap_energy<F: Field<3>>(c: &[[f64; 3]], r: &[f64], field: &F) -> f64 {
 
 /// Radius swaps: a large sphere squeezed between two others trades radii with a small one
 /// rattling in a roomy cage; over random clusters the radii stay the same multiset, the
-/// centres do not move and the energy never rises; same seed, same swaps.
+/// centres do not move and the energy never rises; same seed, same swaps on any thread
+/// count.
 #[test]
 fn swaps_keep_the_radii_and_lower_the_energy() {
     let b = Box3::new([0.0; 3], [10.0; 3]).unwrap();
@@ -432,9 +433,13 @@ fn swaps_keep_the_radii_and_lower_the_energy() {
         a.sort_by(f64::total_cmp);
         b.sort_by(f64::total_cmp);
         assert_eq!(a, b, "case {case}: the radii changed");
-        let mut again = r0.clone();
-        swap::swap_sweep(&c, &mut again, &field, swap::SWAP_TRIES, &mut rng_from_seed(seed));
-        assert_eq!(again, r, "case {case}: not deterministic");
+        // the proposals are evaluated in parallel: any thread count, the same swaps
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let mut again = r0.clone();
+            pool.install(|| swap::swap_sweep(&c, &mut again, &field, swap::SWAP_TRIES, &mut rng_from_seed(seed)));
+            assert_eq!(again, r, "case {case}: not deterministic on {threads} threads");
+        }
     }
 }
 

@@ -135,7 +135,7 @@ impl Default for XpsSpec {
             sdf_resolution: None,
             relax: RelaxSpec { steps: 1000, stiffness: None, damping: 0.2, restitution: 0.5, integrator: Integrator::Fire },
             inflate: grainpack_core::xps::INFLATE_DEFAULT,
-            swap_tries: 0,
+            swap_tries: grainpack_core::xps::swap::SWAP_TRIES,
             contact_tolerance: grainpack_core::tolerance::METRIC_CONTACT_REL,
         }
     }
