@@ -43,6 +43,8 @@ pub const SKIN_REL: f64 = 0.3;
 pub const WALL_MARGIN_REL: f64 = 1.0;
 /// Most wall corrections of one sphere in one step (edges and corners need more than one).
 pub const WALL_PROJECTIONS: u32 = 16;
+/// Relative margin of the wall lists' distance bound (see `WallLists::listed`).
+const NEAR_MARGIN_REL: f64 = 1e-9;
 /// Steps with exact walls at the end of every relaxation.
 pub const EXACT_TAIL_STEPS: u32 = 20;
 /// Steps between two checks of the stopping criterion.
@@ -536,44 +538,57 @@ struct WallLists {
     /// Whether particle `i` has a list (inside the container at the last neighbour list,
     /// not clear of the wall, and the container has pieces).
     listed: Vec<bool>,
-    /// Compressed rows: particle `i`'s pieces are `pieces[start[i]..start[i + 1]]`.
+    /// Per particle with a list, the distance from where it was at the last neighbour list
+    /// to the nearest of its pieces (infinite for an empty list).
+    near: Vec<f64>,
+    /// Compressed rows: particle `i`'s pieces are `pieces[start[i]..start[i + 1]]`, each
+    /// `built` away from where it was at the last neighbour list.
     start: Vec<u32>,
     pieces: Vec<u32>,
+    built: Vec<f64>,
 }
 
 impl WallLists {
     fn build<const D: usize, F: Field<D>>(field: &F, x: &[[f64; D]], radii: &[f64], skin: f64, clear: &[bool]) -> Self {
         let half = 0.5 * skin;
-        let rows: Vec<Option<Vec<u32>>> = x
+        let rows: Vec<Option<(Vec<u32>, Vec<f64>)>> = x
             .par_iter()
             .zip(radii)
             .zip(clear)
-            .map_init(Vec::new, |buf, ((p, &r), &c)| {
-                // a sphere smaller than half the skin could cross the wall unseen
-                // (pieces within the skin of the nearest: one of them stays the nearest while
-                // the sphere moves up to half the skin)
-                if c || r < half || !field.pieces_within(p, r + half, skin, buf) {
-                    return None;
-                }
-                // only spheres whose centre is inside (exactly signed by the pieces when
-                // the wall is within reach); a centre outside keeps the general query
-                let inside = match field.nearest_piece(p, buf, f64::INFINITY) {
-                    Some((sd, _)) => sd > 0.0,
-                    None => field.sdf(p).0 > 0.0,
-                };
-                inside.then(|| buf.clone())
-            })
+            .map_init(
+                || (Vec::new(), Vec::new()),
+                |(buf, dist), ((p, &r), &c)| {
+                    // a sphere smaller than half the skin could cross the wall unseen
+                    // (pieces within the skin of the nearest: one of them stays the nearest while
+                    // the sphere moves up to half the skin)
+                    if c || r < half || !field.pieces_within(p, r + half, skin, buf) {
+                        return None;
+                    }
+                    // only spheres whose centre is inside (exactly signed by the pieces when
+                    // the wall is within reach); a centre outside keeps the general query
+                    field.piece_distances(p, buf, dist);
+                    let inside = match field.nearest_piece_moved(p, buf, dist, 0.0, f64::INFINITY) {
+                        Some((sd, _)) => sd > 0.0,
+                        None => field.sdf(p).0 > 0.0,
+                    };
+                    inside.then(|| (buf.clone(), dist.clone()))
+                },
+            )
             .collect();
         let mut w = WallLists {
             listed: Vec::with_capacity(x.len()),
+            near: Vec::with_capacity(x.len()),
             start: Vec::with_capacity(x.len() + 1),
             pieces: Vec::new(),
+            built: Vec::new(),
         };
         w.start.push(0);
         for row in rows {
             w.listed.push(row.is_some());
-            if let Some(r) = row {
+            w.near.push(row.as_ref().map_or(0.0, |r| r.1.iter().copied().fold(f64::INFINITY, f64::min)));
+            if let Some((r, d)) = row {
                 w.pieces.extend_from_slice(&r);
+                w.built.extend_from_slice(&d);
             }
             w.start.push(w.pieces.len() as u32);
         }
@@ -593,12 +608,22 @@ impl WallLists {
         r: f64,
         skin: f64,
     ) -> Option<Option<(f64, [f64; D])>> {
-        if !self.listed.get(i).copied().unwrap_or(false) || norm(&sub(x, at_build)) > 0.5 * skin {
+        if !self.listed.get(i).copied().unwrap_or(false) {
             return None;
         }
-        let pieces = &self.pieces[self.start[i] as usize..self.start[i + 1] as usize];
+        let moved = norm(&sub(x, at_build));
+        if moved > 0.5 * skin {
+            return None;
+        }
+        // the distance to the pieces is 1-Lipschitz: still farther than r (with a margin far
+        // above the rounding of either distance, so the search would say the same)
+        if self.near[i] - moved > r * (1.0 + NEAR_MARGIN_REL) {
+            return Some(None);
+        }
+        let rows = self.start[i] as usize..self.start[i + 1] as usize;
         // the centre was inside at the list and has moved at most half the skin: it is
         // still inside wherever the wall is farther than that (no pseudo-normal needed)
-        Some(field.nearest_piece(x, pieces, 0.5 * skin).filter(|(sd, _)| sd.abs() <= r))
+        let near = field.nearest_piece_moved(x, &self.pieces[rows.clone()], &self.built[rows], moved, 0.5 * skin);
+        Some(near.filter(|(sd, _)| sd.abs() <= r))
     }
 }

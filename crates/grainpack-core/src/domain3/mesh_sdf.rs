@@ -22,6 +22,9 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 const NO_TRI: u32 = u32::MAX;
+
+/// A triangle's squared distance from a point, its index, closest point and feature.
+type Closest = (f64, u32, [f64; 3], TriangleFeature);
 /// Largest band half-width in cells: beyond it the chamfer distance is used.
 pub const MAX_BAND_CELLS: f64 = 8.0;
 /// Smallest band half-width in cells.
@@ -249,7 +252,7 @@ impl MeshSdf {
     /// `signed_within` (positive beyond: the caller knows `p` is inside there): exact (sign
     /// included, on a closed mesh) whenever the mesh's closest triangle to `p` is among them.
     pub fn nearest_of(&self, p: [f64; 3], tris: &[u32], signed_within: f64) -> Option<(f64, [f64; 3])> {
-        let mut best: Option<(f64, u32, [f64; 3], TriangleFeature)> = None;
+        let mut best: Option<Closest> = None;
         for &t in tris {
             if let Some(bb) = best {
                 // (a margin far above rounding: a skipped triangle is surely farther)
@@ -259,20 +262,71 @@ impl MeshSdf {
                     continue;
                 }
             }
-            let (a, b, c) = self.tri_verts(t);
-            let (q, f) = super::closest_point_on_triangle(p, a, b, c);
-            let v = sub(p, q);
-            let d2 = dot(v, v);
-            if best.is_none_or(|bb| d2 < bb.0) {
-                best = Some((d2, t, q, f));
+            let c = self.closest_of(p, t);
+            if best.is_none_or(|bb| c.0 < bb.0) {
+                best = Some(c);
             }
         }
-        let (d2, t, q, f) = best?;
+        Some(self.signed_closest(p, best?, signed_within))
+    }
+
+    /// [`MeshSdf::nearest_of`] from a point `p` within `moved` of the point `q0` at which
+    /// `tris` (in index order) were `built[k]` away: triangle `k` is at least
+    /// `built[k] - moved` from `p`, so after the triangle nearest to `q0` only those that
+    /// bound allows are measured. The same answer as `nearest_of`, to the bit: the nearest,
+    /// the lowest index among equally near ones. (The wall lists ask this at every step
+    /// for every sphere at the wall; with a list of tens of triangles, measuring each one
+    /// was three quarters of a relaxation of spheres a few triangles wide.)
+    pub fn nearest_of_moved(
+        &self,
+        p: [f64; 3],
+        tris: &[u32],
+        built: &[f64],
+        moved: f64,
+        signed_within: f64,
+    ) -> Option<(f64, [f64; 3])> {
+        debug_assert_eq!(tris.len(), built.len());
+        let first = (0..tris.len()).min_by(|&a, &b| built[a].total_cmp(&built[b]))?;
+        let mut best = self.closest_of(p, tris[first]);
+        for (k, (&t, &d0)) in tris.iter().zip(built).enumerate() {
+            let lower = d0 - moved;
+            // (the margin of `nearest_of`'s ball test: a skipped triangle is surely farther)
+            if k == first || (lower > 0.0 && lower * lower > best.0 * (1.0 + 1e-9) + 1e-300) {
+                continue;
+            }
+            let c = self.closest_of(p, t);
+            if c.0 < best.0 || (c.0 == best.0 && t < best.1) {
+                best = c;
+            }
+        }
+        Some(self.signed_closest(p, best, signed_within))
+    }
+
+    /// The distance from `p` to each of `tris`, into `out` (cleared first).
+    pub fn distances_to(&self, p: [f64; 3], tris: &[u32], out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(tris.iter().map(|&t| self.closest_of(p, t).0.sqrt()));
+    }
+
+    /// Squared distance, index, closest point and feature of triangle `t` from `p`.
+    #[inline]
+    fn closest_of(&self, p: [f64; 3], t: u32) -> Closest {
+        let (a, b, c) = self.tri_verts(t);
+        let (q, f) = super::closest_point_on_triangle(p, a, b, c);
+        let v = sub(p, q);
+        (dot(v, v), t, q, f)
+    }
+
+    /// The signed distance and gradient from `p` to its closest triangle `best` (signed by
+    /// the pseudo-normal within `signed_within`, positive beyond).
+    #[inline]
+    fn signed_closest(&self, p: [f64; 3], best: Closest, signed_within: f64) -> (f64, [f64; 3]) {
+        let (d2, t, q, f) = best;
         let d = d2.sqrt();
         let v = sub(p, q);
         let sign = if d <= signed_within { self.pseudo_sign(t, f, v) } else { 1.0 };
         let g = if d > 1e-12 * self.h { scale(v, sign / d) } else { scale(self.face_n[t as usize], -1.0) };
-        Some((sign * d, g))
+        (sign * d, g)
     }
 
     /// Offer (or not) the mesh's triangles to the relaxation's wall lists, which sign by the
@@ -699,6 +753,19 @@ impl Domain3 for MeshSdf {
     }
     fn nearest_piece(&self, p: [f64; 3], pieces: &[u32], signed_within: f64) -> Option<(f64, [f64; 3])> {
         self.nearest_of(p, pieces, signed_within)
+    }
+    fn piece_distances(&self, p: [f64; 3], pieces: &[u32], out: &mut Vec<f64>) {
+        self.distances_to(p, pieces, out)
+    }
+    fn nearest_piece_moved(
+        &self,
+        p: [f64; 3],
+        pieces: &[u32],
+        built: &[f64],
+        moved: f64,
+        signed_within: f64,
+    ) -> Option<(f64, [f64; 3])> {
+        self.nearest_of_moved(p, pieces, built, moved, signed_within)
     }
     fn distance_capped(&self, p: [f64; 3], cap: f64) -> (f64, [f64; 3]) {
         // trilinear interpolation of a 1-Lipschitz field from exact corner values errs by

@@ -81,6 +81,24 @@ pub trait Domain3: Send + Sync {
     fn nearest_piece(&self, _p: [f64; 3], _pieces: &[u32], _signed_within: f64) -> Option<(f64, [f64; 3])> {
         None
     }
+    /// The distance from `p` to each of `pieces`, into `out` (cleared first), for
+    /// [`Domain3::nearest_piece_moved`].
+    fn piece_distances(&self, _p: [f64; 3], _pieces: &[u32], out: &mut Vec<f64>) {
+        out.clear();
+    }
+    /// [`Domain3::nearest_piece`] (the same answer, to the bit) from a point within `moved`
+    /// of the point at which `pieces` were `built` away ([`Domain3::piece_distances`]):
+    /// faster where few pieces can have come nearer than the nearest.
+    fn nearest_piece_moved(
+        &self,
+        p: [f64; 3],
+        pieces: &[u32],
+        _built: &[f64],
+        _moved: f64,
+        signed_within: f64,
+    ) -> Option<(f64, [f64; 3])> {
+        self.nearest_piece(p, pieces, signed_within)
+    }
     /// A box `(min, max)` that contains the whole domain.
     fn bounding_box(&self) -> ([f64; 3], [f64; 3]);
     /// Volume of the domain.

@@ -178,6 +178,47 @@ fn check_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64) {
     assert!(near * 4 > samples, "only {near} of {samples} points near the surface");
 }
 
+/// From points moved away from where a list was gathered, the search that skips pieces
+/// by their old distances gives `nearest_piece`'s answer to the bit.
+fn check_moved_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64) {
+    mesh.check_and_repair(false).expect("test mesh is closed");
+    let (lo, hi) = mesh.bounds();
+    let sdf = MeshSdf::build(mesh, cells, 0.2, true);
+    let ext = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
+    let mut rng = rng_from_seed(seed);
+    let (mut out, mut built) = (Vec::new(), Vec::new());
+    let mut compared = 0;
+    for _ in 0..samples {
+        let p: [f64; 3] = std::array::from_fn(|a| lo[a] + rng.random::<f64>() * (hi[a] - lo[a]));
+        let reach = ext * (0.02 + 0.2 * rng.random::<f64>());
+        let slack = reach * rng.random::<f64>();
+        assert!(Domain3::pieces_within(&sdf, p, reach, slack, &mut out));
+        Domain3::piece_distances(&sdf, p, &out, &mut built);
+        assert_eq!(built.len(), out.len());
+        for _ in 0..8 {
+            // a move up to the slack, sometimes none (and a point on the list's own spot)
+            let step = if rng.random::<f64>() < 0.2 { 0.0 } else { slack * rng.random::<f64>() };
+            let dir: [f64; 3] = std::array::from_fn(|_| rng.random::<f64>() - 0.5);
+            let q = if norm(dir) > 0.0 { add(p, scale(dir, step / norm(dir))) } else { p };
+            let moved = norm(sub(q, p));
+            let signed_within = if rng.random::<f64>() < 0.5 { f64::INFINITY } else { 0.5 * slack };
+            let full = Domain3::nearest_piece(&sdf, q, &out, signed_within);
+            let fast = Domain3::nearest_piece_moved(&sdf, q, &out, &built, moved, signed_within);
+            let bits = |v: Option<(f64, [f64; 3])>| v.map(|(d, g)| (d.to_bits(), g.map(f64::to_bits)));
+            assert_eq!(bits(full), bits(fast), "from {q:?}, {moved} from {p:?}");
+            compared += full.is_some() as usize;
+        }
+    }
+    assert!(compared * 2 > samples * 8, "only {compared} answers compared");
+}
+
+#[test]
+fn moved_points_find_the_same_nearest_piece() {
+    check_moved_pieces(cube_mesh(1.0), 24, 300, 21);
+    check_moved_pieces(icosphere(0.5, 3), 32, 300, 22);
+    check_moved_pieces(torus(1.0, 0.35, 24, 12), 40, 300, 23);
+}
+
 #[test]
 fn pieces_within_reach_give_the_exact_distance() {
     check_pieces(cube_mesh(1.0), 24, 400, 11);

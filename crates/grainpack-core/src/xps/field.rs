@@ -41,6 +41,22 @@ pub trait Field<const D: usize>: Sync {
     fn nearest_piece(&self, _p: &[f64; D], _pieces: &[u32], _signed_within: f64) -> Option<(f64, [f64; D])> {
         None
     }
+    /// The distance from `p` to each of `pieces` (see [`Domain3::piece_distances`]).
+    fn piece_distances(&self, _p: &[f64; D], _pieces: &[u32], out: &mut Vec<f64>) {
+        out.clear();
+    }
+    /// [`Field::nearest_piece`] from near where `pieces` were `built` away (see
+    /// [`Domain3::nearest_piece_moved`]).
+    fn nearest_piece_moved(
+        &self,
+        p: &[f64; D],
+        pieces: &[u32],
+        _built: &[f64],
+        _moved: f64,
+        signed_within: f64,
+    ) -> Option<(f64, [f64; D])> {
+        self.nearest_piece(p, pieces, signed_within)
+    }
     /// A box `(min, max)` that contains the container.
     fn bounds(&self) -> ([f64; D], [f64; D]);
     /// Area (2D) or volume (3D).
@@ -68,6 +84,19 @@ impl Field<3> for Field3<'_> {
     }
     fn nearest_piece(&self, p: &[f64; 3], pieces: &[u32], signed_within: f64) -> Option<(f64, [f64; 3])> {
         self.0.nearest_piece(*p, pieces, signed_within)
+    }
+    fn piece_distances(&self, p: &[f64; 3], pieces: &[u32], out: &mut Vec<f64>) {
+        self.0.piece_distances(*p, pieces, out)
+    }
+    fn nearest_piece_moved(
+        &self,
+        p: &[f64; 3],
+        pieces: &[u32],
+        built: &[f64],
+        moved: f64,
+        signed_within: f64,
+    ) -> Option<(f64, [f64; 3])> {
+        self.0.nearest_piece_moved(*p, pieces, built, moved, signed_within)
     }
     fn bounds(&self) -> ([f64; 3], [f64; 3]) {
         self.0.bounding_box()

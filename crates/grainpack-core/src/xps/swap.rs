@@ -49,59 +49,35 @@ struct Neighbourhood<'a, const D: usize> {
     wall: Vec<f64>,
 }
 
-impl<const D: usize> Neighbourhood<'_, D> {
-    /// Energy of sphere `i` at radius `a` and at radius `b` against every sphere but `i`
-    /// and `skip` (with the current `radii`).
-    fn energies(&self, radii: &[f64], i: usize, skip: usize, a: f64, b: f64) -> (f64, f64) {
-        let c = &self.centers[i];
-        let (mut ea, mut eb) = (0.0, 0.0);
-        let mut visit = |k: usize, ck: &[f64; D]| {
-            let rk = radii[k];
-            let d = norm(&sub(c, ck));
-            for (r, e) in [(a, &mut ea), (b, &mut eb)] {
-                let s = r + rk;
-                if d < s {
-                    *e += ((s - d) / s).powi(2);
-                }
-            }
-        };
-        let q = a.max(b);
-        self.index.for_each_candidate(c, q, |it| {
-            let k = it.id as usize;
-            if k != i && k != skip && !self.grown[k] {
-                visit(k, &it.c);
-            }
-            true
-        });
-        self.grown_grid.for_each_near(c, q + self.r_max, |k| {
-            let k = k as usize;
-            if k != i && k != skip {
-                visit(k, &self.centers[k]);
-            }
-            true
-        });
-        for (r, e) in [(a, &mut ea), (b, &mut eb)] {
-            if self.wall[i] < r {
-                *e += ((r - self.wall[i]) / (2.0 * r)).powi(2);
-            }
-        }
-        (ea, eb)
-    }
+/// A sphere's contacts: `(k, r_k, distance)` of each sphere it overlaps.
+type Contacts = Vec<(usize, f64, f64)>;
 
-    /// Spheres overlapping sphere `i` at radius `r` (with `radii`, none grown since the
-    /// sweep began): `(k, r_k, distance)`.
-    fn contacts(&self, radii: &[f64], i: usize, r: f64) -> Vec<(usize, f64, f64)> {
+impl<const D: usize> Neighbourhood<'_, D> {
+    /// The spheres but `i` and `skip` that overlap sphere `i` at radius `r`, with the
+    /// current `radii` (spheres grown since the sweep began included), into `out`.
+    fn contacts(&self, radii: &[f64], i: usize, skip: usize, r: f64, out: &mut Contacts) {
+        out.clear();
         let c = &self.centers[i];
-        let mut out = Vec::new();
         self.index.for_each_candidate(c, r, |it| {
             let k = it.id as usize;
-            let d = norm(&sub(c, &it.c));
-            if k != i && d < r + radii[k] {
-                out.push((k, radii[k], d));
+            if k != i && k != skip && !self.grown[k] {
+                let d = norm(&sub(c, &it.c));
+                if d < r + radii[k] {
+                    out.push((k, radii[k], d));
+                }
             }
             true
         });
-        out
+        self.grown_grid.for_each_near(c, r + self.r_max, |k| {
+            let k = k as usize;
+            if k != i && k != skip {
+                let d = norm(&sub(c, &self.centers[k]));
+                if d < r + radii[k] {
+                    out.push((k, radii[k], d));
+                }
+            }
+            true
+        });
     }
 
     /// Energy of sphere `i` at radius `r` (at most the radius `around` was gathered at)
@@ -118,6 +94,13 @@ impl<const D: usize> Neighbourhood<'_, D> {
             e += ((r - self.wall[i]) / (2.0 * r)).powi(2);
         }
         e
+    }
+
+    /// Energy of sphere `i` at radius `a` and at radius `b` against every sphere but `i`
+    /// and `skip` (with the current `radii`; `buf` is scratch).
+    fn energies(&self, radii: &[f64], i: usize, skip: usize, a: f64, b: f64, buf: &mut Contacts) -> (f64, f64) {
+        self.contacts(radii, i, skip, a.max(b), buf);
+        (self.energy_of(buf, i, usize::MAX, a), self.energy_of(buf, i, usize::MAX, b))
     }
 }
 
@@ -155,8 +138,13 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
         r_max,
         wall: centers.par_iter().map(|c| field.sdf(c).0).collect(),
     };
-    let start: Vec<f64> =
-        (0..n).into_par_iter().map(|i| hood.energies(radii, i, usize::MAX, radii[i], radii[i]).0).collect();
+    let start: Vec<f64> = (0..n)
+        .into_par_iter()
+        .map_init(Vec::new, |buf, i| {
+            hood.contacts(radii, i, usize::MAX, radii[i], buf);
+            hood.energy_of(buf, i, usize::MAX, radii[i])
+        })
+        .collect();
     let mut compressed: Vec<u32> = (0..n).filter(|&i| start[i] > 0.0).map(|i| i as u32).collect();
     compressed.sort_by(|&a, &b| start[b as usize].total_cmp(&start[a as usize]).then(a.cmp(&b)));
     stats.compressed = compressed.len() as u32;
@@ -164,39 +152,43 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
     let frozen: &[f64] = radii;
     let proposals: Vec<Option<usize>> = compressed
         .par_iter()
-        .map(|&i| {
-            let i = i as usize;
-            let mut own = Rng::from_seed(key);
-            own.set_stream(i as u64);
-            let ri = frozen[i];
-            // i's overlaps at ri (a partner's smaller radius overlaps a subset of them)
-            let around = hood.contacts(frozen, i, ri);
-            let mut best: Option<(f64, usize)> = None;
-            for _ in 0..tries {
-                let j = own.random_range(0..n);
-                let rj = frozen[j];
-                if rj >= ri || j == i {
-                    continue;
+        .map_init(
+            || (Vec::new(), Vec::new()),
+            |(around, buf), &i| {
+                let i = i as usize;
+                let mut own = Rng::from_seed(key);
+                own.set_stream(i as u64);
+                let ri = frozen[i];
+                // i's overlaps at ri (a partner's smaller radius overlaps a subset of them)
+                hood.contacts(frozen, i, usize::MAX, ri, around);
+                let mut best: Option<(f64, usize)> = None;
+                for _ in 0..tries {
+                    let j = own.random_range(0..n);
+                    let rj = frozen[j];
+                    if rj >= ri || j == i {
+                        continue;
+                    }
+                    let ei_old = hood.energy_of(around, i, j, ri);
+                    let ei_new = hood.energy_of(around, i, j, rj);
+                    let (ej_old, ej_new) = hood.energies(frozen, j, i, rj, ri, buf);
+                    let delta = (ei_new + ej_new) - (ei_old + ej_old);
+                    if delta < best.map_or(0.0, |b| b.0) {
+                        best = Some((delta, j));
+                    }
                 }
-                let ei_old = hood.energy_of(&around, i, j, ri);
-                let ei_new = hood.energy_of(&around, i, j, rj);
-                let (ej_old, ej_new) = hood.energies(frozen, j, i, rj, ri);
-                let delta = (ei_new + ej_new) - (ei_old + ej_old);
-                if delta < best.map_or(0.0, |b| b.0) {
-                    best = Some((delta, j));
-                }
-            }
-            best.map(|b| b.1)
-        })
+                best.map(|b| b.1)
+            },
+        )
         .collect();
+    let mut buf = Vec::new();
     for (&i, j) in compressed.iter().zip(proposals) {
         let (i, Some(j)) = (i as usize, j) else { continue };
         let (ri, rj) = (radii[i], radii[j]);
         if rj >= ri {
             continue;
         }
-        let (ei_old, ei_new) = hood.energies(radii, i, j, ri, rj);
-        let (ej_old, ej_new) = hood.energies(radii, j, i, rj, ri);
+        let (ei_old, ei_new) = hood.energies(radii, i, j, ri, rj, &mut buf);
+        let (ej_old, ej_new) = hood.energies(radii, j, i, rj, ri, &mut buf);
         if (ei_new + ej_new) - (ei_old + ej_old) < 0.0 {
             radii.swap(i, j);
             // j took i's larger radius
