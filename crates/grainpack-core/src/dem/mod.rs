@@ -561,12 +561,11 @@ impl WallLists {
                     // a sphere smaller than half the skin could cross the wall unseen
                     // (pieces within the skin of the nearest: one of them stays the nearest while
                     // the sphere moves up to half the skin)
-                    if c || r < half || !field.pieces_within(p, r + half, skin, buf) {
+                    if c || r < half || !field.pieces_within(p, r + half, skin, buf, dist) {
                         return None;
                     }
                     // only spheres whose centre is inside (exactly signed by the pieces when
                     // the wall is within reach); a centre outside keeps the general query
-                    field.piece_distances(p, buf, dist);
                     let inside = match field.nearest_piece_moved(p, buf, dist, 0.0, f64::INFINITY) {
                         Some((sd, _)) => sd > 0.0,
                         None => field.sdf(p).0 > 0.0,

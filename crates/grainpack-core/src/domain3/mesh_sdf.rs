@@ -235,16 +235,20 @@ impl MeshSdf {
 
     /// Every triangle within `reach` of `p` and within `slack` of the nearest one's
     /// distance (exact point-triangle distances over the buckets the ball meets), into
-    /// `out` in index order, each once. (With `slack` = ∞: all triangles within `reach`.)
-    pub fn triangles_within(&self, p: [f64; 3], reach: f64, slack: f64, out: &mut Vec<u32>) {
+    /// `out` in index order, each once, and their distances from `p` into `dist`. (With
+    /// `slack` = ∞: all triangles within `reach`.)
+    pub fn triangles_within(&self, p: [f64; 3], reach: f64, slack: f64, out: &mut Vec<u32>, dist: &mut Vec<f64>) {
         let mut found: Vec<(u32, f64)> = Vec::new();
         self.for_each_within(p, reach, |t, d2, _, _| found.push((t, d2.sqrt())));
         let nearest = found.iter().map(|f| f.1).fold(f64::INFINITY, f64::min);
+        found.retain(|f| f.1 <= nearest + slack);
+        // a triangle is in every bucket its box meets (the same distance each time)
+        found.sort_unstable_by_key(|f| f.0);
+        found.dedup_by_key(|f| f.0);
         out.clear();
-        out.extend(found.iter().filter(|f| f.1 <= nearest + slack).map(|f| f.0));
-        // a triangle is in every bucket its box meets
-        out.sort_unstable();
-        out.dedup();
+        out.extend(found.iter().map(|f| f.0));
+        dist.clear();
+        dist.extend(found.iter().map(|f| f.1));
     }
 
     /// The signed distance and gradient to the nearest of `tris`, signed by the
@@ -300,12 +304,6 @@ impl MeshSdf {
             }
         }
         Some(self.signed_closest(p, best, signed_within))
-    }
-
-    /// The distance from `p` to each of `tris`, into `out` (cleared first).
-    pub fn distances_to(&self, p: [f64; 3], tris: &[u32], out: &mut Vec<f64>) {
-        out.clear();
-        out.extend(tris.iter().map(|&t| self.closest_of(p, t).0.sqrt()));
     }
 
     /// Squared distance, index, closest point and feature of triangle `t` from `p`.
@@ -743,19 +741,16 @@ impl Domain3 for MeshSdf {
     fn exact_within(&self, p: [f64; 3], reach: f64) -> (f64, [f64; 3]) {
         MeshSdf::exact_within(self, p, reach)
     }
-    fn pieces_within(&self, p: [f64; 3], reach: f64, slack: f64, out: &mut Vec<u32>) -> bool {
+    fn pieces_within(&self, p: [f64; 3], reach: f64, slack: f64, out: &mut Vec<u32>, dist: &mut Vec<f64>) -> bool {
         // an open mesh's pseudo-normals do not sign (its nodes use the winding number)
         if !self.wall_lists {
             return false;
         }
-        self.triangles_within(p, reach, slack, out);
+        self.triangles_within(p, reach, slack, out, dist);
         true
     }
     fn nearest_piece(&self, p: [f64; 3], pieces: &[u32], signed_within: f64) -> Option<(f64, [f64; 3])> {
         self.nearest_of(p, pieces, signed_within)
-    }
-    fn piece_distances(&self, p: [f64; 3], pieces: &[u32], out: &mut Vec<f64>) {
-        self.distances_to(p, pieces, out)
     }
     fn nearest_piece_moved(
         &self,

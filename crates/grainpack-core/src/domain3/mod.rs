@@ -65,13 +65,14 @@ pub trait Domain3: Send + Sync {
         self.distance_gradient(p)
     }
     /// The pieces of the boundary (a mesh's triangles) within `reach` of `p` and within
-    /// `slack` of the nearest one's distance, into `out` (cleared first), for
+    /// `slack` of the nearest one's distance, into `out` (cleared first), and their
+    /// distances from `p` into `dist`, for
     /// [`Domain3::nearest_piece`]: from any point within `slack / 2` of `p`, the boundary's
     /// nearest piece is among them wherever it is nearer than `reach - slack / 2`. False
     /// where the domain has no such pieces (exact primitives: their distance is already
     /// cheap) or cannot sign from them (open meshes); callers then use the distance queries
     /// above.
-    fn pieces_within(&self, _p: [f64; 3], _reach: f64, _slack: f64, _out: &mut Vec<u32>) -> bool {
+    fn pieces_within(&self, _p: [f64; 3], _reach: f64, _slack: f64, _out: &mut Vec<u32>, _dist: &mut Vec<f64>) -> bool {
         false
     }
     /// The signed distance and gradient to the nearest of `pieces` (from
@@ -81,13 +82,8 @@ pub trait Domain3: Send + Sync {
     fn nearest_piece(&self, _p: [f64; 3], _pieces: &[u32], _signed_within: f64) -> Option<(f64, [f64; 3])> {
         None
     }
-    /// The distance from `p` to each of `pieces`, into `out` (cleared first), for
-    /// [`Domain3::nearest_piece_moved`].
-    fn piece_distances(&self, _p: [f64; 3], _pieces: &[u32], out: &mut Vec<f64>) {
-        out.clear();
-    }
     /// [`Domain3::nearest_piece`] (the same answer, to the bit) from a point within `moved`
-    /// of the point at which `pieces` were `built` away ([`Domain3::piece_distances`]):
+    /// of the point at which `pieces` were `built` away ([`Domain3::pieces_within`]):
     /// faster where few pieces can have come nearer than the nearest.
     fn nearest_piece_moved(
         &self,

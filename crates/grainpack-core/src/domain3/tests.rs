@@ -142,14 +142,14 @@ fn check_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64) {
     let (lo, hi) = reference.bounds();
     let ext = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
     let mut rng = rng_from_seed(seed);
-    let mut out = Vec::new();
+    let (mut out, mut dists) = (Vec::new(), Vec::new());
     let mut near = 0;
     for _ in 0..samples {
         let p: [f64; 3] =
             std::array::from_fn(|a| lo[a] - 0.1 * (hi[a] - lo[a]) + rng.random::<f64>() * 1.2 * (hi[a] - lo[a]));
         let reach = ext * (0.01 + 0.2 * rng.random::<f64>());
         let slack = if rng.random::<f64>() < 0.5 { f64::INFINITY } else { reach * rng.random::<f64>() };
-        assert!(Domain3::pieces_within(&sdf, p, reach, slack, &mut out));
+        assert!(Domain3::pieces_within(&sdf, p, reach, slack, &mut out, &mut dists));
         let dist = |t: u32| {
             let v = reference.triangles[t as usize].map(|i| reference.vertices[i as usize]);
             norm(sub(p, closest_point_on_triangle(p, v[0], v[1], v[2]).0))
@@ -158,6 +158,10 @@ fn check_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64) {
         let want: Vec<u32> =
             (0..reference.triangles.len() as u32).filter(|&t| dist(t) <= reach && dist(t) <= nearest + slack).collect();
         assert_eq!(out, want, "triangles within {reach} (slack {slack}) of {p:?}");
+        assert_eq!(dists.len(), out.len());
+        for (&t, &d) in out.iter().zip(&dists) {
+            assert!((d - dist(t)).abs() < 1e-12, "distance of triangle {t} from {p:?}: {d} vs {}", dist(t));
+        }
         let exact = brute(&reference, p);
         // (inside points far from the wall are signed without the pseudo-normal)
         let signed_within = if exact > 0.0 { 0.5 * reach * rng.random::<f64>() } else { f64::INFINITY };
@@ -192,8 +196,7 @@ fn check_moved_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64
         let p: [f64; 3] = std::array::from_fn(|a| lo[a] + rng.random::<f64>() * (hi[a] - lo[a]));
         let reach = ext * (0.02 + 0.2 * rng.random::<f64>());
         let slack = reach * rng.random::<f64>();
-        assert!(Domain3::pieces_within(&sdf, p, reach, slack, &mut out));
-        Domain3::piece_distances(&sdf, p, &out, &mut built);
+        assert!(Domain3::pieces_within(&sdf, p, reach, slack, &mut out, &mut built));
         assert_eq!(built.len(), out.len());
         for _ in 0..8 {
             // a move up to the slack, sometimes none (and a point on the list's own spot)
@@ -231,9 +234,9 @@ fn open_meshes_offer_no_pieces() {
     let mut m = cube_mesh(1.0);
     m.triangles.pop();
     let sdf = MeshSdf::build(m, 16, 0.3, false);
-    assert!(!Domain3::pieces_within(&sdf, [0.5, 0.5, 0.1], 0.2, f64::INFINITY, &mut Vec::new()));
+    assert!(!Domain3::pieces_within(&sdf, [0.5, 0.5, 0.1], 0.2, f64::INFINITY, &mut Vec::new(), &mut Vec::new()));
     let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
-    assert!(!b.pieces_within([0.5, 0.5, 0.1], 0.2, f64::INFINITY, &mut Vec::new()));
+    assert!(!b.pieces_within([0.5, 0.5, 0.1], 0.2, f64::INFINITY, &mut Vec::new(), &mut Vec::new()));
 }
 
 #[test]

@@ -31,19 +31,22 @@ pub trait Field<const D: usize>: Sync {
     fn sdf_capped(&self, p: &[f64; D], _cap: f64) -> (f64, [f64; D]) {
         self.sdf(p)
     }
-    /// The boundary's pieces within `reach` of `p` into `out` (see
-    /// [`Domain3::pieces_within`]); false where the container has none.
-    fn pieces_within(&self, _p: &[f64; D], _reach: f64, _slack: f64, _out: &mut Vec<u32>) -> bool {
+    /// The boundary's pieces within `reach` of `p` into `out` and their distances into
+    /// `dist` (see [`Domain3::pieces_within`]); false where the container has none.
+    fn pieces_within(
+        &self,
+        _p: &[f64; D],
+        _reach: f64,
+        _slack: f64,
+        _out: &mut Vec<u32>,
+        _dist: &mut Vec<f64>,
+    ) -> bool {
         false
     }
     /// The signed distance and gradient to the nearest of `pieces` (see
     /// [`Domain3::nearest_piece`]).
     fn nearest_piece(&self, _p: &[f64; D], _pieces: &[u32], _signed_within: f64) -> Option<(f64, [f64; D])> {
         None
-    }
-    /// The distance from `p` to each of `pieces` (see [`Domain3::piece_distances`]).
-    fn piece_distances(&self, _p: &[f64; D], _pieces: &[u32], out: &mut Vec<f64>) {
-        out.clear();
     }
     /// [`Field::nearest_piece`] from near where `pieces` were `built` away (see
     /// [`Domain3::nearest_piece_moved`]).
@@ -79,14 +82,11 @@ impl Field<3> for Field3<'_> {
     fn sdf_capped(&self, p: &[f64; 3], cap: f64) -> (f64, [f64; 3]) {
         self.0.distance_capped(*p, cap)
     }
-    fn pieces_within(&self, p: &[f64; 3], reach: f64, slack: f64, out: &mut Vec<u32>) -> bool {
-        self.0.pieces_within(*p, reach, slack, out)
+    fn pieces_within(&self, p: &[f64; 3], reach: f64, slack: f64, out: &mut Vec<u32>, dist: &mut Vec<f64>) -> bool {
+        self.0.pieces_within(*p, reach, slack, out, dist)
     }
     fn nearest_piece(&self, p: &[f64; 3], pieces: &[u32], signed_within: f64) -> Option<(f64, [f64; 3])> {
         self.0.nearest_piece(*p, pieces, signed_within)
-    }
-    fn piece_distances(&self, p: &[f64; 3], pieces: &[u32], out: &mut Vec<f64>) {
-        self.0.piece_distances(*p, pieces, out)
     }
     fn nearest_piece_moved(
         &self,

@@ -58,23 +58,24 @@ impl<const D: usize> Neighbourhood<'_, D> {
     fn contacts(&self, radii: &[f64], i: usize, skip: usize, r: f64, out: &mut Contacts) {
         out.clear();
         let c = &self.centers[i];
+        let mut offer = |k: usize, ck: &[f64; D]| {
+            let d = norm(&sub(c, ck));
+            if d < r + radii[k] {
+                out.push((k, radii[k], d));
+            }
+        };
+        // the index holds the radii the sweep began with; the grown spheres, the grid
         self.index.for_each_candidate(c, r, |it| {
             let k = it.id as usize;
             if k != i && k != skip && !self.grown[k] {
-                let d = norm(&sub(c, &it.c));
-                if d < r + radii[k] {
-                    out.push((k, radii[k], d));
-                }
+                offer(k, &it.c);
             }
             true
         });
         self.grown_grid.for_each_near(c, r + self.r_max, |k| {
             let k = k as usize;
             if k != i && k != skip {
-                let d = norm(&sub(c, &self.centers[k]));
-                if d < r + radii[k] {
-                    out.push((k, radii[k], d));
-                }
+                offer(k, &self.centers[k]);
             }
             true
         });
