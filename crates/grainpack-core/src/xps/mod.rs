@@ -22,8 +22,8 @@
 //! by more than [`FINAL_OVERLAP_MAX`] loses its smaller sphere (counted in the statistics),
 //! so that the packing handed to a DEM code starts without stored elastic energy.
 //!
-//! Compression by inflation (grainpack's addition, [`XpsParams::inflate`]): with
-//! relaxation, the rounds insert every drawn radius divided by `inflate` and stop at the
+//! Compression by inflation (grainpack's addition, [`XpsParams::inflate`]; off by
+//! default, [`INFLATE_DEFAULT`]): with relaxation, the rounds insert every drawn radius divided by `inflate` and stop at the
 //! first round whose spheres mostly stick (the insert-and-relax protocol jams near solid
 //! fraction 0.6 however long it runs); the relaxation then grows every sphere back to its
 //! drawn radius in stages, and at jamming removes the smaller spheres of the worst pairs a
@@ -123,12 +123,18 @@ pub const REFILL_ROUNDS: u32 = 8;
 /// [`INFLATE_STEP_MAX`]); one that jams goes back to this.
 pub const INFLATE_STEP: f64 = 0.004;
 pub const INFLATE_STEP_MAX: f64 = 0.02;
-/// Default inflation factor (radius): the rounds at the shrunk radii stop near solid
-/// fraction 0.52-0.60, and growing them by `1.08³ ≈ 1.26` passes jamming for most
-/// distributions, so the inflation ends jammed (see [`INFLATE_JAMMED`]): measured on
-/// xps-box-3d, porosity 0.391 against 0.401 without; 1.04 stopped short of jamming (0.417),
-/// 1.12 gained little more (0.392, one commit earlier) for more removals.
-pub const INFLATE_DEFAULT: f64 = 1.08;
+/// Default inflation factor (radius): 1, off, the paper's protocol. Once the rounds
+/// withdraw what does not fit ([`WITHDRAW_ABOVE`]) and the final passes shrink instead of
+/// removing, rounds at the drawn radii pack denser than the inflation, keep the
+/// distribution (the inflation removes mostly small spheres at jamming) and take a third
+/// of the time. Measured with verify.py, seed 1, 1 against 1.08 (1.08 was the default
+/// until 2026-12-19): xps-bunny-A porosity 0.3363 against 0.3382 (199,990 spheres against
+/// 161,103; BHD 4.3e-5 against 1.8e-3; 2,775 s of CPU against 9,353 s), xps-box-3d 0.3815
+/// against 0.3815, xps-armadillo-small 0.390 against 0.391, xps-bunny-2d 0.158 against
+/// 0.159, bunny B and C in BENCHMARKS.md. (When 1.08 was chosen, before those changes,
+/// xps-box-3d gave 0.391 with it against 0.401 without; 1.04 stopped short of jamming,
+/// 0.417.)
+pub const INFLATE_DEFAULT: f64 = 1.0;
 /// Largest inflation factor a scenario may ask for.
 pub const INFLATE_MAX: f64 = 1.5;
 /// An inflation stage whose relaxation leaves a pair overlapping by more than this

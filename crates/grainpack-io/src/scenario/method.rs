@@ -88,8 +88,8 @@ pub struct XpsSpec {
     pub relax: RelaxSpec,
     /// Compression by inflation (grainpack's addition): the rounds insert radii divided
     /// by this factor and the relaxation grows them back once the rounds stall; 1 = the
-    /// paper's protocol (default `grainpack_core::xps::INFLATE_DEFAULT`; used only with
-    /// relaxation).
+    /// paper's protocol (default `grainpack_core::xps::INFLATE_DEFAULT`, 1; used only
+    /// with relaxation).
     pub inflate: f64,
     /// Radius swaps while inflating (grainpack's addition): random smaller partners each
     /// compressed sphere tries (`grainpack_core::xps::swap`); 0 = off (default).
