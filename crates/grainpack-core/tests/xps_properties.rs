@@ -130,6 +130,7 @@ fn params(m: &Method) -> XpsParams {
             stop_overlap: RELAX_STOP_OVERLAP,
             stop_free: true,
             integrator: Integrator::Fire,
+            fire_dt_max: grainpack_core::dem::fire::DT_MAX_REL,
         }),
         inflate: m.inflate,
         swap_tries: 0,

@@ -44,6 +44,7 @@ pub fn xps_params(spec: &XpsSpec) -> XpsParams {
             stop_overlap: RELAX_STOP_OVERLAP,
             stop_free: true,
             integrator: spec.relax.integrator,
+            fire_dt_max: spec.relax.dt_max,
         }),
         inflate: spec.inflate,
         swap_tries: spec.swap_tries,

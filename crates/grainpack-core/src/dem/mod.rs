@@ -85,6 +85,9 @@ pub struct DemParams {
     pub stop_free: bool,
     /// How velocities are damped.
     pub integrator: Integrator,
+    /// FIRE's largest time step, relative to the stable step of the plain integrator
+    /// (default [`fire::DT_MAX_REL`]; at least [`fire::DT_MIN_REL`]).
+    pub fire_dt_max: f64,
 }
 
 /// The damping of the relaxation.
@@ -109,7 +112,8 @@ pub mod fire {
     pub const F_DEC: f64 = 0.5;
     pub const ALPHA_START: f64 = 0.1;
     pub const F_ALPHA: f64 = 0.99;
-    /// Largest time step, relative to the stable step of the plain integrator.
+    /// Largest time step, relative to the stable step of the plain integrator (the
+    /// default of [`super::DemParams::fire_dt_max`]).
     pub const DT_MAX_REL: f64 = 5.0;
     /// Smallest time step, relative to it.
     pub const DT_MIN_REL: f64 = 0.02;
@@ -461,7 +465,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         } else {
             self.fire_positive += 1;
             if self.fire_positive > N_DELAY {
-                self.fire_dt = (self.fire_dt * F_INC).min(DT_MAX_REL * self.dt);
+                self.fire_dt = (self.fire_dt * F_INC).min(self.params.fire_dt_max.max(DT_MIN_REL) * self.dt);
                 self.fire_alpha *= F_ALPHA;
             }
         }

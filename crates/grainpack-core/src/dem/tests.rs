@@ -7,7 +7,16 @@ use crate::progress::NoProgress;
 use crate::xps::field::Field3;
 
 fn params(steps: u32) -> DemParams {
-    DemParams { steps, stiffness: 1.0, damping: 0.2, restitution: 0.5, stop_overlap: 1e-9, stop_free: true, integrator: Integrator::Paper }
+    DemParams {
+        steps,
+        stiffness: 1.0,
+        damping: 0.2,
+        restitution: 0.5,
+        stop_overlap: 1e-9,
+        stop_free: true,
+        integrator: Integrator::Paper,
+        fire_dt_max: fire::DT_MAX_REL,
+    }
 }
 
 /// A cluster of strongly overlapping spheres in a box with room to spare.
@@ -130,6 +139,30 @@ fn fire_resolves_overlaps_and_keeps_spheres_inside() {
     let st = relax.run(&NoProgress);
     assert!(st.max_overlap_end < 1e-9, "overlap left {}", st.max_overlap_end);
     assert!(st.steps < 2000, "FIRE took {} steps", st.steps);
+}
+
+#[test]
+fn fire_step_stays_under_its_ceiling() {
+    // the cap binds: with the default ceiling the step grows past 1.2 stable steps, with a
+    // ceiling of 1.2 never, and both still resolve the overlaps (random spheres at solid
+    // fraction 0.55)
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let fb = Field3(&b);
+    let (x, r) = random_box_packing(0.55, 99);
+    let mut largest = Vec::new();
+    for dt_max in [fire::DT_MAX_REL, 1.2] {
+        let mut relax =
+            Relaxation::new(x.clone(), &r, &fb, DemParams { fire_dt_max: dt_max, ..with(Integrator::Fire, 1) });
+        let mut top = 0.0f64;
+        for _ in 0..2000 {
+            relax.step();
+            top = top.max(relax.fire_dt / relax.dt());
+            assert!(relax.fire_dt <= dt_max * relax.dt() * (1.0 + 1e-12), "step {} over {dt_max}", relax.fire_dt);
+        }
+        assert!(relax.max_overlap() < 1e-6, "overlap left {} with dt_max {dt_max}", relax.max_overlap());
+        largest.push(top);
+    }
+    assert!(largest[0] > 1.2, "the default ceiling never bound: largest step {}", largest[0]);
 }
 
 #[test]

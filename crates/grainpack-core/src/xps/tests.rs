@@ -33,6 +33,7 @@ fn params(relax: bool) -> XpsParams {
             stop_overlap: RELAX_STOP_OVERLAP,
             stop_free: true,
             integrator: crate::dem::Integrator::Fire,
+            fire_dt_max: crate::dem::fire::DT_MAX_REL,
         }),
         inflate: super::INFLATE_DEFAULT,
         swap_tries: 0,

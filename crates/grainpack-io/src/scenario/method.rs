@@ -121,6 +121,9 @@ pub struct RelaxSpec {
     /// `"fire"` (default: FIRE minimisation with the same forces and walls) or `"paper"`
     /// (Eq. 8's sign-based damping at a fixed step).
     pub integrator: Integrator,
+    /// FIRE's largest time step relative to the stable step of the plain integrator
+    /// (default `grainpack_core::dem::fire::DT_MAX_REL`, 5).
+    pub dt_max: f64,
 }
 
 impl Default for XpsSpec {
@@ -133,7 +136,14 @@ impl Default for XpsSpec {
             overlap_tolerance: 0.5,
             oddf: Oddf { min: 0.04, max: 0.2 },
             sdf_resolution: None,
-            relax: RelaxSpec { steps: 1000, stiffness: None, damping: 0.2, restitution: 0.5, integrator: Integrator::Fire },
+            relax: RelaxSpec {
+                steps: 1000,
+                stiffness: None,
+                damping: 0.2,
+                restitution: 0.5,
+                integrator: Integrator::Fire,
+                dt_max: grainpack_core::dem::fire::DT_MAX_REL,
+            },
             inflate: grainpack_core::xps::INFLATE_DEFAULT,
             swap_tries: grainpack_core::xps::swap::SWAP_TRIES,
             contact_tolerance: grainpack_core::tolerance::METRIC_CONTACT_REL,
@@ -323,6 +333,10 @@ fn trigger_value<T>(
     }
 }
 
+/// Largest `relax.dt_max` a scenario may ask for (FIRE restarts whenever the step
+/// overshoots, so a larger one only wastes steps).
+const DT_MAX_LIMIT: f64 = 20.0;
+
 fn positive(s: &mut Section<'_>, p: &mut Problems, key: &'static str) -> Option<f64> {
     let x = s.f64(p, key)?;
     if x <= 0.0 {
@@ -413,6 +427,17 @@ fn parse_xps(s: &mut Section<'_>, p: &mut Problems) -> Option<XpsSpec> {
                 "fire" => x.relax.integrator = Integrator::Fire,
                 "paper" => x.relax.integrator = Integrator::Paper,
                 other => p.push(r.key("integrator"), unknown_name("relaxation integrator", other, &["fire", "paper"])),
+            }
+        }
+        if let Some(v) = r.f64(p, "dt_max") {
+            let (lo, hi) = (grainpack_core::dem::fire::DT_MIN_REL, DT_MAX_LIMIT);
+            if (lo..=hi).contains(&v) {
+                x.relax.dt_max = v;
+            } else {
+                p.push(
+                    r.key("dt_max"),
+                    format!("must lie in [{lo}, {hi}] (FIRE's largest step over the stable step), found {v}"),
+                );
             }
         }
         r.finish(p);

@@ -308,6 +308,12 @@ fn malformed_scenarios_name_file_key_and_problem() {
             "method.relax.integrator",
             "unknown relaxation integrator `verlet` (allowed: fire, paper)",
         ),
+        (
+            m3("relax = { dt_max = 50 }"),
+            none,
+            "method.relax.dt_max",
+            "must lie in [0.02, 20] (FIRE's largest step over the stable step), found 50",
+        ),
         (m3("inflate = 0.9"), none, "method.inflate", "must lie in [1, 1.5] (a radius factor; 1 = off), found 0.9"),
         (m3("swap_tries = 5000"), none, "method.swap_tries", "must be an integer between 0 and 1024, found 5000"),
         (m3("variant = \"AFMesh\""), none, "method.variant", "belongs to algorithm = \"advancing-front\""),
