@@ -113,8 +113,14 @@ pub mod fire {
     pub const ALPHA_START: f64 = 0.1;
     pub const F_ALPHA: f64 = 0.99;
     /// Largest time step, relative to the stable step of the plain integrator (the
-    /// default of [`super::DemParams::fire_dt_max`]).
-    pub const DT_MAX_REL: f64 = 5.0;
+    /// default of [`super::DemParams::fire_dt_max`]). Measured against 5 (the default
+    /// until 2026-12-18), seed 1, one thread, porosity by verify.py: xps-bunny-A 0.3339
+    /// against 0.3363 (30,420 relaxation steps against 38,630), the bunny with
+    /// distribution A times 2 0.3450 against 0.3472 (23,300 steps against 29,110, but
+    /// user time 459 s against 420 s, run one after the other), xps-box-3d 0.3774 against
+    /// 0.3815, xps-armadillo-small 0.3888 against 0.3902, xps-bunny-2d 0.1548 against
+    /// 0.1577; 1.5 and 10 packed less densely than 2.5 (BENCHMARKS.md).
+    pub const DT_MAX_REL: f64 = 2.5;
     /// Smallest time step, relative to it.
     pub const DT_MIN_REL: f64 = 0.02;
 }

@@ -122,7 +122,7 @@ pub struct RelaxSpec {
     /// (Eq. 8's sign-based damping at a fixed step).
     pub integrator: Integrator,
     /// FIRE's largest time step relative to the stable step of the plain integrator
-    /// (default `grainpack_core::dem::fire::DT_MAX_REL`, 5).
+    /// (default `grainpack_core::dem::fire::DT_MAX_REL`, 2.5).
     pub dt_max: f64,
 }
 
