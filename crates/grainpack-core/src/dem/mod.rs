@@ -36,8 +36,14 @@ use serde::Serialize;
 
 /// Fraction of the critical time step `sqrt(m/k)` used.
 pub const DT_FACTOR: f64 = 0.2;
-/// Verlet skin relative to the smallest radius.
-pub const SKIN_REL: f64 = 0.3;
+/// Verlet skin relative to the smallest radius. A rebuild (neighbour lists, which spheres
+/// are clear of the wall, the wall lists) costs about six steps; 0.6 halves the rebuilds
+/// against 0.3 (the value until 2026-12-18). Measured at dt_max 2.5, seed 1, one thread:
+/// xps-bunny-A porosity 0.3335 against 0.3339 by verify.py, user time 2,268 s against
+/// 3,272 s (the latter with another packing beside it for the whole run); the bunny with
+/// distribution A times 2 (one run after the other) 293.8 s against 363.2 s, porosity
+/// 0.3458 against 0.3450; xps-box-3d the same packing to the bit.
+pub const SKIN_REL: f64 = 0.6;
 /// Within this multiple of the smallest radius of the wall (by the fast field), the
 /// boundary correction asks the container for its exact distance.
 pub const WALL_MARGIN_REL: f64 = 1.0;
