@@ -15,7 +15,7 @@
 //!
 //! The time step is derived from that period: `Δt = DT_FACTOR sqrt(m_i / k_i) =
 //! DT_FACTOR r_min / sqrt(Y)`. Forces are gathered per particle over a Verlet
-//! neighbour list (rebuilt when a particle has moved half the skin), in parallel with
+//! neighbour list (rebuilt when the two largest moves since add up to the skin), in parallel with
 //! rayon; each particle sums its own contacts in a fixed order, so the result does not
 //! depend on the number of threads. A relaxation stops early once the largest relative
 //! overlap is below `stop_overlap`. With `stop_free`, a particle that touches nothing has
@@ -37,7 +37,8 @@ use serde::Serialize;
 /// Fraction of the critical time step `sqrt(m/k)` used.
 pub const DT_FACTOR: f64 = 0.2;
 /// Verlet skin relative to the smallest radius. A rebuild (neighbour lists, which spheres
-/// are clear of the wall, the wall lists) costs about six steps; 0.6 halves the rebuilds
+/// are clear of the wall, the wall lists) cost about six steps before the rebuilds of
+/// 2026-12-19 (clearance bounds, triangles in Z-order, BENCHMARKS.md); 0.6 halves the rebuilds
 /// against 0.3 (the value until 2026-12-18). Measured at dt_max 2.5, seed 1, one thread:
 /// xps-bunny-A porosity 0.3335 against 0.3339 by verify.py, user time 2,268 s against
 /// 3,272 s (the latter with another packing beside it for the whole run); the bunny with
@@ -166,6 +167,10 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     /// Per particle: farther from the wall than it can move before the next neighbour
     /// list (so its wall test is skipped until then).
     wall_clear: Vec<bool>,
+    /// Per particle: a lower bound on its clearance (distance to the wall less its radius)
+    /// where it was last measured, `clear_at` (see [`Relaxation::refresh_walls`]).
+    clearance: Vec<f64>,
+    clear_at: Vec<[f64; D]>,
     /// The wall lists (a Verlet list against the boundary's pieces, meshes only).
     walls: WallLists,
     /// FIRE state: time step, mixing factor, steps since the power was last negative.
@@ -190,11 +195,11 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         let list = NeighborList::build(&x, radii, skin);
         let n = x.len();
         let wall_margin = WALL_MARGIN_REL * r_ref;
-        let wall_clear = Self::clear_of_walls(field, &x, radii, skin, wall_margin);
-        let walls = WallLists::build(field, &x, radii, skin, &wall_clear);
-        Relaxation {
-            wall_clear,
-            walls,
+        let mut r = Relaxation {
+            wall_clear: vec![false; n],
+            clearance: vec![f64::NEG_INFINITY; n],
+            clear_at: x.clone(),
+            walls: WallLists::default(),
             fire_dt: dt,
             fire_alpha: fire::ALPHA_START,
             fire_positive: 0,
@@ -213,13 +218,40 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             rebuilds: 1,
             wall_margin,
             exact_walls: true,
-        }
+        };
+        r.refresh_walls();
+        r
     }
 
-    /// Which particles cannot reach the wall while they stay within half the skin of `x`
-    /// (the distance field is 1-Lipschitz; `margin` covers its approximation error).
-    fn clear_of_walls(field: &F, x: &[[f64; D]], radii: &[f64], skin: f64, margin: f64) -> Vec<bool> {
-        x.par_iter().zip(radii).map(|(p, &r)| field.sdf(p).0 - r > 0.5 * skin + margin).collect()
+    /// Which particles cannot reach the wall while they stay within half the skin of where
+    /// they are (`wall_clear`), and their wall lists. The distance field is 1-Lipschitz and
+    /// `wall_margin` covers its approximation error, so a particle measured at `clear_at`
+    /// with clearance `c` (less the margin) keeps at least `c - m` after moving `m`: only
+    /// those that bound no longer clears are measured again. (Measuring every particle at
+    /// every neighbour list, most of them deep inside, was a fifth of a bunny's relaxation.)
+    fn refresh_walls(&mut self) {
+        let half = 0.5 * self.skin;
+        let (field, margin) = (self.field, self.wall_margin);
+        // the clear marks, and for the wall lists a lower bound on each particle's signed
+        // distance (a centre surely inside needs no field query to be signed)
+        let depth: Vec<f64> = self
+            .x
+            .par_iter()
+            .zip(self.radii)
+            .zip(self.clear_at.par_iter_mut())
+            .zip(self.clearance.par_iter_mut())
+            .zip(self.wall_clear.par_iter_mut())
+            .map(|((((p, &r), at), c), clear)| {
+                if *c - norm(&sub(p, at)) <= half {
+                    *c = field.sdf(p).0 - r - margin;
+                    *at = *p;
+                }
+                let kept = *c - norm(&sub(p, at));
+                *clear = kept > half;
+                kept + r
+            })
+            .collect();
+        self.walls = WallLists::build(self.field, &self.x, self.radii, self.skin, &self.wall_clear, &depth);
     }
 
     /// Time step.
@@ -408,10 +440,9 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             }
         };
         let (mut xs, mut vs) = (std::mem::take(&mut self.x), std::mem::take(&mut self.v));
-        let half = 0.5 * self.skin;
         let this = &*self;
-        // advance, walls (Eq. 9), and whether the Verlet list is still valid
-        let moved = xs
+        // advance, walls (Eq. 9), and the two largest moves since the Verlet list
+        let (m1, m2) = xs
             .par_iter_mut()
             .zip(vs.par_iter_mut())
             .enumerate()
@@ -419,15 +450,19 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                 let (mut xn, mut vn) = this.advance(kick, i, x, v);
                 this.wall(i, &mut xn, &mut vn);
                 (*x, *v) = (xn, vn);
-                norm(&sub(&xn, &this.x_at_build[i])) > half
+                (norm(&sub(&xn, &this.x_at_build[i])), 0.0)
             })
-            .reduce(|| false, |a, b| a || b);
+            .reduce(|| (0.0, 0.0), top_two);
         (self.x, self.v) = (xs, vs);
+        // a pair the list lacks was a skin beyond contact and has closed by at most the sum
+        // of its two moves (rather than twice the largest move: the fastest sphere alone,
+        // often one just inserted, no longer forces a rebuild for all; those past half the
+        // skin leave the wall shortcuts, which assume it, for the general query)
+        let moved = m1 + m2 > self.skin;
         if moved {
             self.list = NeighborList::build(&self.x, self.radii, self.skin);
             self.x_at_build.clone_from(&self.x);
-            self.wall_clear = Self::clear_of_walls(self.field, &self.x, self.radii, self.skin, self.wall_margin);
-            self.walls = WallLists::build(self.field, &self.x, self.radii, self.skin, &self.wall_clear);
+            self.refresh_walls();
             self.rebuilds += 1;
         }
     }
@@ -541,6 +576,16 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     }
 }
 
+/// The two largest of two pairs `(largest, second)`.
+#[inline]
+fn top_two(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    if a.0 >= b.0 {
+        (a.0, a.1.max(b.0))
+    } else {
+        (b.0, b.1.max(a.0))
+    }
+}
+
 /// Per particle near a mesh wall, the wall's triangles within its radius plus half the
 /// skin of where it was at the last neighbour list, and within the skin of the nearest
 /// one's distance: until it moves farther than half the skin, every triangle that can be
@@ -565,15 +610,25 @@ struct WallLists {
 }
 
 impl WallLists {
-    fn build<const D: usize, F: Field<D>>(field: &F, x: &[[f64; D]], radii: &[f64], skin: f64, clear: &[bool]) -> Self {
+    /// The lists of the particles at `x` that are not `clear`; `depth` is a lower bound on
+    /// each one's signed distance (-∞ where unknown).
+    fn build<const D: usize, F: Field<D>>(
+        field: &F,
+        x: &[[f64; D]],
+        radii: &[f64],
+        skin: f64,
+        clear: &[bool],
+        depth: &[f64],
+    ) -> Self {
         let half = 0.5 * skin;
         let rows: Vec<Option<(Vec<u32>, Vec<f64>)>> = x
             .par_iter()
             .zip(radii)
             .zip(clear)
+            .zip(depth)
             .map_init(
                 || (Vec::new(), Vec::new()),
-                |(buf, dist), ((p, &r), &c)| {
+                |(buf, dist), (((p, &r), &c), &depth)| {
                     // a sphere smaller than half the skin could cross the wall unseen
                     // (pieces within the skin of the nearest: one of them stays the nearest while
                     // the sphere moves up to half the skin)
@@ -584,7 +639,7 @@ impl WallLists {
                     // the wall is within reach); a centre outside keeps the general query
                     let inside = match field.nearest_piece_moved(p, buf, dist, 0.0, f64::INFINITY) {
                         Some((sd, _)) => sd > 0.0,
-                        None => field.sdf(p).0 > 0.0,
+                        None => depth > 0.0 || field.sdf(p).0 > 0.0,
                     };
                     inside.then(|| (buf.clone(), dist.clone()))
                 },

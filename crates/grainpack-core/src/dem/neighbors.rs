@@ -2,8 +2,11 @@
 //! with `|x_i - x_j| < r_i + r_j + skin`, sorted, found through the multi-level sphere grid.
 
 use crate::xps::sphere_index::SphereIndex;
-use crate::xps::vector::{norm, sub};
+use crate::xps::vector::{dot, norm, sub};
 use rayon::prelude::*;
+
+/// Particles per task of a build (fixed: the list does not depend on the thread count).
+const BUILD_CHUNK: usize = 256;
 
 /// Neighbours per particle (symmetric: `j` lists `i` when `i` lists `j`).
 pub struct NeighborList {
@@ -18,29 +21,40 @@ impl NeighborList {
             return NeighborList { start: vec![0], ids: Vec::new() };
         }
         let index = SphereIndex::<D>::around(x, radii);
-        let rows: Vec<Vec<u32>> = (0..x.len())
+        // rows gathered per fixed chunk into one buffer each (a list is rebuilt every few
+        // dozen steps; allocator calls, one per particle before, were about 4% of a bunny's
+        // relaxation)
+        let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..x.len().div_ceil(BUILD_CHUNK))
             .into_par_iter()
-            .map(|i| {
-                let mut v = Vec::new();
-                index.for_each_candidate(&x[i], radii[i] + skin, |it| {
-                    if it.id as usize != i {
-                        let d = norm(&sub(&x[i], &it.c));
-                        if d < radii[i] + it.r + skin {
-                            v.push(it.id);
+            .map(|c| {
+                let rows = c * BUILD_CHUNK..((c + 1) * BUILD_CHUNK).min(x.len());
+                let mut len = Vec::with_capacity(rows.len());
+                let mut ids = Vec::new();
+                for i in rows {
+                    let from = ids.len();
+                    index.for_each_candidate(&x[i], radii[i] + skin, |it| {
+                        let s = radii[i] + it.r + skin;
+                        let v = sub(&x[i], &it.c);
+                        // (squared: a square root per candidate was a quarter of the search)
+                        if it.id as usize != i && dot(&v, &v) < s * s {
+                            ids.push(it.id);
                         }
-                    }
-                    true
-                });
-                v.sort_unstable();
-                v
+                        true
+                    });
+                    ids[from..].sort_unstable();
+                    len.push((ids.len() - from) as u32);
+                }
+                (len, ids)
             })
             .collect();
         let mut start = Vec::with_capacity(x.len() + 1);
         start.push(0u32);
-        let mut ids = Vec::with_capacity(rows.iter().map(Vec::len).sum());
-        for r in rows {
-            ids.extend_from_slice(&r);
-            start.push(ids.len() as u32);
+        let mut ids = Vec::with_capacity(chunks.iter().map(|c| c.1.len()).sum());
+        for (len, part) in chunks {
+            for l in len {
+                start.push(start[start.len() - 1] + l);
+            }
+            ids.extend_from_slice(&part);
         }
         NeighborList { start, ids }
     }

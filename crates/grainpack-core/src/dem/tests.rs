@@ -204,15 +204,19 @@ fn relaxation_does_not_depend_on_the_thread_count() {
     }
 }
 
+/// The unit cube as a mesh field and as the exact box.
+fn unit_cube_mesh_and_box() -> (MeshSdf, Box3) {
+    let mut m = crate::domain3::tests::cube_mesh(1.0);
+    m.check_and_repair(false).unwrap();
+    (MeshSdf::build(m, 32, 0.3, true), Box3::new([0.0; 3], [1.0; 3]).unwrap())
+}
+
 /// A cube mesh (its field and wall lists) and the analytic box it bounds give the same
 /// relaxation: the wall lists are exact where a sphere touches the wall. The spheres are
 /// crowded into the cube so that many press on its faces, edges and corners.
 #[test]
 fn wall_lists_of_a_mesh_match_the_exact_box() {
-    let mut m = crate::domain3::tests::cube_mesh(1.0);
-    m.check_and_repair(false).unwrap();
-    let mesh = MeshSdf::build(m, 32, 0.3, true);
-    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let (mesh, b) = unit_cube_mesh_and_box();
     let (fm, fb) = (Field3(&mesh), Field3(&b));
     let (x, r) = random_box_packing(0.62, 5);
     let mut rm = Relaxation::new(x.clone(), &r, &fm, params(400));
@@ -229,4 +233,86 @@ fn wall_lists_of_a_mesh_match_the_exact_box() {
     // (rounding differs between the closest points and the box's planes, and grows a little
     // over the steps: 4e-9 here)
     assert!(worst < 1e-7, "mesh and box relaxations differ by {worst}");
+}
+
+#[test]
+fn top_two_is_the_two_largest_in_any_order() {
+    let mut s = 99u64;
+    let mut next = || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for n in 1..40 {
+        let v: Vec<f64> = (0..n).map(|_| (next() * 8.0).floor()).collect();
+        let mut sorted = v.clone();
+        sorted.sort_by(|a, b| b.total_cmp(a));
+        let want = (sorted[0], sorted.get(1).copied().unwrap_or(0.0));
+        let forward = v.iter().fold((0.0, 0.0), |acc, &x| top_two(acc, (x, 0.0)));
+        let backward = v.iter().rev().fold((0.0, 0.0), |acc, &x| top_two((x, 0.0), acc));
+        // a tree of pairs, as a parallel reduction splits it
+        let mut level: Vec<(f64, f64)> = v.iter().map(|&x| (x, 0.0)).collect();
+        while level.len() > 1 {
+            level = level.chunks(2).map(|c| if c.len() == 2 { top_two(c[0], c[1]) } else { c[0] }).collect();
+        }
+        assert_eq!(forward, want, "{v:?}");
+        assert_eq!(backward, want, "{v:?}");
+        assert_eq!(level[0], want, "{v:?}");
+    }
+}
+
+/// The Verlet list holds every touching pair at every step, rebuilt only when the two
+/// largest moves together exceed the skin.
+#[test]
+fn verlet_list_holds_every_contact() {
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let f = Field3(&b);
+    let (x, r) = random_box_packing(0.55, 11);
+    for integ in [Integrator::Fire, Integrator::Paper] {
+        let mut relax = Relaxation::new(x.clone(), &r, &f, with(integ, 200));
+        for _ in 0..200 {
+            relax.step();
+            for i in 0..r.len() {
+                for j in 0..r.len() {
+                    if i != j && norm(&sub(&relax.x[i], &relax.x[j])) < r[i] + r[j] {
+                        assert!(relax.list.neighbors(i).contains(&(j as u32)), "{integ:?}: contact {i}-{j} missing");
+                    }
+                }
+            }
+        }
+        assert!(relax.rebuilds > 1, "{integ:?}: the list was never rebuilt");
+    }
+}
+
+/// A sphere marked clear of the wall is farther from it (exactly) than its radius plus
+/// half the skin, at every neighbour list, though most are not measured again.
+#[test]
+fn clear_marks_are_conservative() {
+    let (mesh, b) = unit_cube_mesh_and_box();
+    let f = Field3(&mesh);
+    let (x, r) = random_box_packing(0.6, 3);
+    let mut relax = Relaxation::new(x, &r, &f, with(Integrator::Fire, 300));
+    let (mut builds, mut kept) = (0, 0);
+    let mut seen = relax.rebuilds;
+    let check = |relax: &Relaxation<3, Field3>| {
+        let mut kept = 0;
+        for i in 0..r.len() {
+            if relax.wall_clear[i] {
+                let d = b.signed_distance(relax.x_at_build[i]);
+                assert!(d - r[i] > 0.5 * relax.skin, "sphere {i} marked clear at {d} from the wall (radius {})", r[i]);
+            }
+            kept += (relax.clear_at[i] != relax.x_at_build[i]) as usize;
+        }
+        kept
+    };
+    check(&relax);
+    for _ in 0..300 {
+        relax.step();
+        if relax.rebuilds != seen {
+            seen = relax.rebuilds;
+            builds += 1;
+            kept += check(&relax);
+        }
+    }
+    assert!(builds > 3, "only {builds} rebuilds");
+    assert!(kept > 0, "every sphere was measured again at every rebuild");
 }

@@ -89,6 +89,8 @@ impl MeshSdf {
     /// closest triangles are kept exactly (clamped to 2-8 cells). `closed` selects the sign
     /// test (parity for closed meshes, winding number otherwise).
     pub fn build(mesh: TriMesh, cells: usize, band: f64, closed: bool) -> MeshSdf {
+        let volume = mesh.signed_volume().abs();
+        let mesh = z_ordered(mesh);
         let (lo, hi) = mesh.bounds();
         let ext = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
         let h = ext / cells.max(4) as f64;
@@ -102,7 +104,7 @@ impl MeshSdf {
         }
         let (face_n, edge_n, vert_n) = pseudo_normals(&mesh);
         let mut f = MeshSdf {
-            volume: mesh.signed_volume().abs(),
+            volume,
             bounds: (lo, hi),
             corners: mesh.triangles.iter().map(|t| t.map(|i| mesh.vertices[i as usize])).collect(),
             balls: mesh
@@ -558,6 +560,30 @@ impl MeshSdf {
             -1.0
         }
     }
+}
+
+/// `mesh` with its triangles in Z-order of their centroids (ties in their order). The
+/// relaxation's wall queries measure the few triangles near each sphere at every step, the
+/// spheres in Z-order: in a scan's strip order, loading those triangles' corners was most
+/// of the time of the search.
+fn z_ordered(mut mesh: TriMesh) -> TriMesh {
+    let (lo, hi) = mesh.bounds();
+    let ext = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    // 21 bits a coordinate (the most a 64-bit key holds in 3D)
+    let q = ((1u64 << 21) - 1) as f64 / ext;
+    let mut keyed: Vec<(u64, [u32; 3])> = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let v = t.map(|i| mesh.vertices[i as usize]);
+            let c: [u64; 3] =
+                std::array::from_fn(|a| (((v[0][a] + v[1][a] + v[2][a]) / 3.0 - lo[a]) * q).max(0.0) as u64);
+            (crate::geometry::morton(c), *t)
+        })
+        .collect();
+    keyed.sort_by_key(|k| k.0);
+    mesh.triangles = keyed.into_iter().map(|k| k.1).collect();
+    mesh
 }
 
 /// `x` where the line `{y, z}` along x crosses triangle `(a, b, c)`, if it does.

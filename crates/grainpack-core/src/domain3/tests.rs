@@ -137,8 +137,9 @@ fn torus_field_matches_brute_force() {
 /// that points from the closest point.
 fn check_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64) {
     mesh.check_and_repair(false).expect("test mesh is closed");
-    let reference = mesh.clone();
     let sdf = MeshSdf::build(mesh, cells, 0.2, true);
+    // (the field's triangles, in its own order)
+    let reference = sdf.mesh().clone();
     let (lo, hi) = reference.bounds();
     let ext = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
     let mut rng = rng_from_seed(seed);
@@ -313,6 +314,42 @@ fn welding_merges_duplicate_vertices() {
     assert_eq!(m.vertices.len(), 8);
     assert_eq!(welded, 36 - 8);
     assert!(m.check_and_repair(false).unwrap().closed);
+}
+
+/// The field keeps the mesh's triangles (the same ones, orientation included) in Z-order
+/// of their centroids, and its volume.
+#[test]
+fn field_orders_triangles_along_a_z_curve() {
+    let mut m = torus(1.0, 0.3, 24, 12);
+    m.check_and_repair(false).unwrap();
+    let sdf = MeshSdf::build(m.clone(), 24, 0.2, true);
+    let got = sdf.mesh();
+    assert_eq!(got.vertices, m.vertices);
+    let canon = |t: &[u32; 3]| {
+        let k = (0..3).min_by_key(|&k| t[k]).unwrap();
+        [t[k], t[(k + 1) % 3], t[(k + 2) % 3]]
+    };
+    let mut a: Vec<[u32; 3]> = m.triangles.iter().map(canon).collect();
+    let mut b: Vec<[u32; 3]> = got.triangles.iter().map(canon).collect();
+    assert_ne!(got.triangles, m.triangles, "the torus's ring order is not a Z-order");
+    a.sort();
+    b.sort();
+    assert_eq!(a, b);
+    assert_eq!(sdf.volume(), m.signed_volume().abs());
+    // the centroids' Z-order keys (over the mesh's box, 21 bits an axis) never decrease
+    let (lo, hi) = got.bounds();
+    let q = ((1u64 << 21) - 1) as f64 / (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
+    let keys: Vec<u64> = got
+        .triangles
+        .iter()
+        .map(|t| {
+            let v = t.map(|i| got.vertices[i as usize]);
+            crate::geometry::morton::<3>(
+                std::array::from_fn(|a| ((v[0][a] + v[1][a] + v[2][a]) / 3.0 - lo[a]) * q).map(|c| c.max(0.0) as u64),
+            )
+        })
+        .collect();
+    assert!(keys.windows(2).all(|w| w[0] <= w[1]));
 }
 
 #[test]

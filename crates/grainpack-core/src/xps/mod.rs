@@ -259,6 +259,9 @@ pub struct XpsStats {
     /// Spheres each round's relaxation left stuck and withdrew ([`WITHDRAW_ABOVE`]).
     pub withdrawn_per_round: Vec<u32>,
     pub relax_steps: u64,
+    /// Neighbour-list rebuilds over every relaxation (each relaxation's first build
+    /// included): with `relax_steps`, how often the spheres moved the Verlet skin apart.
+    pub relax_rebuilds: u64,
     pub relax_steps_per_round: Vec<u32>,
     /// `ξ` in force after each round.
     pub overlap_tolerance_per_round: Vec<f64>,
@@ -358,19 +361,6 @@ fn cell_origin<const D: usize>(lo: &[f64; D], n: &[usize; D], cell: f64, id: usi
     })
 }
 
-/// Morton (Z-order) key of grid cell `c`: the bits of its coordinates interleaved, so that
-/// spheres sorted by it lie near their neighbours in memory.
-fn morton<const D: usize>(c: [u64; D]) -> u64 {
-    let bits = 64 / D as u32;
-    let mut key = 0u64;
-    for b in 0..bits {
-        for (a, &v) in c.iter().enumerate() {
-            key |= ((v >> b) & 1) << (b as usize * D + a);
-        }
-    }
-    key
-}
-
 /// The state of one packing: the container, the prototype grid and the spheres so far.
 struct Run<'a, const D: usize, F: Field<D>> {
     field: &'a F,
@@ -438,7 +428,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             .zip(&self.radii)
             .map(|(c, &r)| {
                 let k: [u64; D] = std::array::from_fn(|a| ((c[a] - lo[a]) / cell).max(0.0) as u64);
-                (morton(k), *c, r)
+                (crate::geometry::morton(k), *c, r)
             })
             .collect();
         keyed.sort_by_key(|e| e.0);
@@ -540,6 +530,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
         // a jam below means the growth
         let st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
         self.stats.relax_steps += st.steps as u64;
+        self.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
         if st.max_overlap_end > lim.jammed && !progress.cancelled() {
             self.stats.inflate_removed += self.drop_worst(lim.jammed, 1.0);
         }
@@ -565,6 +556,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             }
             let mut st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
             self.stats.relax_steps += st.steps as u64;
+            self.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
             self.stats.inflate_stages += 1;
             let mut stage_steps = st.steps;
             let jammed = st.max_overlap_end > lim.jammed;
@@ -575,6 +567,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
                 self.stats.inflate_removed += self.drop_worst(lim.jammed, lim.remove_share);
                 st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
                 self.stats.relax_steps += st.steps as u64;
+                self.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
                 stage_steps += st.steps;
             }
             held = st.max_overlap_end > lim.hold;
@@ -743,6 +736,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                     let mut steps = 0;
                     let mut st = relax_all(&mut run.centers, &run.radii, field, &round_dem, progress);
                     steps += st.steps;
+                    run.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
                     for _ in 0..WITHDRAW_PASSES {
                         if st.max_overlap_end <= WITHDRAW_ABOVE || progress.cancelled() {
                             break;
@@ -761,6 +755,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                         }
                         st = relax_all(&mut run.centers, &run.radii, field, &round_dem, progress);
                         steps += st.steps;
+                        run.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
                     }
                     run.stats.relax_steps += steps as u64;
                     run.stats.relax_steps_per_round.push(steps);
@@ -838,6 +833,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                 let st =
                     relax_with(&mut run.centers, &run.radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, false);
                 run.stats.relax_steps += st.steps as u64;
+                run.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
                 run.stats.energy_start_last = st.energy_start;
                 run.stats.energy_end_last = st.energy_end;
                 if st.max_overlap_end <= FINAL_OVERLAP_MAX || pass + 1 == FINAL_PASSES || progress.cancelled() {
@@ -862,6 +858,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                 let st =
                     relax_with(&mut run.centers, &run.radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, false);
                 run.stats.relax_steps += st.steps as u64;
+                run.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
             }
             // what the shrinks and the unload freed and nobody took, the spheres take back
             if !progress.cancelled() {
