@@ -242,11 +242,12 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             .zip(self.clearance.par_iter_mut())
             .zip(self.wall_clear.par_iter_mut())
             .map(|((((p, &r), at), c), clear)| {
-                if *c - norm(&sub(p, at)) <= half {
+                let mut kept = *c - norm(&sub(p, at));
+                if kept <= half {
                     *c = field.sdf(p).0 - r - margin;
                     *at = *p;
+                    kept = *c;
                 }
-                let kept = *c - norm(&sub(p, at));
                 *clear = kept > half;
                 kept + r
             })

@@ -311,6 +311,14 @@ pub struct XpsStats {
     pub energy_end_last: f64,
 }
 
+impl XpsStats {
+    /// Count one relaxation's steps and neighbour-list rebuilds.
+    fn count_relaxation(&mut self, st: &crate::dem::RelaxStats) {
+        self.relax_steps += st.steps as u64;
+        self.relax_rebuilds += st.neighbor_rebuilds as u64;
+    }
+}
+
 /// A packing.
 #[derive(Debug, Clone)]
 pub struct XpsPacking<const D: usize> {
@@ -529,8 +537,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
         // the rounds may end with stuck pairs (up to WITHDRAW_ABOVE): they go first, so that
         // a jam below means the growth
         let st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
-        self.stats.relax_steps += st.steps as u64;
-        self.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
+        self.stats.count_relaxation(&st);
         if st.max_overlap_end > lim.jammed && !progress.cancelled() {
             self.stats.inflate_removed += self.drop_worst(lim.jammed, 1.0);
         }
@@ -555,8 +562,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
                 self.swap();
             }
             let mut st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
-            self.stats.relax_steps += st.steps as u64;
-            self.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
+            self.stats.count_relaxation(&st);
             self.stats.inflate_stages += 1;
             let mut stage_steps = st.steps;
             let jammed = st.max_overlap_end > lim.jammed;
@@ -566,8 +572,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
                 }
                 self.stats.inflate_removed += self.drop_worst(lim.jammed, lim.remove_share);
                 st = relax_with(&mut self.centers, &self.radii, self.field, &stage_dem, progress, 0, true);
-                self.stats.relax_steps += st.steps as u64;
-                self.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
+                self.stats.count_relaxation(&st);
                 stage_steps += st.steps;
             }
             held = st.max_overlap_end > lim.hold;
@@ -736,7 +741,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                     let mut steps = 0;
                     let mut st = relax_all(&mut run.centers, &run.radii, field, &round_dem, progress);
                     steps += st.steps;
-                    run.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
+                    run.stats.count_relaxation(&st);
                     for _ in 0..WITHDRAW_PASSES {
                         if st.max_overlap_end <= WITHDRAW_ABOVE || progress.cancelled() {
                             break;
@@ -755,9 +760,8 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                         }
                         st = relax_all(&mut run.centers, &run.radii, field, &round_dem, progress);
                         steps += st.steps;
-                        run.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
+                        run.stats.count_relaxation(&st);
                     }
-                    run.stats.relax_steps += steps as u64;
                     run.stats.relax_steps_per_round.push(steps);
                     if progress.cancelled() {
                         // (the first round has nothing to go back to: the clean-up prunes it)
@@ -832,8 +836,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
             for pass in 0..FINAL_PASSES {
                 let st =
                     relax_with(&mut run.centers, &run.radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, false);
-                run.stats.relax_steps += st.steps as u64;
-                run.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
+                run.stats.count_relaxation(&st);
                 run.stats.energy_start_last = st.energy_start;
                 run.stats.energy_end_last = st.energy_end;
                 if st.max_overlap_end <= FINAL_OVERLAP_MAX || pass + 1 == FINAL_PASSES || progress.cancelled() {
@@ -857,8 +860,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                 run.radii.iter_mut().for_each(|r| *r = (*r * (1.0 - u)).max(floor.min(*r)));
                 let st =
                     relax_with(&mut run.centers, &run.radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, false);
-                run.stats.relax_steps += st.steps as u64;
-                run.stats.relax_rebuilds += st.neighbor_rebuilds as u64;
+                run.stats.count_relaxation(&st);
             }
             // what the shrinks and the unload freed and nobody took, the spheres take back
             if !progress.cancelled() {
