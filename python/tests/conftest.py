@@ -2,8 +2,21 @@
 
 from __future__ import annotations
 
+import signal
+
 import numpy as np
 import pytest
+
+
+def pytest_configure(config):
+    """Give Python its Ctrl-C back when the suite was started with SIGINT ignored.
+
+    A shell starts background jobs (``cmd &``, ``setsid``) with SIGINT ignored, and Python
+    then installs no ``KeyboardInterrupt`` handler: the Ctrl-C tests, which send SIGINT to
+    their own process, would see nothing arrive.
+    """
+    if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 def box_scenario(width=10.0, height=10.0, rmin=0.2, rmax=0.4, seed=1, variant=None):

@@ -131,9 +131,11 @@ fn params(m: &Method) -> XpsParams {
             stop_free: true,
             integrator: Integrator::Fire,
             fire_dt_max: grainpack_core::dem::fire::DT_MAX_REL,
+            stall_steps: grainpack_core::dem::STALL_STEPS,
         }),
         inflate: m.inflate,
         swap_tries: 0,
+        local_reach: 0.0,
     }
 }
 

@@ -45,9 +45,11 @@ pub fn xps_params(spec: &XpsSpec) -> XpsParams {
             stop_free: true,
             integrator: spec.relax.integrator,
             fire_dt_max: spec.relax.dt_max,
+            stall_steps: spec.relax.stall_steps,
         }),
         inflate: spec.inflate,
         swap_tries: spec.swap_tries,
+        local_reach: spec.relax.local_reach,
     }
 }
 

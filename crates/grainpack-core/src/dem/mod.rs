@@ -61,7 +61,13 @@ pub const CHECK_EVERY: u32 = 10;
 pub const SUM_CHUNK: usize = 1024;
 /// A relaxation stops early when its largest overlap has not fallen by [`STALL_GAIN`]
 /// (relative) over this many steps: a jammed packing keeps its overlaps however long it
-/// relaxes, and the callers (withdrawal, inflation) deal with what is left.
+/// relaxes, and the callers (withdrawal, inflation) deal with what is left. The default of
+/// `method.relax.stall_steps`. A round's relaxation after the packing has jammed creeps at
+/// about 1% per 100 steps (its largest overlap near 1e-2 on the bunny), so a shorter window
+/// saves most of the late rounds' steps, for a little density: at 100, seed 1, xps-bunny-A
+/// 0.3360 by verify.py in 912 s on both cores against 0.3335 in 1,437 s, xps-box-3d 0.3787
+/// against 0.3774, xps-bunny-2d 0.1584 against 0.1548 (with 10,642 pairs left overlapping
+/// by up to 1e-4 and more steps), xps-armadillo-small 0.3839 against 0.3849 (BENCHMARKS.md).
 pub const STALL_STEPS: u32 = 200;
 pub const STALL_GAIN: f64 = 0.02;
 
@@ -95,6 +101,10 @@ pub struct DemParams {
     /// FIRE's largest time step, relative to the stable step of the plain integrator
     /// (default [`fire::DT_MAX_REL`]; at least [`fire::DT_MIN_REL`]).
     pub fire_dt_max: f64,
+    /// A relaxation run with the stall stop ends once its largest overlap has not fallen by
+    /// [`STALL_GAIN`] over this many steps (default [`STALL_STEPS`]; checked every
+    /// [`CHECK_EVERY`] steps).
+    pub stall_steps: u32,
 }
 
 /// The damping of the relaxation.
@@ -136,6 +146,8 @@ pub mod fire {
 #[derive(Debug, Clone, Copy, Default, Serialize)]
 pub struct RelaxStats {
     pub steps: u32,
+    /// Particles that were free to move (not held).
+    pub moving: u32,
     pub dt: f64,
     pub neighbor_rebuilds: u32,
     pub max_overlap_start: f64,
@@ -180,11 +192,24 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     /// The step's forces and whether each particle touches another (kept between steps
     /// to save the allocation).
     forces: Vec<([f64; D], bool)>,
+    /// Per particle: held in place (an obstacle to the others that never moves; see
+    /// [`Relaxation::holding`]).
+    held: Vec<bool>,
 }
 
 impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     /// Start a relaxation of spheres `x` with `radii` in `field`, at rest.
     pub fn new(x: Vec<[f64; D]>, radii: &'a [f64], field: &'a F, params: DemParams) -> Self {
+        let n = x.len();
+        Self::holding(x, radii, field, params, vec![false; n])
+    }
+
+    /// [`Relaxation::new`] with the particles marked in `held` held in place: they push the
+    /// others (which feel their contacts as usual) but never move, feel no force, take no
+    /// part in FIRE's sums and are left out of the overlap checks among themselves (a
+    /// relaxation of a region of a packing inside a shell of its frozen neighbours).
+    pub fn holding(x: Vec<[f64; D]>, radii: &'a [f64], field: &'a F, params: DemParams, held: Vec<bool>) -> Self {
+        assert_eq!(held.len(), x.len(), "one held flag per particle");
         let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
         let stiff: Vec<f64> = radii.iter().map(|r| params.stiffness * r.powi(D as i32 - 2)).collect();
         // (no spheres: every length is 0)
@@ -204,6 +229,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             fire_alpha: fire::ALPHA_START,
             fire_positive: 0,
             forces: Vec::new(),
+            held,
             x_at_build: x.clone(),
             x,
             v: vec![[0.0; D]; n],
@@ -241,7 +267,12 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             .zip(self.clear_at.par_iter_mut())
             .zip(self.clearance.par_iter_mut())
             .zip(self.wall_clear.par_iter_mut())
-            .map(|((((p, &r), at), c), clear)| {
+            .zip(&self.held)
+            .map(|(((((p, &r), at), c), clear), &held)| {
+                if held {
+                    *clear = true;
+                    return f64::NEG_INFINITY;
+                }
                 let mut kept = *c - norm(&sub(p, at));
                 if kept <= half {
                     *c = field.sdf(p).0 - r - margin;
@@ -296,8 +327,12 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             .into_par_iter()
             .map(|i| {
                 let mut m = 0.0f64;
+                let held = self.held[i];
                 for &j in self.list.neighbors(i) {
                     let j = j as usize;
+                    if held && self.held[j] {
+                        continue;
+                    }
                     let s = self.radii[i] + self.radii[j];
                     let dij = sub(&self.x[j], &self.x[i]);
                     let d2 = dot(&dij, &dij);
@@ -367,6 +402,10 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                 let mut sums = [0.0; 4];
                 for (k, slot) in chunk.iter_mut().enumerate() {
                     let i = c * SUM_CHUNK + k;
+                    if this.held[i] {
+                        *slot = ([0.0; D], false);
+                        continue;
+                    }
                     let (f, touching) = this.force_on(i);
                     *slot = (f, touching);
                     let v = &this.v[i];
@@ -448,6 +487,9 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             .zip(vs.par_iter_mut())
             .enumerate()
             .map(|(i, (x, v))| {
+                if this.held[i] {
+                    return (0.0, 0.0);
+                }
                 let (mut xn, mut vn) = this.advance(kick, i, x, v);
                 this.wall(i, &mut xn, &mut vn);
                 (*x, *v) = (xn, vn);
@@ -534,7 +576,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     /// [`Relaxation::run`] ending with `tail` steps with exact walls (0: none, for a
     /// relaxation that another one follows).
     /// With `stall_stop`, it also stops once the largest overlap stops falling
-    /// ([`STALL_STEPS`]).
+    /// (`params.stall_steps`).
     pub fn run_with_tail(&mut self, progress: &dyn Progress, tail: u32, stall_stop: bool) -> RelaxStats {
         let mut st = RelaxStats { dt: self.dt, ..Default::default() };
         st.max_overlap_start = self.max_overlap();
@@ -553,7 +595,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                     }
                     if m < best * (1.0 - STALL_GAIN) {
                         (best, best_at) = (m, steps);
-                    } else if stall_stop && steps - best_at >= STALL_STEPS {
+                    } else if stall_stop && steps - best_at >= self.params.stall_steps {
                         // stuck (a jammed packing): more steps would not clear it
                         break;
                     }
@@ -569,6 +611,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             steps += tail;
         }
         st.steps = steps;
+        st.moving = self.held.iter().filter(|h| !**h).count() as u32;
         st.neighbor_rebuilds = self.rebuilds;
         st.max_overlap_end = self.max_overlap();
         st.mean_overlap_end = self.mean_overlap();

@@ -16,6 +16,7 @@ fn params(steps: u32) -> DemParams {
         stop_free: true,
         integrator: Integrator::Paper,
         fire_dt_max: fire::DT_MAX_REL,
+        stall_steps: STALL_STEPS,
     }
 }
 
@@ -202,6 +203,71 @@ fn relaxation_does_not_depend_on_the_thread_count() {
         let three = run(3, integ);
         assert!(one.iter().zip(&three).all(|(a, b)| a.iter().zip(b).all(|(u, v)| u.to_bits() == v.to_bits())), "{integ:?}");
     }
+}
+
+#[test]
+fn a_jammed_relaxation_stops_once_its_overlap_stalls() {
+    // random spheres at solid fraction 0.8 in the unit box cannot all fit: FIRE stalls with
+    // overlaps left, and the stall rule ends the run long before its step budget
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let f = Field3(&b);
+    let (x, r) = random_box_packing(0.8, 5);
+    let budget = 20_000;
+    let mut relax = Relaxation::new(x.clone(), &r, &f, with(Integrator::Fire, budget));
+    let st = relax.run_with_tail(&NoProgress, 0, true);
+    assert!(st.steps >= STALL_STEPS && st.steps < budget / 2, "stopped after {} steps", st.steps);
+    assert!(st.max_overlap_end > 1e-3, "a box this full cannot clear its overlaps: {}", st.max_overlap_end);
+    // the same steps one by one: over the last STALL_STEPS the largest overlap (at each
+    // check) never fell by STALL_GAIN below the best before them
+    let mut twin = Relaxation::new(x.clone(), &r, &f, with(Integrator::Fire, budget));
+    let mut checks = Vec::new();
+    for s in 1..=st.steps {
+        twin.step();
+        if s % CHECK_EVERY == 0 {
+            checks.push((s, twin.max_overlap()));
+        }
+    }
+    assert_eq!(twin.max_overlap().to_bits(), st.max_overlap_end.to_bits());
+    let before =
+        checks.iter().filter(|c| c.0 <= st.steps - STALL_STEPS).map(|c| c.1).fold(st.max_overlap_start, f64::min);
+    for &(s, m) in checks.iter().filter(|c| c.0 > st.steps - STALL_STEPS) {
+        assert!(m >= before * (1.0 - STALL_GAIN), "step {s}: {m} fell below {before} (it was still improving)");
+    }
+    // without the stall rule the same relaxation spends its whole budget
+    let mut full = Relaxation::new(x, &r, &f, with(Integrator::Fire, st.steps + 500));
+    assert_eq!(full.run_with_tail(&NoProgress, 0, false).steps, st.steps + 500);
+}
+
+#[test]
+fn held_spheres_push_but_never_move() {
+    // a crowded cluster with every other sphere held: the held ones stay put to the bit
+    // though they are pushed hard, the others move, and the overlaps among the held ones
+    // (which nothing can resolve) are left out of the largest overlap
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let f = Field3(&b);
+    let (x, r) = cluster(80);
+    let held: Vec<bool> = (0..x.len()).map(|i| i % 2 == 0).collect();
+    let mut relax = Relaxation::holding(x.clone(), &r, &f, with(Integrator::Fire, 3000), held.clone());
+    let st = relax.run(&NoProgress);
+    assert_eq!(st.moving as usize, x.len() / 2);
+    for (i, (a, b)) in x.iter().zip(&relax.x).enumerate() {
+        assert_eq!(held[i], a == b, "sphere {i} (held: {})", held[i]);
+    }
+    let mut held_pairs = 0.0f64;
+    let mut others = 0.0f64;
+    for i in 0..x.len() {
+        for j in i + 1..x.len() {
+            let s = r[i] + r[j];
+            let rel = (s - norm(&sub(&relax.x[i], &relax.x[j]))) / s;
+            if held[i] && held[j] {
+                held_pairs = held_pairs.max(rel);
+            } else {
+                others = others.max(rel);
+            }
+        }
+    }
+    assert!(held_pairs > 0.1, "the held spheres overlap each other: {held_pairs}");
+    assert_eq!(others.max(0.0).to_bits(), st.max_overlap_end.to_bits(), "{others} against {}", st.max_overlap_end);
 }
 
 /// The unit cube as a mesh field and as the exact box.

@@ -62,7 +62,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use sphere_index::SphereIndex;
 use std::time::Instant;
-use vector::{ball_measure, norm, sub};
+use vector::{ball_measure, dot, norm, sub};
 
 /// Rounds in a row that add (almost) nothing after which the packing stops.
 pub const STALL_ROUNDS: u32 = 3;
@@ -73,6 +73,14 @@ pub const FINAL_OVERLAP_MAX: f64 = 1e-4;
 /// The relaxation after each round stops once every overlap is below this (relative to
 /// `r_i + r_j`); the final one goes on to [`RELAX_STOP_OVERLAP`].
 pub const ROUND_STOP_OVERLAP: f64 = 1e-5;
+/// With `local_reach` on, a round that inserted at most this share of the spheres relaxes
+/// locally ([`relax_round`]).
+pub const LOCAL_FRESH_MAX: f64 = 0.05;
+/// The shell held around them: the spheres they could touch after moving this many largest
+/// radii.
+pub const LOCAL_SHELL_REL: f64 = 1.0;
+/// A local relaxation that would move more than this share of the spheres relaxes them all.
+pub const LOCAL_SHARE_MAX: f64 = 0.5;
 /// Relax-and-relieve passes of the final stage.
 pub const FINAL_PASSES: u32 = 8;
 /// Between final passes, the worst pairs overlapping more than [`FINAL_OVERLAP_MAX`] that
@@ -246,6 +254,10 @@ pub struct XpsParams {
     /// every growth and before every removal; 0 = off. Scenarios default to
     /// [`swap::SWAP_TRIES`].
     pub swap_tries: u32,
+    /// Local relaxation of the rounds near jamming ([`relax_round`]): the spheres within
+    /// this many largest radii of the ones a round inserted move, the rest is held; 0 = off
+    /// (the default: the whole packing relaxes every round, which packs denser).
+    pub local_reach: f64,
 }
 
 /// Counters and timings of a run.
@@ -263,6 +275,13 @@ pub struct XpsStats {
     /// included): with `relax_steps`, how often the spheres moved the Verlet skin apart.
     pub relax_rebuilds: u64,
     pub relax_steps_per_round: Vec<u32>,
+    /// Steps times the spheres each moved, over every relaxation (the work of the steps:
+    /// a local relaxation moves only part of the packing).
+    pub relax_sphere_steps: u64,
+    /// Rounds' relaxations run locally ([`relax_round`]), and of those the ones where a
+    /// sphere moved farther than the shell allows and the whole packing was relaxed after.
+    pub local_relaxations: u32,
+    pub local_escapes: u32,
     /// `ξ` in force after each round.
     pub overlap_tolerance_per_round: Vec<f64>,
     /// Spheres the final clean-up removed.
@@ -315,6 +334,7 @@ impl XpsStats {
     /// Count one relaxation's steps and neighbour-list rebuilds.
     fn count_relaxation(&mut self, st: &crate::dem::RelaxStats) {
         self.relax_steps += st.steps as u64;
+        self.relax_sphere_steps += st.steps as u64 * st.moving as u64;
         self.relax_rebuilds += st.neighbor_rebuilds as u64;
     }
 }
@@ -739,9 +759,11 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                     let t2 = Instant::now();
                     let round_dem = DemParams { stop_overlap: dem.stop_overlap.max(ROUND_STOP_OVERLAP), ..*dem };
                     let mut steps = 0;
-                    let mut st = relax_all(&mut run.centers, &run.radii, field, &round_dem, progress);
+                    let relax = |c: &mut Vec<[f64; D]>, r: &[f64], s: &mut XpsStats| {
+                        relax_round(c, r, (before, params.local_reach), field, &round_dem, progress, s)
+                    };
+                    let mut st = relax(&mut run.centers, &run.radii, &mut run.stats);
                     steps += st.steps;
-                    run.stats.count_relaxation(&st);
                     for _ in 0..WITHDRAW_PASSES {
                         if st.max_overlap_end <= WITHDRAW_ABOVE || progress.cancelled() {
                             break;
@@ -758,9 +780,8 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                         if w == 0 {
                             break;
                         }
-                        st = relax_all(&mut run.centers, &run.radii, field, &round_dem, progress);
+                        st = relax(&mut run.centers, &run.radii, &mut run.stats);
                         steps += st.steps;
-                        run.stats.count_relaxation(&st);
                     }
                     run.stats.relax_steps_per_round.push(steps);
                     if progress.cancelled() {
@@ -1014,6 +1035,108 @@ fn relax_all<const D: usize, F: Field<D>>(
     progress: &dyn Progress,
 ) -> crate::dem::RelaxStats {
     relax_with(centers, radii, field, dem, progress, crate::dem::EXACT_TAIL_STEPS, true)
+}
+
+/// A round's relaxation (counted into `stats`), `(fresh_from, reach_rel)`: of the whole
+/// packing unless `reach_rel` is positive and the spheres from `fresh_from` on (the ones
+/// the round inserted) are at most [`LOCAL_FRESH_MAX`] of them; then only of the spheres
+/// within `reach_rel` times the largest radius of a fresh one, inside a shell of the others
+/// they could touch after moving [`LOCAL_SHELL_REL`] largest radii, held in place
+/// (grainpack's addition, off by default: once the packing is jammed a round inserts a few
+/// hundred spheres into its holes, and relaxing all of it for them is most of a bunny's
+/// time, but the held frame makes less room for them: xps-bunny-A at reach 2 packed to
+/// porosity 0.3391 in 540 s against 0.3360 in 912 s, both with `stall_steps` 100 on both
+/// cores, BENCHMARKS.md). No contact is missed: a free sphere that moved that far is
+/// relaxed again with the whole packing.
+fn relax_round<const D: usize, F: Field<D>>(
+    centers: &mut Vec<[f64; D]>,
+    radii: &[f64],
+    (fresh_from, reach_rel): (usize, f64),
+    field: &F,
+    dem: &DemParams,
+    progress: &dyn Progress,
+    stats: &mut XpsStats,
+) -> crate::dem::RelaxStats {
+    let n = centers.len();
+    let whole = |centers: &mut Vec<[f64; D]>, stats: &mut XpsStats| {
+        let st = relax_all(centers, radii, field, dem, progress);
+        stats.count_relaxation(&st);
+        st
+    };
+    let fresh = n - fresh_from.min(n);
+    if !(reach_rel > 0.0) || fresh_from == 0 || fresh == 0 || fresh as f64 > LOCAL_FRESH_MAX * n as f64 {
+        return whole(centers, stats);
+    }
+    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    let (reach, shell) = (reach_rel * r_max, LOCAL_SHELL_REL * r_max);
+    let index = SphereIndex::<D>::around(centers, radii);
+    let cs: &[[f64; D]] = centers;
+    // free: within `reach` (centre to centre) of a fresh sphere; held: every other sphere
+    // a free one could touch after moving `shell`
+    let fresh: Vec<usize> = (fresh_from..n).collect();
+    let free = near_any(&index, cs, &fresh, |_| reach, |_, _| reach, |_| false);
+    let n_free = free.iter().filter(|f| **f).count();
+    if n_free as f64 > LOCAL_SHARE_MAX * n as f64 {
+        return whole(centers, stats);
+    }
+    let free_ids: Vec<usize> = (0..n).filter(|&i| free[i]).collect();
+    let held = near_any(&index, cs, &free_ids, |i| radii[i] + shell, |i, r| radii[i] + r + shell, |j| free[j]);
+    // the region in index order (the packing's spatial order)
+    let ids: Vec<usize> = (0..n).filter(|&i| free[i] || held[i]).collect();
+    let rs: Vec<f64> = ids.iter().map(|&i| radii[i]).collect();
+    let mut r = Relaxation::holding(
+        ids.iter().map(|&i| cs[i]).collect(),
+        &rs,
+        field,
+        *dem,
+        ids.iter().map(|&i| held[i]).collect(),
+    );
+    let st = r.run_with_tail(progress, crate::dem::EXACT_TAIL_STEPS, true);
+    stats.count_relaxation(&st);
+    stats.local_relaxations += 1;
+    let mut farthest = 0.0f64;
+    for (k, &i) in ids.iter().enumerate() {
+        if free[i] {
+            farthest = farthest.max(norm(&sub(&r.x[k], &centers[i])));
+            centers[i] = r.x[k];
+        }
+    }
+    if farthest >= shell && !progress.cancelled() {
+        stats.local_escapes += 1;
+        let again = whole(centers, stats);
+        return crate::dem::RelaxStats { steps: st.steps + again.steps, ..again };
+    }
+    st
+}
+
+/// Per sphere of `index` (centres `cs`), whether it lies within `reach(k, r_j)` (centre to
+/// centre) of one of the spheres `sources` `k`, searched within `query(k)` of each; `skip`
+/// leaves a sphere out.
+fn near_any<const D: usize>(
+    index: &SphereIndex<D>,
+    cs: &[[f64; D]],
+    sources: &[usize],
+    query: impl Fn(usize) -> f64 + Sync,
+    reach: impl Fn(usize, f64) -> f64 + Sync,
+    skip: impl Fn(usize) -> bool + Sync,
+) -> Vec<bool> {
+    let ids: Vec<u32> = sources
+        .par_iter()
+        .flat_map_iter(|&k| {
+            let mut ids = Vec::new();
+            index.for_each_candidate(&cs[k], query(k), |it| {
+                let (s, v) = (reach(k, it.r), sub(&cs[k], &it.c));
+                if !skip(it.id as usize) && dot(&v, &v) < s * s {
+                    ids.push(it.id);
+                }
+                true
+            });
+            ids
+        })
+        .collect();
+    let mut mark = vec![false; cs.len()];
+    ids.iter().for_each(|&i| mark[i as usize] = true);
+    mark
 }
 
 /// [`relax_all`] with `tail` exact-wall steps at the end and the stall stop on or off

@@ -34,9 +34,11 @@ fn params(relax: bool) -> XpsParams {
             stop_free: true,
             integrator: crate::dem::Integrator::Fire,
             fire_dt_max: crate::dem::fire::DT_MAX_REL,
+            stall_steps: crate::dem::STALL_STEPS,
         }),
         inflate: super::INFLATE_DEFAULT,
         swap_tries: 0,
+        local_reach: 0.0,
     }
 }
 
@@ -482,4 +484,84 @@ fn regrowth_fills_gaps_within_the_caps() {
             }
         }
     }
+}
+
+/// Every pair of `centers` overlapping, brute force: the largest relative overlap.
+fn brute_max_overlap<const D: usize>(centers: &[[f64; D]], radii: &[f64]) -> f64 {
+    let mut m = 0.0f64;
+    for i in 0..centers.len() {
+        for j in i + 1..centers.len() {
+            let s = radii[i] + radii[j];
+            m = m.max((s - norm(&sub(&centers[i], &centers[j]))) / s);
+        }
+    }
+    m
+}
+
+/// `m`³ spheres of radius `r` on a cubic lattice of `spacing` from `first` on every axis.
+fn cubic_lattice(m: usize, spacing: f64, first: f64, r: f64) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let at = |a: usize| first + spacing * a as f64;
+    let c: Vec<[f64; 3]> = (0..m * m * m).map(|q| [at(q / (m * m)), at(q / m % m), at(q % m)]).collect();
+    let n = c.len();
+    (c, vec![r; n])
+}
+
+fn round_dem() -> DemParams {
+    DemParams { stop_overlap: ROUND_STOP_OVERLAP, ..params(true).relax.unwrap() }
+}
+
+#[test]
+fn a_round_relaxes_only_around_its_fresh_spheres() {
+    // a cubic lattice of spheres 0.001 apart, and three fresh spheres each a little too big
+    // for the hole at the centre of a lattice cube
+    let b = Box3::new([0.0; 3], [0.6; 3]).unwrap();
+    let f = Field3(&b);
+    let (mut c, mut r) = cubic_lattice(15, 0.04, 0.02, 0.0195);
+    let fresh_from = c.len();
+    for h in [[3, 4, 5], [9, 9, 2], [6, 11, 10]] {
+        c.push(h.map(|a| 0.04 + 0.04 * a as f64));
+        r.push(0.0158);
+    }
+    let start = c.clone();
+    let before = brute_max_overlap(&c, &r);
+    let mut stats = XpsStats::default();
+    // off: the whole packing
+    let mut whole = c.clone();
+    let off = relax_round(&mut whole, &r, (fresh_from, 0.0), &f, &round_dem(), &NoProgress, &mut stats);
+    assert_eq!((stats.local_relaxations, off.moving as usize), (0, c.len()));
+    let st = relax_round(&mut c, &r, (fresh_from, 2.0), &f, &round_dem(), &NoProgress, &mut stats);
+    assert_eq!((stats.local_relaxations, stats.local_escapes), (1, 0));
+    // only the fresh spheres and the lattice spheres around them moved
+    let moved = c.iter().zip(&start).filter(|(a, b)| a != b).count();
+    assert!(moved > 3 && moved <= 3 * 9, "{moved} spheres moved");
+    assert!((st.moving as usize) < c.len() / 10, "{} free spheres", st.moving);
+    // what the local relaxation reports is the whole packing's largest overlap (nothing
+    // outside its region was missed), and it went down
+    let after = brute_max_overlap(&c, &r);
+    assert_eq!(after.to_bits(), st.max_overlap_end.to_bits(), "whole {after}, local {}", st.max_overlap_end);
+    assert!(after < 0.01 * before, "largest overlap {before} -> {after}");
+    for (p, &ri) in c.iter().zip(&r) {
+        assert!(b.signed_distance(*p) >= ri * (1.0 - 1e-6), "a sphere left the box");
+    }
+}
+
+#[test]
+fn a_local_relaxation_that_moves_too_far_relaxes_everything() {
+    // spheres 0.05 apart, and two fresh ones on top of one of them: the three fly apart
+    // by more than the shell, so the whole packing is relaxed after the local run
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let f = Field3(&b);
+    let (mut c, mut r) = cubic_lattice(12, 0.05, 0.1, 0.01);
+    let fresh_from = c.len();
+    let p = c[6 * 144 + 6 * 12 + 6];
+    c.push([p[0] + 1e-4, p[1], p[2]]);
+    c.push([p[0], p[1] + 1e-4, p[2]]);
+    r.extend([0.01, 0.01]);
+    let mut stats = XpsStats::default();
+    let st = relax_round(&mut c, &r, (fresh_from, 2.0), &f, &round_dem(), &NoProgress, &mut stats);
+    assert_eq!((stats.local_relaxations, stats.local_escapes), (1, 1));
+    assert_eq!(st.moving as usize, c.len(), "the second relaxation moves every sphere");
+    let after = brute_max_overlap(&c, &r);
+    assert!(after <= ROUND_STOP_OVERLAP, "overlap left {after}");
+    assert_eq!(after.to_bits(), st.max_overlap_end.to_bits());
 }

@@ -124,6 +124,13 @@ pub struct RelaxSpec {
     /// FIRE's largest time step relative to the stable step of the plain integrator
     /// (default `grainpack_core::dem::fire::DT_MAX_REL`, 2.5).
     pub dt_max: f64,
+    /// The rounds' relaxations stop once their largest overlap has not fallen by 2% over
+    /// this many steps (default `grainpack_core::dem::STALL_STEPS`, 200): fewer save time
+    /// for a little density (BENCHMARKS.md).
+    pub stall_steps: u32,
+    /// Relax the rounds near jamming locally: the spheres within this many largest radii
+    /// of a round's new ones move, the others are held (default 0: off; faster, less dense).
+    pub local_reach: f64,
 }
 
 impl Default for XpsSpec {
@@ -143,6 +150,8 @@ impl Default for XpsSpec {
                 restitution: 0.5,
                 integrator: Integrator::Fire,
                 dt_max: grainpack_core::dem::fire::DT_MAX_REL,
+                stall_steps: grainpack_core::dem::STALL_STEPS,
+                local_reach: 0.0,
             },
             inflate: grainpack_core::xps::INFLATE_DEFAULT,
             swap_tries: grainpack_core::xps::swap::SWAP_TRIES,
@@ -336,6 +345,11 @@ fn trigger_value<T>(
 /// Largest `relax.dt_max` a scenario may ask for (FIRE restarts whenever the step
 /// overshoots, so a larger one only wastes steps).
 const DT_MAX_LIMIT: f64 = 20.0;
+/// Largest `relax.stall_steps` (past the default `steps` budget of 1000 by far: the stall
+/// stop is then off in all but name).
+const STALL_STEPS_LIMIT: i64 = 1_000_000;
+/// Largest `relax.local_reach` (in largest radii: past it the region is the whole packing).
+const LOCAL_REACH_LIMIT: f64 = 1000.0;
 
 fn positive(s: &mut Section<'_>, p: &mut Problems, key: &'static str) -> Option<f64> {
     let x = s.f64(p, key)?;
@@ -437,6 +451,19 @@ fn parse_xps(s: &mut Section<'_>, p: &mut Problems) -> Option<XpsSpec> {
                 p.push(
                     r.key("dt_max"),
                     format!("must lie in [{lo}, {hi}] (FIRE's largest step over the stable step), found {v}"),
+                );
+            }
+        }
+        if let Some(n) = r.int(p, "stall_steps", grainpack_core::dem::CHECK_EVERY as i64, STALL_STEPS_LIMIT) {
+            x.relax.stall_steps = n as u32;
+        }
+        if let Some(v) = r.f64(p, "local_reach") {
+            if (0.0..=LOCAL_REACH_LIMIT).contains(&v) {
+                x.relax.local_reach = v;
+            } else {
+                p.push(
+                    r.key("local_reach"),
+                    format!("must lie in [0, {LOCAL_REACH_LIMIT}] (largest radii; 0 = off), found {v}"),
                 );
             }
         }

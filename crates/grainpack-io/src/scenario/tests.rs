@@ -314,6 +314,18 @@ fn malformed_scenarios_name_file_key_and_problem() {
             "method.relax.dt_max",
             "must lie in [0.02, 20] (FIRE's largest step over the stable step), found 50",
         ),
+        (
+            m3("relax = { stall_steps = 5 }"),
+            none,
+            "method.relax.stall_steps",
+            "must be an integer between 10 and 1000000, found 5",
+        ),
+        (
+            m3("relax = { local_reach = -1 }"),
+            none,
+            "method.relax.local_reach",
+            "must lie in [0, 1000] (largest radii; 0 = off), found -1",
+        ),
         (m3("inflate = 0.9"), none, "method.inflate", "must lie in [1, 1.5] (a radius factor; 1 = off), found 0.9"),
         (m3("swap_tries = 5000"), none, "method.swap_tries", "must be an integer between 0 and 1024, found 5000"),
         (m3("variant = \"AFMesh\""), none, "method.variant", "belongs to algorithm = \"advancing-front\""),
@@ -440,6 +452,20 @@ fn defaults_fill_what_is_not_written() {
     let sc3 = parse_scenario(&text3, None, Path::new("."), &[]).unwrap();
     assert_eq!(xps(&sc3), &XpsSpec::default(), "3D without [method]: XProtoSphere with the paper's defaults");
     assert_eq!(sc3.domain.spec, DomainSpec::Cylinder { center: [0.0, 0.0, 0.0], radius: 1.0, height: 2.0 });
+    assert_eq!((xps(&sc3).relax.stall_steps, xps(&sc3).relax.local_reach), (grainpack_core::dem::STALL_STEPS, 0.0));
+    // the faster settings, written and from the command line
+    let fast = parse_scenario(
+        &format!("{text3}
+[method]
+relax = {{ stall_steps = 100 }}"),
+        None,
+        Path::new("."),
+        &["method.relax.local_reach=2".to_string()],
+    )
+    .unwrap();
+    assert_eq!((xps(&fast).relax.stall_steps, xps(&fast).relax.local_reach), (100, 2.0));
+    let p = crate::run_xps::xps_params(xps(&fast));
+    assert_eq!((p.relax.unwrap().stall_steps, p.local_reach), (100, 2.0));
 }
 
 #[test]
