@@ -208,6 +208,10 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     /// others (which feel their contacts as usual) but never move, feel no force, take no
     /// part in FIRE's sums and are left out of the overlap checks among themselves (a
     /// relaxation of a region of a packing inside a shell of its frozen neighbours).
+    ///
+    /// # Panics
+    ///
+    /// If `held` does not have one flag per particle.
     pub fn holding(x: Vec<[f64; D]>, radii: &'a [f64], field: &'a F, params: DemParams, held: Vec<bool>) -> Self {
         assert_eq!(held.len(), x.len(), "one held flag per particle");
         let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);

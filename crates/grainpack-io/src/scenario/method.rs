@@ -124,8 +124,8 @@ pub struct RelaxSpec {
     /// FIRE's largest time step relative to the stable step of the plain integrator
     /// (default `grainpack_core::dem::fire::DT_MAX_REL`, 2.5).
     pub dt_max: f64,
-    /// The rounds' relaxations stop once their largest overlap has not fallen by 2% over
-    /// this many steps (default `grainpack_core::dem::STALL_STEPS`, 200): fewer save time
+    /// The rounds' relaxations (and the inflation stages', with `inflate` above 1) stop once
+    /// their largest overlap has not fallen by 2% over this many steps (default `grainpack_core::dem::STALL_STEPS`, 200): fewer save time
     /// for a little density (BENCHMARKS.md).
     pub stall_steps: u32,
     /// Relax the rounds near jamming locally: the spheres within this many largest radii
