@@ -52,6 +52,14 @@ pub const WALL_MARGIN_REL: f64 = 1.0;
 pub const WALL_PROJECTIONS: u32 = 16;
 /// Relative margin of the wall lists' distance bound (see `WallLists::listed`).
 const NEAR_MARGIN_REL: f64 = 1e-9;
+/// A sphere keeps its wall list through a neighbour-list rebuild while it is within this
+/// multiple of the skin of where the list was gathered (a list serves up to half the skin
+/// from there). Most spheres at the wall move far less than that between two rebuilds,
+/// which the largest moves of a few set off. Gathering every list again at every rebuild
+/// (a search of the mesh's buckets and the clearance query of the grid) was 21% of a late
+/// round of the bunny with distribution A x2, of the rebuilds' 35%; keeping them took a
+/// third off its CPU per sphere-step (BENCHMARKS.md, "Cheaper mesh walls").
+pub const WALL_KEEP_REL: f64 = 0.25;
 /// Steps with exact walls at the end of every relaxation.
 pub const EXACT_TAIL_STEPS: u32 = 20;
 /// Steps between two checks of the stopping criterion.
@@ -184,7 +192,12 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     clearance: Vec<f64>,
     clear_at: Vec<[f64; D]>,
     /// The wall lists (a Verlet list against the boundary's pieces, meshes only).
-    walls: WallLists,
+    walls: WallLists<D>,
+    /// Wall lists kept through the rebuilds so far (summed over the rebuilds).
+    walls_kept: u64,
+    /// How far (a multiple of the skin) a particle may be from where its wall list was
+    /// gathered and keep it through a rebuild ([`WALL_KEEP_REL`]).
+    wall_keep: f64,
     /// FIRE state: time step, mixing factor, steps since the power was last negative.
     fire_dt: f64,
     fire_alpha: f64,
@@ -229,6 +242,8 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             clearance: vec![f64::NEG_INFINITY; n],
             clear_at: x.clone(),
             walls: WallLists::default(),
+            walls_kept: 0,
+            wall_keep: WALL_KEEP_REL,
             fire_dt: dt,
             fire_alpha: fire::ALPHA_START,
             fire_positive: 0,
@@ -259,23 +274,32 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     /// with clearance `c` (less the margin) keeps at least `c - m` after moving `m`: only
     /// those that bound no longer clears are measured again. (Measuring every particle at
     /// every neighbour list, most of them deep inside, was a fifth of a bunny's relaxation.)
+    /// A particle that keeps its wall list ([`WALL_KEEP_REL`]) is not measured either: the
+    /// list answers for its wall.
     fn refresh_walls(&mut self) {
         let half = 0.5 * self.skin;
-        let (field, margin) = (self.field, self.wall_margin);
-        // the clear marks, and for the wall lists a lower bound on each particle's signed
-        // distance (a centre surely inside needs no field query to be signed)
-        let depth: Vec<f64> = self
+        let keep = self.wall_keep * self.skin;
+        let (field, margin, walls) = (self.field, self.wall_margin, &self.walls);
+        // per particle: whether it keeps its list, else a lower bound on its signed distance
+        // for a new one (a centre surely inside needs no field query to be signed; None:
+        // no list)
+        let plan: Vec<WallPlan> = self
             .x
             .par_iter()
+            .enumerate()
             .zip(self.radii)
             .zip(self.clear_at.par_iter_mut())
             .zip(self.clearance.par_iter_mut())
             .zip(self.wall_clear.par_iter_mut())
             .zip(&self.held)
-            .map(|(((((p, &r), at), c), clear), &held)| {
+            .map(|((((((i, p), &r), at), c), clear), &held)| {
                 if held {
                     *clear = true;
-                    return f64::NEG_INFINITY;
+                    return WallPlan::None;
+                }
+                if walls.keeps(i, p, keep) {
+                    *clear = false;
+                    return WallPlan::Keep;
                 }
                 let mut kept = *c - norm(&sub(p, at));
                 if kept <= half {
@@ -284,10 +308,15 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                     kept = *c;
                 }
                 *clear = kept > half;
-                kept + r
+                if *clear {
+                    WallPlan::None
+                } else {
+                    WallPlan::Gather(kept + r)
+                }
             })
             .collect();
-        self.walls = WallLists::build(self.field, &self.x, self.radii, self.skin, &self.wall_clear, &depth);
+        self.walls = self.walls.refresh(self.field, &self.x, self.radii, self.skin, &plan);
+        self.walls_kept += plan.iter().filter(|p| matches!(p, WallPlan::Keep)).count() as u64;
     }
 
     /// Time step.
@@ -440,7 +469,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         }
         let ri = self.radii[i];
         for _ in 0..WALL_PROJECTIONS {
-            let (sd, g) = match self.walls.listed(self.field, i, x, &self.x_at_build[i], ri, self.skin) {
+            let (sd, g) = match self.walls.listed(self.field, i, x, ri, self.skin) {
                 Some(Some(near)) => near,
                 Some(None) => return,
                 None => {
@@ -455,7 +484,13 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             if sd >= ri {
                 return;
             }
-            *x = axpy(x, ri - sd, &g);
+            let pushed = axpy(x, ri - sd, &g);
+            // a correction below the rounding of the position leaves it where it was, and so
+            // would every one after it (the same position, the same distance): on a mesh's
+            // wall most spheres end a step there, and repeated all sixteen corrections
+            // (57.5 of the 83.3 million wall-list queries of the bunny with A x3)
+            let stuck = pushed == *x;
+            *x = pushed;
             let vn = dot(v, &g);
             if vn < 0.0 {
                 match self.params.integrator {
@@ -470,6 +505,9 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                     // contact and make FIRE restart at each step)
                     Integrator::Fire => *v = axpy(v, -vn, &g),
                 }
+            }
+            if stuck {
+                return;
             }
         }
     }
@@ -634,53 +672,67 @@ fn top_two(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
     }
 }
 
+/// What a neighbour-list rebuild does with a particle's wall list.
+#[derive(Debug, Clone, Copy)]
+enum WallPlan {
+    /// No list (clear of the wall, or held).
+    None,
+    /// The list it has.
+    Keep,
+    /// A new list where it is, given a lower bound on its signed distance (-∞ where
+    /// unknown).
+    Gather(f64),
+}
+
 /// Per particle near a mesh wall, the wall's triangles within its radius plus half the
-/// skin of where it was at the last neighbour list, and within the skin of the nearest
-/// one's distance: until it moves farther than half the skin, every triangle that can be
-/// the nearest within its radius is in its list, so the nearest of them is the exact
-/// distance wherever the sphere touches the wall. Written here because the mesh
+/// skin of where the list was gathered (its anchor), and within the skin of the nearest
+/// one's distance: until it moves farther than half the skin from there, every triangle
+/// that can be the nearest within its radius is in its list, so the nearest of them is
+/// the exact distance wherever the sphere touches the wall. Written here because the mesh
 /// field's fast query (the closest triangles of the 27 grid nodes around the sphere)
 /// gathers from a grid far larger than the caches and cost a bunny relaxation most of
 /// its time, and is exact only near the surface.
 #[derive(Debug, Default)]
-struct WallLists {
-    /// Whether particle `i` has a list (inside the container at the last neighbour list,
+struct WallLists<const D: usize> {
+    /// Whether particle `i` has a list (inside the container where the list was gathered,
     /// not clear of the wall, and the container has pieces).
     listed: Vec<bool>,
-    /// Per particle with a list, the distance from where it was at the last neighbour list
-    /// to the nearest of its pieces (infinite for an empty list).
+    /// Per particle with a list, where it was gathered.
+    anchor: Vec<[f64; D]>,
+    /// Per particle with a list, the distance from its anchor to the nearest of its pieces
+    /// (infinite for an empty list).
     near: Vec<f64>,
-    /// Compressed rows: particle `i`'s pieces are `pieces[start[i]..start[i + 1]]`, each
-    /// `built` away from where it was at the last neighbour list.
+    /// Compressed rows: particle `i`'s pieces are `pieces[start[i]..start[i + 1]]`, nearest
+    /// first, each `built` away from its anchor.
     start: Vec<u32>,
     pieces: Vec<u32>,
     built: Vec<f64>,
 }
 
-impl WallLists {
-    /// The lists of the particles at `x` that are not `clear`; `depth` is a lower bound on
-    /// each one's signed distance (-∞ where unknown).
-    fn build<const D: usize, F: Field<D>>(
-        field: &F,
-        x: &[[f64; D]],
-        radii: &[f64],
-        skin: f64,
-        clear: &[bool],
-        depth: &[f64],
-    ) -> Self {
+impl<const D: usize> WallLists<D> {
+    /// Whether particle `i`, now at `x`, has a list gathered within `keep` of `x`.
+    fn keeps(&self, i: usize, x: &[f64; D], keep: f64) -> bool {
+        self.listed.get(i).copied().unwrap_or(false) && norm(&sub(x, &self.anchor[i])) <= keep
+    }
+
+    /// The lists of the particles at `x` after a rebuild that follows `plan`: the kept ones
+    /// as they are, new ones gathered where the particles are now.
+    fn refresh<F: Field<D>>(&self, field: &F, x: &[[f64; D]], radii: &[f64], skin: f64, plan: &[WallPlan]) -> Self {
         let half = 0.5 * skin;
         let rows: Vec<Option<(Vec<u32>, Vec<f64>)>> = x
             .par_iter()
             .zip(radii)
-            .zip(clear)
-            .zip(depth)
+            .zip(plan)
             .map_init(
                 || (Vec::new(), Vec::new()),
-                |(buf, dist), (((p, &r), &c), &depth)| {
+                |(buf, dist), ((p, &r), &plan)| {
+                    let WallPlan::Gather(depth) = plan else {
+                        return None;
+                    };
                     // a sphere smaller than half the skin could cross the wall unseen
                     // (pieces within the skin of the nearest: one of them stays the nearest while
                     // the sphere moves up to half the skin)
-                    if c || r < half || !field.pieces_within(p, r + half, skin, buf, dist) {
+                    if r < half || !field.pieces_within(p, r + half, skin, buf, dist) {
                         return None;
                     }
                     // only spheres whose centre is inside (exactly signed by the pieces when
@@ -695,18 +747,32 @@ impl WallLists {
             .collect();
         let mut w = WallLists {
             listed: Vec::with_capacity(x.len()),
+            anchor: Vec::with_capacity(x.len()),
             near: Vec::with_capacity(x.len()),
             start: Vec::with_capacity(x.len() + 1),
-            pieces: Vec::new(),
-            built: Vec::new(),
+            pieces: Vec::with_capacity(self.pieces.len()),
+            built: Vec::with_capacity(self.built.len()),
         };
         w.start.push(0);
-        for row in rows {
-            w.listed.push(row.is_some());
-            w.near.push(row.as_ref().map_or(0.0, |r| r.1.iter().copied().fold(f64::INFINITY, f64::min)));
-            if let Some((r, d)) = row {
+        for (i, (row, p)) in rows.into_iter().zip(x).enumerate() {
+            let kept = matches!(plan[i], WallPlan::Keep);
+            let listed = kept || row.is_some();
+            w.listed.push(listed);
+            if kept {
+                let old = self.start[i] as usize..self.start[i + 1] as usize;
+                w.anchor.push(self.anchor[i]);
+                w.near.push(self.near[i]);
+                w.pieces.extend_from_slice(&self.pieces[old.clone()]);
+                w.built.extend_from_slice(&self.built[old]);
+            } else if let Some((r, d)) = row {
+                w.anchor.push(*p);
+                // (nearest first)
+                w.near.push(d.first().copied().unwrap_or(f64::INFINITY));
                 w.pieces.extend_from_slice(&r);
                 w.built.extend_from_slice(&d);
+            } else {
+                w.anchor.push(*p);
+                w.near.push(0.0);
             }
             w.start.push(w.pieces.len() as u32);
         }
@@ -715,21 +781,20 @@ impl WallLists {
 
     /// Particle `i`'s wall from its list at `x`: `Some(Some(distance, gradient))` when a
     /// piece is within `r` (exact), `Some(None)` when none is (inside and clear of the
-    /// wall), `None` when it has no list or has moved too far for it.
+    /// wall), `None` when it has no list or has moved too far from its anchor for it.
     #[inline]
-    fn listed<const D: usize, F: Field<D>>(
+    fn listed<F: Field<D>>(
         &self,
         field: &F,
         i: usize,
         x: &[f64; D],
-        at_build: &[f64; D],
         r: f64,
         skin: f64,
     ) -> Option<Option<(f64, [f64; D])>> {
         if !self.listed.get(i).copied().unwrap_or(false) {
             return None;
         }
-        let moved = norm(&sub(x, at_build));
+        let moved = norm(&sub(x, &self.anchor[i]));
         if moved > 0.5 * skin {
             return None;
         }
@@ -739,7 +804,7 @@ impl WallLists {
             return Some(None);
         }
         let rows = self.start[i] as usize..self.start[i + 1] as usize;
-        // the centre was inside at the list and has moved at most half the skin: it is
+        // the centre was inside at the anchor and has moved at most half the skin: it is
         // still inside wherever the wall is farther than that (no pseudo-normal needed)
         let near = field.nearest_piece_moved(x, &self.pieces[rows.clone()], &self.built[rows], moved, 0.5 * skin);
         Some(near.filter(|(sd, _)| sd.abs() <= r))

@@ -301,6 +301,31 @@ fn wall_lists_of_a_mesh_match_the_exact_box() {
     assert!(worst < 1e-7, "mesh and box relaxations differ by {worst}");
 }
 
+/// A wall list kept through a rebuild answers as one gathered anew would: the same
+/// relaxation, to the bit, as when every list is gathered again at every rebuild.
+#[test]
+fn kept_wall_lists_give_the_same_relaxation() {
+    let (mesh, _) = unit_cube_mesh_and_box();
+    let f = Field3(&mesh);
+    let (x, r) = random_box_packing(0.62, 6);
+    for integrator in [Integrator::Paper, Integrator::Fire] {
+        let mut kept = Relaxation::new(x.clone(), &r, &f, with(integrator, 300));
+        let mut fresh = Relaxation::new(x.clone(), &r, &f, with(integrator, 300));
+        // (no list is kept, not even a resting sphere's)
+        fresh.wall_keep = -1.0;
+        for _ in 0..300 {
+            kept.step();
+            fresh.step();
+        }
+        let (n, k) = (kept.rebuilds, kept.walls_kept);
+        assert_eq!(n, fresh.rebuilds, "{integrator:?}");
+        assert!(n > 2 && k > 100, "{integrator:?}: {n} rebuilds, {k} lists kept");
+        assert_eq!(fresh.walls_kept, 0);
+        let bits = |r: &Relaxation<3, Field3>| r.x.iter().flat_map(|p| p.map(f64::to_bits)).collect::<Vec<_>>();
+        assert!(bits(&kept) == bits(&fresh), "{integrator:?}: the kept lists changed the relaxation");
+    }
+}
+
 #[test]
 fn top_two_is_the_two_largest_in_any_order() {
     let mut s = 99u64;

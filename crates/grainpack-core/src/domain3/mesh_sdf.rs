@@ -237,15 +237,16 @@ impl MeshSdf {
 
     /// Every triangle within `reach` of `p` and within `slack` of the nearest one's
     /// distance (exact point-triangle distances over the buckets the ball meets), into
-    /// `out` in index order, each once, and their distances from `p` into `dist`. (With
-    /// `slack` = ∞: all triangles within `reach`.)
+    /// `out` nearest first (ties in index order), each once, and their distances from `p`
+    /// into `dist`. (With `slack` = ∞: all triangles within `reach`.)
     pub fn triangles_within(&self, p: [f64; 3], reach: f64, slack: f64, out: &mut Vec<u32>, dist: &mut Vec<f64>) {
         let mut found: Vec<(u32, f64)> = Vec::new();
         self.for_each_within(p, reach, |t, d2, _, _| found.push((t, d2.sqrt())));
         let nearest = found.iter().map(|f| f.1).fold(f64::INFINITY, f64::min);
         found.retain(|f| f.1 <= nearest + slack);
-        // a triangle is in every bucket its box meets (the same distance each time)
-        found.sort_unstable_by_key(|f| f.0);
+        // a triangle is in every bucket its box meets (the same distance each time, so its
+        // copies end up side by side)
+        found.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
         found.dedup_by_key(|f| f.0);
         out.clear();
         out.extend(found.iter().map(|f| f.0));
@@ -257,6 +258,7 @@ impl MeshSdf {
     /// angle-weighted pseudo-normal of its closest feature where it is nearer than
     /// `signed_within` (positive beyond: the caller knows `p` is inside there): exact (sign
     /// included, on a closed mesh) whenever the mesh's closest triangle to `p` is among them.
+    /// Of equally near triangles, the lowest index.
     pub fn nearest_of(&self, p: [f64; 3], tris: &[u32], signed_within: f64) -> Option<(f64, [f64; 3])> {
         let mut best: Option<Closest> = None;
         for &t in tris {
@@ -269,7 +271,9 @@ impl MeshSdf {
                 }
             }
             let c = self.closest_of(p, t);
-            if best.is_none_or(|bb| c.0 < bb.0) {
+            // (ties to the lowest index, whatever the order of `tris`: triangles that share
+            // the closest edge or corner are equally near)
+            if best.is_none_or(|bb| c.0 < bb.0 || (c.0 == bb.0 && t < bb.1)) {
                 best = Some(c);
             }
         }
@@ -277,12 +281,16 @@ impl MeshSdf {
     }
 
     /// [`MeshSdf::nearest_of`] from a point `p` within `moved` of the point `q0` at which
-    /// `tris` (in index order) were `built[k]` away: triangle `k` is at least
-    /// `built[k] - moved` from `p`, so after the triangle nearest to `q0` only those that
-    /// bound allows are measured. The same answer as `nearest_of`, to the bit: the nearest,
-    /// the lowest index among equally near ones. (The wall lists ask this at every step
-    /// for every sphere at the wall; with a list of tens of triangles, measuring each one
-    /// was three quarters of a relaxation of spheres a few triangles wide.)
+    /// `tris` were `built[k]` away, nearest first (as [`MeshSdf::triangles_within`] gives
+    /// them): triangle `k` is at least `built[k] - moved` from `p`, so after the triangle
+    /// nearest to `q0` only those that bound allows are measured, and the search ends at
+    /// the first that it rules out. The same answer as `nearest_of`, to the bit: the
+    /// nearest, the lowest index among equally near ones. (The wall lists ask this at every
+    /// step for every sphere at the wall; with a list of tens of triangles, measuring each
+    /// one was three quarters of a relaxation of spheres a few triangles wide, and on the
+    /// bunny the lists hold 19 triangles on average.)
+    ///
+    /// `built` must be in ascending order (checked in debug builds).
     pub fn nearest_of_moved(
         &self,
         p: [f64; 3],
@@ -292,13 +300,14 @@ impl MeshSdf {
         signed_within: f64,
     ) -> Option<(f64, [f64; 3])> {
         debug_assert_eq!(tris.len(), built.len());
-        let first = (0..tris.len()).min_by(|&a, &b| built[a].total_cmp(&built[b]))?;
-        let mut best = self.closest_of(p, tris[first]);
-        for (k, (&t, &d0)) in tris.iter().zip(built).enumerate() {
+        debug_assert!(built.windows(2).all(|w| w[0] <= w[1]), "pieces nearest first");
+        let mut best = self.closest_of(p, *tris.first()?);
+        for (&t, &d0) in tris.iter().zip(built).skip(1) {
             let lower = d0 - moved;
-            // (the margin of `nearest_of`'s ball test: a skipped triangle is surely farther)
-            if k == first || (lower > 0.0 && lower * lower > best.0 * (1.0 + 1e-9) + 1e-300) {
-                continue;
+            // (the margin of `nearest_of`'s ball test: a skipped triangle is surely farther,
+            // and so is every one after it)
+            if lower > 0.0 && lower * lower > best.0 * (1.0 + 1e-9) + 1e-300 {
+                break;
             }
             let c = self.closest_of(p, t);
             if c.0 < best.0 || (c.0 == best.0 && t < best.1) {

@@ -65,8 +65,8 @@ pub trait Domain3: Send + Sync {
         self.distance_gradient(p)
     }
     /// The pieces of the boundary (a mesh's triangles) within `reach` of `p` and within
-    /// `slack` of the nearest one's distance, into `out` (cleared first), and their
-    /// distances from `p` into `dist`, for
+    /// `slack` of the nearest one's distance, into `out` (cleared first) nearest first, and
+    /// their distances from `p` into `dist`, for
     /// [`Domain3::nearest_piece`]: from any point within `slack / 2` of `p`, the boundary's
     /// nearest piece is among them wherever it is nearer than `reach - slack / 2`. False
     /// where the domain has no such pieces (exact primitives: their distance is already
@@ -83,7 +83,8 @@ pub trait Domain3: Send + Sync {
         None
     }
     /// [`Domain3::nearest_piece`] (the same answer, to the bit) from a point within `moved`
-    /// of the point at which `pieces` were `built` away ([`Domain3::pieces_within`]):
+    /// of the point at which `pieces` were `built` away, nearest first
+    /// ([`Domain3::pieces_within`]):
     /// faster where few pieces can have come nearer than the nearest.
     fn nearest_piece_moved(
         &self,

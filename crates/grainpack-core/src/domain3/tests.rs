@@ -158,10 +158,16 @@ fn check_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64) {
         let nearest = (0..reference.triangles.len() as u32).map(dist).fold(f64::INFINITY, f64::min);
         let want: Vec<u32> =
             (0..reference.triangles.len() as u32).filter(|&t| dist(t) <= reach && dist(t) <= nearest + slack).collect();
-        assert_eq!(out, want, "triangles within {reach} (slack {slack}) of {p:?}");
+        let mut by_index = out.clone();
+        by_index.sort_unstable();
+        assert_eq!(by_index, want, "triangles within {reach} (slack {slack}) of {p:?}");
         assert_eq!(dists.len(), out.len());
         for (&t, &d) in out.iter().zip(&dists) {
             assert!((d - dist(t)).abs() < 1e-12, "distance of triangle {t} from {p:?}: {d} vs {}", dist(t));
+        }
+        // nearest first, equally near ones in index order
+        for k in 1..out.len() {
+            assert!((dists[k - 1], out[k - 1]) < (dists[k], out[k]), "order at {k} from {p:?}: {out:?} {dists:?}");
         }
         let exact = brute(&reference, p);
         // (inside points far from the wall are signed without the pseudo-normal)
