@@ -699,11 +699,8 @@ struct WallLists<const D: usize> {
     listed: Vec<bool>,
     /// Per particle with a list, where it was gathered.
     anchor: Vec<[f64; D]>,
-    /// Per particle with a list, the distance from its anchor to the nearest of its pieces
-    /// (infinite for an empty list).
-    near: Vec<f64>,
     /// Compressed rows: particle `i`'s pieces are `pieces[start[i]..start[i + 1]]`, nearest
-    /// first, each `built` away from its anchor.
+    /// first, each `built` away from its anchor (so the first is the nearest to it).
     start: Vec<u32>,
     pieces: Vec<u32>,
     built: Vec<f64>,
@@ -748,7 +745,6 @@ impl<const D: usize> WallLists<D> {
         let mut w = WallLists {
             listed: Vec::with_capacity(x.len()),
             anchor: Vec::with_capacity(x.len()),
-            near: Vec::with_capacity(x.len()),
             start: Vec::with_capacity(x.len() + 1),
             pieces: Vec::with_capacity(self.pieces.len()),
             built: Vec::with_capacity(self.built.len()),
@@ -756,23 +752,15 @@ impl<const D: usize> WallLists<D> {
         w.start.push(0);
         for (i, (row, p)) in rows.into_iter().zip(x).enumerate() {
             let kept = matches!(plan[i], WallPlan::Keep);
-            let listed = kept || row.is_some();
-            w.listed.push(listed);
+            w.listed.push(kept || row.is_some());
+            w.anchor.push(if kept { self.anchor[i] } else { *p });
             if kept {
                 let old = self.start[i] as usize..self.start[i + 1] as usize;
-                w.anchor.push(self.anchor[i]);
-                w.near.push(self.near[i]);
                 w.pieces.extend_from_slice(&self.pieces[old.clone()]);
                 w.built.extend_from_slice(&self.built[old]);
             } else if let Some((r, d)) = row {
-                w.anchor.push(*p);
-                // (nearest first)
-                w.near.push(d.first().copied().unwrap_or(f64::INFINITY));
                 w.pieces.extend_from_slice(&r);
                 w.built.extend_from_slice(&d);
-            } else {
-                w.anchor.push(*p);
-                w.near.push(0.0);
             }
             w.start.push(w.pieces.len() as u32);
         }
@@ -798,12 +786,14 @@ impl<const D: usize> WallLists<D> {
         if moved > 0.5 * skin {
             return None;
         }
-        // the distance to the pieces is 1-Lipschitz: still farther than r (with a margin far
-        // above the rounding of either distance, so the search would say the same)
-        if self.near[i] - moved > r * (1.0 + NEAR_MARGIN_REL) {
+        let rows = self.start[i] as usize..self.start[i + 1] as usize;
+        // the distance to the pieces is 1-Lipschitz: still farther than r from the nearest
+        // (the first; none in an empty list), with a margin far above the rounding of either
+        // distance, so the search would say the same
+        let near = if rows.is_empty() { f64::INFINITY } else { self.built[rows.start] };
+        if near - moved > r * (1.0 + NEAR_MARGIN_REL) {
             return Some(None);
         }
-        let rows = self.start[i] as usize..self.start[i + 1] as usize;
         // the centre was inside at the anchor and has moved at most half the skin: it is
         // still inside wherever the wall is farther than that (no pseudo-normal needed)
         let near = field.nearest_piece_moved(x, &self.pieces[rows.clone()], &self.built[rows], moved, 0.5 * skin);
