@@ -15,7 +15,8 @@
 //!
 //! The time step is derived from that period: `Δt = DT_FACTOR sqrt(m_i / k_i) =
 //! DT_FACTOR r_min / sqrt(Y)`. Forces are gathered per particle over a Verlet
-//! neighbour list (rebuilt when the two largest moves since add up to the skin), in parallel with
+//! neighbour list (rebuilt when the two largest moves since add up to the skin, which
+//! widens while lists last only a few steps, [`SKIN_MAX_REL`]), in parallel with
 //! rayon; each particle sums its own contacts in a fixed order, so the result does not
 //! depend on the number of threads. A relaxation stops early once the largest relative
 //! overlap is below `stop_overlap`. With `stop_free`, a particle that touches nothing has
@@ -36,7 +37,8 @@ use serde::Serialize;
 
 /// Fraction of the critical time step `sqrt(m/k)` used.
 pub const DT_FACTOR: f64 = 0.2;
-/// Verlet skin relative to the smallest radius. A rebuild (neighbour lists, which spheres
+/// Verlet skin relative to the smallest radius: the first list's, and the smallest the skin
+/// adapts to ([`SKIN_MAX_REL`]). A rebuild (neighbour lists, which spheres
 /// are clear of the wall, the wall lists) cost about six steps before the rebuilds of
 /// 2026-12-19 (clearance bounds, triangles in Z-order, BENCHMARKS.md); 0.6 halves the rebuilds
 /// against 0.3 (the value until 2026-12-18). Measured at dt_max 2.5, seed 1, one thread:
@@ -45,6 +47,22 @@ pub const DT_FACTOR: f64 = 0.2;
 /// distribution A times 2 (one run after the other) 293.8 s against 363.2 s, porosity
 /// 0.3458 against 0.3450; xps-box-3d the same packing to the bit.
 pub const SKIN_REL: f64 = 0.6;
+/// Largest Verlet skin relative to the smallest radius: the skin grows (by
+/// [`SKIN_FACTOR`]) while lists last fewer than [`SKIN_GROW_BELOW`] steps, and shrinks back
+/// towards [`SKIN_REL`] once they last more than [`SKIN_SHRINK_ABOVE`]. The forces are the
+/// same whatever the skin (every touching pair is listed); what changes is how often the
+/// lists are built against how many entries a step visits. When a round starts, its fresh
+/// spheres push hard and the lists of a bunny's 200,000 spheres lasted 2 to 3 steps (190
+/// builds in 490 steps), and the builds cost more than the forces. At most twice the
+/// smallest radius: a wall list serves half the skin, and a sphere smaller than that gets
+/// none.
+pub const SKIN_MAX_REL: f64 = 2.0;
+/// Factor of a change of the skin.
+pub const SKIN_FACTOR: f64 = 1.5;
+/// The skin grows after a list that lasted fewer steps than this...
+pub const SKIN_GROW_BELOW: u32 = 20;
+/// ...and shrinks after one that lasted more than this.
+pub const SKIN_SHRINK_ABOVE: u32 = 60;
 /// Within this multiple of the smallest radius of the wall (by the fast field), the
 /// boundary correction asks the container for its exact distance.
 pub const WALL_MARGIN_REL: f64 = 1.0;
@@ -180,6 +198,10 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     list: NeighborList,
     x_at_build: Vec<[f64; D]>,
     skin: f64,
+    /// The bounds of the skin ([`SKIN_REL`], [`SKIN_MAX_REL`] times the smallest radius).
+    skin_range: (f64, f64),
+    /// Steps since the neighbour list was built.
+    list_age: u32,
     rebuilds: u32,
     wall_margin: f64,
     /// Whether this step asks the container for exact distances near the wall.
@@ -260,6 +282,8 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             dt,
             list,
             skin,
+            skin_range: (skin, SKIN_MAX_REL * r_ref),
+            list_age: 0,
             rebuilds: 1,
             wall_margin,
             exact_walls: true,
@@ -324,6 +348,16 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         self.dt
     }
 
+    /// Neighbour lists built so far (the first one included).
+    pub fn rebuilds(&self) -> u32 {
+        self.rebuilds
+    }
+
+    /// The Verlet skin of the current neighbour list (it adapts, see [`SKIN_MAX_REL`]).
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
     /// Kinetic plus elastic energy (`Σ ½ m v² + Σ_pairs ½ k_n δ²`).
     pub fn energy(&self) -> f64 {
         let kin: f64 = self.v.iter().zip(&self.mass).map(|(v, m)| 0.5 * m * dot(v, v)).sum();
@@ -368,10 +402,9 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                     }
                     let s = self.radii[i] + self.radii[j];
                     let dij = sub(&self.x[j], &self.x[i]);
-                    let d2 = dot(&dij, &dij);
-                    if d2 < s * s {
-                        m = m.max((s - d2.sqrt()) / s);
-                    }
+                    // (no branch on touching: a pair apart has a negative overlap, which the
+                    // maximum, from 0, ignores)
+                    m = m.max((s - dot(&dij, &dij).sqrt()) / s);
                 }
                 m
             })
@@ -398,24 +431,35 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     }
 
     /// Eq. 7: the elastic force on particle `i` and whether it touches another.
+    ///
+    /// Without a branch per list entry: every entry's force is computed and masked to zero
+    /// where the pair does not touch (an entry touches or not nearly at random, about two
+    /// in three of a jammed packing's entries do, and the mispredicted branches threw away
+    /// the square roots and divisions in flight: the loop took 112 ns a sphere against 64 ns
+    /// so on a full-size bunny packing, one thread). One division per entry:
+    /// `k_n (s - d) / d` with `k_n = 2 k_i k_j / (k_i + k_j)` over one denominator.
     #[inline]
     fn force_on(&self, i: usize) -> ([f64; D], bool) {
         let xi = self.x[i];
         let ri = self.radii[i];
+        let ki = self.stiff[i];
         let mut f = [0.0; D];
         let mut touching = false;
         for &j in self.list.neighbors(i) {
             let j = j as usize;
             let dij = sub(&self.x[j], &xi);
             let s = ri + self.radii[j];
+            let kj = self.stiff[j];
             let d2 = dot(&dij, &dij);
-            // most list entries are within the skin only: no square root for them
-            if d2 < s * s && d2 > 0.0 {
-                let d = d2.sqrt();
-                touching = true;
-                let k = self.pair_k(i, j);
-                f = axpy(&f, -k * (s - d) / d, &dij);
-            }
+            let hit = (d2 < s * s) & (d2 > 0.0);
+            // (the floor keeps the quotient finite for coincident centres, which do not
+            // count as touching; above it, the exact distance)
+            let d = d2.sqrt().max(s * f64::EPSILON);
+            // masked by a product, not a select or a mask of bits: the compiler turns those
+            // back into a branch around the division
+            let c = -2.0 * ki * kj * (s - d) / ((ki + kj) * d) * (hit as u8 as f64);
+            touching |= hit;
+            f = axpy(&f, c, &dij);
         }
         (f, touching)
     }
@@ -544,7 +588,24 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         // often one just inserted, no longer forces a rebuild for all; those past half the
         // skin leave the wall shortcuts, which assume it, for the general query)
         let moved = m1 + m2 > self.skin;
+        self.list_age += 1;
         if moved {
+            // the skin for the next list, from how long this one lasted (a step count: the
+            // same whatever the threads)
+            let (lo, hi) = self.skin_range;
+            let skin = if self.list_age < SKIN_GROW_BELOW {
+                (self.skin * SKIN_FACTOR).min(hi)
+            } else if self.list_age > SKIN_SHRINK_ABOVE {
+                (self.skin / SKIN_FACTOR).max(lo)
+            } else {
+                self.skin
+            };
+            if skin != self.skin {
+                // a wall list serves half the skin it was gathered with: none is kept
+                self.skin = skin;
+                self.walls = WallLists::default();
+            }
+            self.list_age = 0;
             self.list = NeighborList::build(&self.x, self.radii, self.skin);
             self.x_at_build.clone_from(&self.x);
             self.refresh_walls();

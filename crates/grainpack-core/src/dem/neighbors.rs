@@ -32,13 +32,21 @@ impl NeighborList {
                 let mut ids = Vec::new();
                 for i in rows {
                     let from = ids.len();
-                    index.for_each_candidate(&x[i], radii[i] + skin, |it| {
-                        let s = radii[i] + it.r + skin;
-                        let v = sub(&x[i], &it.c);
-                        // (squared: a square root per candidate was a quarter of the search)
-                        if it.id as usize != i && dot(&v, &v) < s * s {
-                            ids.push(it.id);
+                    let (xi, reach) = (&x[i], radii[i] + skin);
+                    index.for_each_run(xi, reach, |run| {
+                        // every candidate of the run written, kept by advancing the length
+                        // only when it is within reach (about a fifth are), without a branch;
+                        // the test squared (a square root per candidate was a quarter of the
+                        // search)
+                        let mut n = ids.len();
+                        ids.resize(n + run.len(), 0);
+                        for it in run {
+                            let s = reach + it.r;
+                            let v = sub(xi, &it.c);
+                            ids[n] = it.id;
+                            n += ((dot(&v, &v) < s * s) & (it.id as usize != i)) as usize;
                         }
+                        ids.truncate(n);
                         true
                     });
                     ids[from..].sort_unstable();

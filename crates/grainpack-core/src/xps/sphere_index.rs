@@ -9,9 +9,12 @@
 //! sees is `min(D_Ω, nearest sphere surface)`, so adding spheres never touches `D_Ω`.
 
 use super::vector::{norm, scale, sub};
+use rayon::prelude::*;
 
 /// Most cells one class grid may have; coarser cells beyond.
 const MAX_CELLS_PER_CLASS: f64 = 2.0e6;
+/// Spheres per parallel task when their cells are computed.
+const KEY_CHUNK: usize = 4096;
 
 /// A sphere as the index stores it.
 #[derive(Debug, Clone, Copy)]
@@ -80,17 +83,23 @@ impl<const D: usize> SphereIndex<D> {
                 Class { r_max: rc, cell, n, start: Vec::new(), items: Vec::new() }
             })
             .collect();
-        // class and cell of every sphere
-        let mut keys: Vec<(u32, u32)> = Vec::with_capacity(radii.len());
+        // class and cell of every sphere (in parallel: the relaxation builds an index at
+        // every neighbour list, and the rest of a build is a few passes over memory)
+        let keys: Vec<(u32, u32)> = centers
+            .par_iter()
+            .zip(radii.par_iter())
+            .with_min_len(KEY_CHUNK)
+            .map(|(c, &r)| {
+                let k = bounds.iter().position(|&b| r <= b).unwrap_or(bounds.len() - 1);
+                (k as u32, Self::flat(&classes[k], &lo, c) as u32)
+            })
+            .collect();
         let mut counts: Vec<Vec<u32>> = Vec::with_capacity(classes.len());
         for cl in &classes {
             counts.push(vec![0u32; cl.n.iter().product::<usize>() + 1]);
         }
-        for (c, &r) in centers.iter().zip(radii) {
-            let k = bounds.iter().position(|&b| r <= b).unwrap_or(bounds.len() - 1);
-            let flat = Self::flat(&classes[k], &lo, c);
-            counts[k][flat + 1] += 1;
-            keys.push((k as u32, flat as u32));
+        for &(k, flat) in &keys {
+            counts[k as usize][flat as usize + 1] += 1;
         }
         for (cl, mut cnt) in classes.iter_mut().zip(counts) {
             for i in 1..cnt.len() {
@@ -111,7 +120,11 @@ impl<const D: usize> SphereIndex<D> {
 
     #[inline]
     fn coord(cl: &Class<D>, lo: &[f64; D], x: f64, a: usize) -> usize {
-        (((x - lo[a]) / cl.cell).floor()).clamp(0.0, (cl.n[a] - 1) as f64) as usize
+        // `as` truncates towards zero and saturates (negative and NaN to 0), which for the
+        // non-negative quotients is the floor, and for the negative ones the clamp: the same
+        // cell as `floor().clamp(..)` without the libm call (three classes by six bounds a
+        // query, in the neighbour-list build)
+        (((x - lo[a]) / cl.cell) as usize).min(cl.n[a] - 1)
     }
 
     #[inline]
@@ -128,6 +141,15 @@ impl<const D: usize> SphereIndex<D> {
     /// cell. Stops when `f` returns false.
     #[inline]
     pub fn for_each_candidate(&self, p: &[f64; D], reach: f64, mut f: impl FnMut(&Item<D>) -> bool) {
+        self.for_each_run(p, reach, |run| run.iter().all(&mut f));
+    }
+
+    /// [`SphereIndex::for_each_candidate`] by runs: `f(items)` for each run of candidates
+    /// that lie contiguously in the index (one row of cells of one class), in the same
+    /// order. Stops when `f` returns false. (The neighbour-list build tests a whole run in
+    /// a loop without branches.)
+    #[inline]
+    pub fn for_each_run(&self, p: &[f64; D], reach: f64, mut f: impl FnMut(&[Item<D>]) -> bool) {
         for cl in &self.classes {
             if cl.items.is_empty() {
                 continue;
@@ -149,10 +171,8 @@ impl<const D: usize> SphereIndex<D> {
                 base *= cl.n[0];
                 let s = cl.start[base + lo[0]] as usize;
                 let e = cl.start[base + hi[0] + 1] as usize;
-                for it in &cl.items[s..e] {
-                    if !f(it) {
-                        return;
-                    }
+                if s < e && !f(&cl.items[s..e]) {
+                    return;
                 }
                 let mut a = 1;
                 while a < D {
