@@ -303,6 +303,11 @@ fn wall_lists_of_a_mesh_match_the_exact_box() {
     assert!(worst < 1e-7, "mesh and box relaxations differ by {worst}");
 }
 
+/// The bits of every position of a relaxation (to compare two relaxations exactly).
+fn position_bits<F: Field<3>>(r: &Relaxation<3, F>) -> Vec<u64> {
+    r.x.iter().flat_map(|p| p.map(f64::to_bits)).collect()
+}
+
 /// A wall list kept through a rebuild answers as one gathered anew would: the same
 /// relaxation, to the bit, as when every list is gathered again at every rebuild.
 #[test]
@@ -323,8 +328,7 @@ fn kept_wall_lists_give_the_same_relaxation() {
         assert_eq!(n, fresh.rebuilds, "{integrator:?}");
         assert!(n > 2 && k > 100, "{integrator:?}: {n} rebuilds, {k} lists kept");
         assert_eq!(fresh.walls_kept, 0);
-        let bits = |r: &Relaxation<3, Field3>| r.x.iter().flat_map(|p| p.map(f64::to_bits)).collect::<Vec<_>>();
-        assert!(bits(&kept) == bits(&fresh), "{integrator:?}: the kept lists changed the relaxation");
+        assert!(position_bits(&kept) == position_bits(&fresh), "{integrator:?}: the kept lists changed the relaxation");
     }
 }
 
@@ -356,8 +360,7 @@ fn the_skin_adapts_without_changing_the_relaxation() {
             adaptive.rebuilds,
             fixed.rebuilds
         );
-        let bits = |r: &Relaxation<3, Field3>| r.x.iter().flat_map(|p| p.map(f64::to_bits)).collect::<Vec<_>>();
-        assert!(bits(&adaptive) == bits(&fixed), "{integrator:?}: the skin changed the relaxation");
+        assert!(position_bits(&adaptive) == position_bits(&fixed), "{integrator:?}: the skin changed the relaxation");
     }
 }
 
