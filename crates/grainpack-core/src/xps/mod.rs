@@ -104,7 +104,14 @@ pub const RELAX_STOP_OVERLAP: f64 = 1e-6;
 /// `r_i + r_j`) is stuck: its newer sphere is withdrawn (grainpack's addition: the paper
 /// keeps every insertion, and a sphere pushed into a full cage would stay overlapped).
 pub const WITHDRAW_ABOVE: f64 = 5e-3;
-/// Withdraw-and-relax passes after a round's relaxation.
+/// Withdrawals after a round's relaxation, each but the last followed by a relaxation: the
+/// holes the last one leaves are relaxed with the next round's spheres (or by the final
+/// relaxation). Once the packing is jammed the relaxation after the last withdrawal (of a
+/// few spheres) barely moved the largest overlap (1.15e-2 to 1.16e-2 on xps-bunny-A) and
+/// took up to a thousand steps. Measured on the bunny with distribution A x2 (one thread,
+/// porosity and relaxation steps, against a relaxation after every withdrawal): seed 1
+/// 0.3457 in 20,430 steps against 0.3451 in 23,940; seed 2 0.3460 in 19,760 against 0.3460
+/// in 21,200 (BENCHMARKS.md).
 pub const WITHDRAW_PASSES: u32 = 2;
 /// When a round withdraws more than this share of what it inserted, the packing is near
 /// jamming: the growth cap is halved (and once it is at [`GROWTH_MIN`], `ξ`).
@@ -752,7 +759,8 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
             run.stats.rounds = round;
             run.stats.inserted_per_round.push(inserted as u32);
             // 4. relaxation (Algorithm 2 lines 4-9); spheres it leaves stuck are withdrawn and
-            // the rest relaxed again
+            // the rest relaxed again, and those this leaves stuck withdrawn too
+            // (WITHDRAW_PASSES)
             let mut withdrawn = 0;
             if let Some(dem) = &params.relax {
                 if inserted > 0 && dem.steps > 0 && xi > 0.0 {
@@ -764,7 +772,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                     };
                     let mut st = relax(&mut run.centers, &run.radii, &mut run.stats);
                     steps += st.steps;
-                    for _ in 0..WITHDRAW_PASSES {
+                    for pass in 0..WITHDRAW_PASSES {
                         if st.max_overlap_end <= WITHDRAW_ABOVE || progress.cancelled() {
                             break;
                         }
@@ -777,7 +785,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                         run.centers = c2;
                         run.radii = r2;
                         withdrawn += w as usize;
-                        if w == 0 {
+                        if w == 0 || pass + 1 == WITHDRAW_PASSES {
                             break;
                         }
                         st = relax(&mut run.centers, &run.radii, &mut run.stats);
