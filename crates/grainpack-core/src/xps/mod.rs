@@ -104,14 +104,19 @@ pub const RELAX_STOP_OVERLAP: f64 = 1e-6;
 /// `r_i + r_j`) is stuck: its newer sphere is withdrawn (grainpack's addition: the paper
 /// keeps every insertion, and a sphere pushed into a full cage would stay overlapped).
 pub const WITHDRAW_ABOVE: f64 = 5e-3;
-/// Withdrawals after a round's relaxation, each but the last followed by a relaxation: the
-/// holes the last one leaves are relaxed with the next round's spheres (or by the final
-/// relaxation). Once the packing is jammed the relaxation after the last withdrawal (of a
-/// few spheres) barely moved the largest overlap (1.15e-2 to 1.16e-2 on xps-bunny-A) and
-/// took up to a thousand steps. Measured on the bunny with distribution A x2 (one thread,
-/// porosity and relaxation steps, against a relaxation after every withdrawal): seed 1
-/// 0.3457 in 20,430 steps against 0.3451 in 23,940; seed 2 0.3460 in 19,760 against 0.3460
-/// in 21,200 (BENCHMARKS.md).
+/// Withdrawals after a round's relaxation, each but the last followed by a relaxation (of
+/// the whole packing; see below for local ones): the holes the last one leaves are relaxed
+/// with the next round's spheres (or by the final relaxation). Once the packing is jammed
+/// the relaxation after the last withdrawal (of a few spheres) barely moved the largest
+/// overlap (1.15e-2 to 1.16e-2 on xps-bunny-A) and took up to a thousand steps. Measured against a relaxation after every withdrawal
+/// (porosity and relaxation steps): xps-bunny-A 0.3341 in 28,200 steps against 0.3340 in
+/// 31,610; the bunny with distribution A x2, seeds 1 to 3, 0.3458 in 20,497 steps on
+/// average against 0.3455 in 22,070 (BENCHMARKS.md). One withdrawal without a relaxation
+/// after it saved more steps (10,580 against 23,940, A x2) but porosity 0.3485 against
+/// 0.3451: the relaxation after a withdrawal opens the next round's holes. With local
+/// relaxations (`local_reach` > 0) the relaxation after the last withdrawal stays: without
+/// it xps-bunny-A with `stall_steps` 100 and `local_reach` 2 packed to 0.3404 against
+/// 0.3382 (the rounds inserted ever fewer spheres, 404, 263, 154, 143).
 pub const WITHDRAW_PASSES: u32 = 2;
 /// When a round withdraws more than this share of what it inserted, the packing is near
 /// jamming: the growth cap is halved (and once it is at [`GROWTH_MIN`], `ξ`).
@@ -785,7 +790,10 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                         run.centers = c2;
                         run.radii = r2;
                         withdrawn += w as usize;
-                        if w == 0 || pass + 1 == WITHDRAW_PASSES {
+                        // (with local relaxations the last one stays: without it the faster
+                        // settings lost density, WITHDRAW_PASSES)
+                        let last = pass + 1 == WITHDRAW_PASSES && !(params.local_reach > 0.0);
+                        if w == 0 || last {
                             break;
                         }
                         st = relax(&mut run.centers, &run.radii, &mut run.stats);
