@@ -108,10 +108,11 @@ pub const WITHDRAW_ABOVE: f64 = 5e-3;
 /// the whole packing; see below for local ones): the holes the last one leaves are relaxed
 /// with the next round's spheres (or by the final relaxation). Once the packing is jammed
 /// the relaxation after the last withdrawal (of a few spheres) barely moved the largest
-/// overlap (1.15e-2 to 1.16e-2 on xps-bunny-A) and took up to a thousand steps. Measured against a relaxation after every withdrawal
-/// (porosity and relaxation steps): xps-bunny-A 0.3341 in 28,200 steps against 0.3340 in
-/// 31,610; the bunny with distribution A x2, seeds 1 to 3, 0.3458 in 20,497 steps on
-/// average against 0.3455 in 22,070 (BENCHMARKS.md). One withdrawal without a relaxation
+/// overlap (1.15e-2 to 1.16e-2 on xps-bunny-A) and took up to a thousand steps. Measured
+/// against a relaxation after every withdrawal (porosity and relaxation steps):
+/// xps-bunny-A 0.3341 in 28,200 steps against 0.3340 in 31,610; the bunny with
+/// distribution A x2, seeds 1 to 3, 0.3458 in 20,497 steps on average against 0.3455 in
+/// 22,070 (BENCHMARKS.md). One withdrawal without a relaxation
 /// after it saved more steps (10,580 against 23,940, A x2) but porosity 0.3485 against
 /// 0.3451: the relaxation after a withdrawal opens the next round's holes. With local
 /// relaxations (`local_reach` > 0) the relaxation after the last withdrawal stays: without
