@@ -297,6 +297,10 @@ pub struct XpsStats {
     pub local_escapes: u32,
     /// `ξ` in force after each round.
     pub overlap_tolerance_per_round: Vec<f64>,
+    /// Solid fraction of the container after each round (its withdrawals done; with
+    /// inflation, at the radii the round inserted): with `relax_steps_per_round`, what each
+    /// round's relaxation bought.
+    pub solid_fraction_per_round: Vec<f64>,
     /// Spheres the final clean-up removed.
     pub removed_overlapping: u32,
     /// Shrinks of the final passes ([`SHRINK_MARGIN`]: a sphere shrunk in two passes counts
@@ -825,6 +829,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                         run.stats.time_relax_s += t2.elapsed().as_secs_f64();
                         run.stats.withdrawn_per_round.push(withdrawn as u32);
                         run.stats.overlap_tolerance_per_round.push(xi);
+                        run.stats.solid_fraction_per_round.push(solid_fraction::<D>(&run.radii, field.measure()));
                         break;
                     }
                     if withdrawn as f64 > WITHDRAW_SHARE_MAX * inserted as f64 {
@@ -844,6 +849,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
             }
             run.stats.withdrawn_per_round.push(withdrawn as u32);
             run.stats.overlap_tolerance_per_round.push(xi);
+            run.stats.solid_fraction_per_round.push(solid_fraction::<D>(&run.radii, field.measure()));
             run.recount();
             progress.update("xprotosphere", run.centers.len() as u64, expected);
             let grown = run.centers.len() as f64 - before as f64;

@@ -153,6 +153,17 @@ fn relaxed_packing_is_denser_and_clean() {
         solid_fraction::<3>(&relaxed.radii, 1.0) > solid_fraction::<3>(&plain.radii, 1.0),
         "relaxation should densify"
     );
+    // the figures per round: one entry a round; without inflation a round only adds (its
+    // withdrawals take its own spheres), so the solid fraction never falls (but for the
+    // rounding of a sum over spheres that each round sorts anew), and the last one is
+    // where the rounds ended
+    let s = &relaxed.stats;
+    let sf = &s.solid_fraction_per_round;
+    assert!(s.rounds > 1, "{} rounds", s.rounds);
+    assert_eq!(sf.len(), s.rounds as usize);
+    assert_eq!(s.inserted_per_round.len(), sf.len());
+    assert!(sf.windows(2).all(|w| w[1] >= w[0] - 1e-12), "solid fraction per round {sf:?}");
+    assert_eq!(sf.last().copied(), Some(s.solid_fraction_rounds));
 }
 
 #[test]
