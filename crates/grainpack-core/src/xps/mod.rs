@@ -491,6 +491,13 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
         }
     }
 
+    /// The figures of a round that withdrew `withdrawn` spheres and left `ξ` at `xi`.
+    fn record_round(&mut self, withdrawn: usize, xi: f64) {
+        self.stats.withdrawn_per_round.push(withdrawn as u32);
+        self.stats.overlap_tolerance_per_round.push(xi);
+        self.stats.solid_fraction_per_round.push(solid_fraction::<D>(&self.radii, self.field.measure()));
+    }
+
     /// One insertion (Algorithm 3 lines 4-19) with overlap `xi` (relative to the new
     /// sphere's radius), at most `cap` spheres. Returns how many were inserted.
     fn insert(&mut self, round: u32, xi: f64, cap: Option<u64>, rng: &mut Rng) -> usize {
@@ -827,9 +834,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                             }
                         }
                         run.stats.time_relax_s += t2.elapsed().as_secs_f64();
-                        run.stats.withdrawn_per_round.push(withdrawn as u32);
-                        run.stats.overlap_tolerance_per_round.push(xi);
-                        run.stats.solid_fraction_per_round.push(solid_fraction::<D>(&run.radii, field.measure()));
+                        run.record_round(withdrawn, xi);
                         break;
                     }
                     if withdrawn as f64 > WITHDRAW_SHARE_MAX * inserted as f64 {
@@ -847,9 +852,7 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
                     run.stats.time_relax_s += t2.elapsed().as_secs_f64();
                 }
             }
-            run.stats.withdrawn_per_round.push(withdrawn as u32);
-            run.stats.overlap_tolerance_per_round.push(xi);
-            run.stats.solid_fraction_per_round.push(solid_fraction::<D>(&run.radii, field.measure()));
+            run.record_round(withdrawn, xi);
             run.recount();
             progress.update("xprotosphere", run.centers.len() as u64, expected);
             let grown = run.centers.len() as f64 - before as f64;
