@@ -1321,5 +1321,7 @@ pub fn mean_overlap<const D: usize>(centers: &[[f64; D]], radii: &[f64]) -> f64 
 
 /// Solid fraction of spheres (disks) in a container of measure `measure`.
 pub fn solid_fraction<const D: usize>(radii: &[f64], measure: f64) -> f64 {
-    radii.iter().map(|&r| ball_measure::<D>(r)).sum::<f64>() / measure
+    // (a fold from +0: a float sum starts at -0, which metrics.json would print for a
+    // round that inserted nothing; the same value to the bit otherwise)
+    radii.iter().fold(0.0, |s, &r| s + ball_measure::<D>(r)) / measure
 }

@@ -167,6 +167,15 @@ fn relaxed_packing_is_denser_and_clean() {
 }
 
 #[test]
+fn no_sphere_fills_nothing() {
+    let sf = solid_fraction::<3>(&[], 1.0);
+    assert!(sf == 0.0 && sf.is_sign_positive(), "solid fraction of no sphere {sf:?}");
+    let r = [0.1, 0.2];
+    let disks = solid_fraction::<2>(&r, 2.0);
+    assert!((disks - std::f64::consts::PI * 0.05 / 2.0).abs() < 1e-15, "two disks fill {disks}");
+}
+
+#[test]
 fn same_seed_same_spheres_whatever_the_threads() {
     let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
     let field = Field3(&b);
