@@ -85,7 +85,13 @@ impl Progress for Bar {
 /// A second SIGINT/SIGTERM this soon after the first is taken for the same request.
 const SECOND_SIGNAL_GRACE: std::time::Duration = std::time::Duration::from_secs(2);
 
-fn run(scenario: Option<&Path>, out: &Path, set: &[String], quiet: bool, max_particles: Option<u64>) -> Result<ExitCode, GrainpackError> {
+fn run(
+    scenario: Option<&Path>,
+    out: &Path,
+    set: &[String],
+    quiet: bool,
+    max_particles: Option<u64>,
+) -> Result<ExitCode, GrainpackError> {
     let scen = match scenario {
         Some(p) => load_scenario(p, set)?,
         None => parse_scenario(DEFAULT_SCENARIO, None, Path::new("."), set)?,
@@ -165,7 +171,9 @@ where
             print!("{DEFAULT_SCENARIO}");
             ExitCode::SUCCESS
         }
-        Command::Run { scenario, out, set, quiet, max_particles } => finish(run(scenario.as_deref(), &out, &set, quiet, max_particles)),
+        Command::Run { scenario, out, set, quiet, max_particles } => {
+            finish(run(scenario.as_deref(), &out, &set, quiet, max_particles))
+        }
         Command::Report { dir, out, quiet } => finish(write_report(&dir, out.as_deref()).map(|written| {
             if !quiet {
                 for w in &written {

@@ -60,7 +60,19 @@ fn run_writes_particles_and_metrics() {
         assert!(r[0] - r[2] >= -1e-9 && r[0] + r[2] <= 12.0 + 1e-9);
         assert!(r[1] - r[2] >= -1e-9 && r[1] + r[2] <= 8.0 + 1e-9);
     }
-    for key in ["density", "porosity", "coordination", "fabric_eigenvalues", "overlap", "psd", "time_s", "polygons", "relocations", "rollbacks", "queue_sizes"] {
+    for key in [
+        "density",
+        "porosity",
+        "coordination",
+        "fabric_eigenvalues",
+        "overlap",
+        "psd",
+        "time_s",
+        "polygons",
+        "relocations",
+        "rollbacks",
+        "queue_sizes",
+    ] {
         assert!(!m[key].is_null(), "metrics.json lacks {key}");
     }
     assert!((m["density"].as_f64().unwrap() + m["porosity"].as_f64().unwrap() - 1.0).abs() < 1e-12);
@@ -79,8 +91,17 @@ fn overrides_change_the_run() {
     let o = grainpack(&["run", scen.to_str().unwrap(), "--out", a.to_str().unwrap(), "--quiet"]);
     assert!(o.status.success());
     let o = grainpack(&[
-        "run", scen.to_str().unwrap(), "--out", b.to_str().unwrap(), "--quiet",
-        "--set", "method.variant=AF16", "--set", "seed=7", "--set", r#"output.formats=["csv","vtk","contacts"]"#,
+        "run",
+        scen.to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+        "--quiet",
+        "--set",
+        "method.variant=AF16",
+        "--set",
+        "seed=7",
+        "--set",
+        r#"output.formats=["csv","vtk","contacts"]"#,
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let (ma, mb) = (metrics(&a), metrics(&b));
@@ -108,7 +129,12 @@ fn same_seed_gives_identical_bytes() {
 #[test]
 fn bad_scenario_is_refused_before_work() {
     let tmp = tempfile::tempdir().unwrap();
-    let scen = write_scenario(tmp.path(), &SMALL.replace("max = 0.45", "max = 0.05").replace("variant = \"AFMesh\"", "variant = \"AFMesh\"\nmax_rejection = 3"));
+    let scen = write_scenario(
+        tmp.path(),
+        &SMALL
+            .replace("max = 0.45", "max = 0.05")
+            .replace("variant = \"AFMesh\"", "variant = \"AFMesh\"\nmax_rejection = 3"),
+    );
     let out = tmp.path().join("out");
     let o = grainpack(&["run", scen.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
@@ -126,7 +152,14 @@ fn bad_scenario_is_refused_before_work() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("method.variant") && err.contains("AFMesh"), "{err}");
     // an unknown output format is refused before packing
-    let o = grainpack(&["run", scen.to_str().unwrap(), "--out", out.to_str().unwrap(), "--set", r#"output.formats=["csv","gif"]"#]);
+    let o = grainpack(&[
+        "run",
+        scen.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        r#"output.formats=["csv","gif"]"#,
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("output.formats") && err.contains("gif"), "{err}");
@@ -222,8 +255,13 @@ fn png_format_and_report_make_pictures() {
     let scen = write_scenario(tmp.path(), SMALL);
     let out = tmp.path().join("out");
     let o = grainpack(&[
-        "run", scen.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet",
-        "--set", r#"output.formats=["csv","json","png","vtk","contacts"]"#,
+        "run",
+        scen.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--set",
+        r#"output.formats=["csv","json","png","vtk","contacts"]"#,
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let (w, h, len) = png_stats(&out.join("small.png"));

@@ -31,7 +31,10 @@ fn grainpack(args: &[&str]) -> Output {
 fn huge_box_with_tiny_radii_is_refused_with_the_estimate() {
     let tmp = tempfile::tempdir().unwrap();
     let scen = tmp.path().join("huge.toml");
-    let text = SMALL.replace("max = [12.0, 8.0]", "max = [1e7, 1e7]").replace("min = 0.15", "min = 0.001").replace("max = 0.45", "max = 0.002");
+    let text = SMALL
+        .replace("max = [12.0, 8.0]", "max = [1e7, 1e7]")
+        .replace("min = 0.15", "min = 0.001")
+        .replace("max = 0.45", "max = 0.002");
     std::fs::write(&scen, text).unwrap();
     let out = tmp.path().join("out");
     let o = grainpack(&["run", scen.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"]);
@@ -41,7 +44,10 @@ fn huge_box_with_tiny_radii_is_refused_with_the_estimate() {
         return;
     }
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("huge.toml: domain: the run would pack about") && err.contains("particles (box area"), "{err}");
+    assert!(
+        err.contains("huge.toml: domain: the run would pack about") && err.contains("particles (box area"),
+        "{err}"
+    );
     assert!(err.contains("GiB of memory") && err.contains("is available"), "{err}");
     assert!(!out.exists(), "nothing is written for a refused run");
 }
@@ -55,9 +61,13 @@ fn max_particles_refuses_a_normal_scenario_and_admits_it_when_high() {
     let o = grainpack(&["run", scen.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q", "--max-particles", "100"]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("small.toml: --max-particles: the run would pack about") && err.contains("limit of 100"), "{err}");
+    assert!(
+        err.contains("small.toml: --max-particles: the run would pack about") && err.contains("limit of 100"),
+        "{err}"
+    );
     assert!(!out.exists());
-    let o = grainpack(&["run", scen.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q", "--max-particles", "100000"]);
+    let o =
+        grainpack(&["run", scen.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q", "--max-particles", "100000"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(out.join("particles.csv").exists());
 }
@@ -66,7 +76,10 @@ fn max_particles_refuses_a_normal_scenario_and_admits_it_when_high() {
 fn huge_sdf_resolution_is_refused_before_the_field_is_built() {
     let tmp = tempfile::tempdir().unwrap();
     let scen = tmp.path().join("fine.toml");
-    let text = SMALL.replace("algorithm = \"advancing-front\"\nvariant = \"AFMesh\"", "algorithm = \"xprotosphere\"\nsdf_resolution = 4294967295");
+    let text = SMALL.replace(
+        "algorithm = \"advancing-front\"\nvariant = \"AFMesh\"",
+        "algorithm = \"xprotosphere\"\nsdf_resolution = 4294967295",
+    );
     assert!(text.contains("sdf_resolution"));
     std::fs::write(&scen, text).unwrap();
     let out = tmp.path().join("out");

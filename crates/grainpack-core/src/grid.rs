@@ -78,10 +78,7 @@ impl HashGrid2 {
 
     #[inline]
     fn key(&self, p: DVec2) -> (i64, i64) {
-        (
-            ((p.x - self.origin.x) * self.inv_cell).floor() as i64,
-            ((p.y - self.origin.y) * self.inv_cell).floor() as i64,
-        )
+        (((p.x - self.origin.x) * self.inv_cell).floor() as i64, ((p.y - self.origin.y) * self.inv_cell).floor() as i64)
     }
 
     #[inline]

@@ -18,10 +18,8 @@ fn dist_strategy() -> impl Strategy<Value = RadiusDistribution> {
         (0.1f64..0.4).prop_map(|v| RadiusDistribution::Constant { value: v }),
         (0.08f64..0.3, 1.2f64..7.0).prop_map(|(a, k)| RadiusDistribution::Uniform { min: a, max: a * k }),
         (0.5f64..0.8).prop_map(|s| RadiusDistribution::LogNormal { mu: -1.8, sigma: s, min: 0.06, max: 0.5 }),
-        (0.1f64..0.2, 1.2f64..2.0, 0.1f64..0.9).prop_map(|(a, k, w)| RadiusDistribution::Discrete {
-            values: vec![a, a * k],
-            weights: vec![w, 1.0 - w]
-        }),
+        (0.1f64..0.2, 1.2f64..2.0, 0.1f64..0.9)
+            .prop_map(|(a, k, w)| RadiusDistribution::Discrete { values: vec![a, a * k], weights: vec![w, 1.0 - w] }),
     ]
 }
 
@@ -76,13 +74,17 @@ proptest! {
 #[test]
 fn same_seed_same_packing_bit_for_bit() {
     let dom = Box2::new(DVec2::ZERO, DVec2::new(20.0, 12.0)).unwrap();
-    let psd = Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.1, max: 0.5 }, basis: Basis::Number }, 2).unwrap();
+    let psd =
+        Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.1, max: 0.5 }, basis: Basis::Number }, 2)
+            .unwrap();
     for v in [Variant::AF16, Variant::AFMesh, Variant::AFMeshOLSIS, Variant::AFMeshOLSISBS] {
         let params = AfParams::for_variant(v);
         let a = pack_advancing_front(&dom, &psd, &params, &mut rng_from_seed(9), &NoProgress).unwrap();
         let b = pack_advancing_front(&dom, &psd, &params, &mut rng_from_seed(9), &NoProgress).unwrap();
         let c = pack_advancing_front(&dom, &psd, &params, &mut rng_from_seed(10), &NoProgress).unwrap();
-        let bits = |p: &Packing2| p.centers.iter().zip(&p.radii).map(|(c, r)| (c.x.to_bits(), c.y.to_bits(), r.to_bits())).collect::<Vec<_>>();
+        let bits = |p: &Packing2| {
+            p.centers.iter().zip(&p.radii).map(|(c, r)| (c.x.to_bits(), c.y.to_bits(), r.to_bits())).collect::<Vec<_>>()
+        };
         assert_eq!(bits(&a), bits(&b));
         assert_ne!(bits(&a), bits(&c));
         assert_eq!(a.mesh, b.mesh);
@@ -93,8 +95,11 @@ fn same_seed_same_packing_bit_for_bit() {
 fn monodisperse_circle_is_hexagonal_and_consistent() {
     // degenerate halo intersections everywhere: every new disk touches three at once
     let dom = Circle::new(DVec2::ZERO, 10.0).unwrap();
-    let psd = Psd::new(PsdSpec { distribution: RadiusDistribution::Constant { value: 0.25 }, basis: Basis::Number }, 2).unwrap();
-    let p = pack_advancing_front(&dom, &psd, &AfParams::for_variant(Variant::AFMesh), &mut rng_from_seed(1), &NoProgress).unwrap();
+    let psd = Psd::new(PsdSpec { distribution: RadiusDistribution::Constant { value: 0.25 }, basis: Basis::Number }, 2)
+        .unwrap();
+    let p =
+        pack_advancing_front(&dom, &psd, &AfParams::for_variant(Variant::AFMesh), &mut rng_from_seed(1), &NoProgress)
+            .unwrap();
     check_packing(&p, &dom, &psd).unwrap();
     let sides = p.mesh.polygon_sides();
     let tri = *sides.get(&3).unwrap_or(&0) as f64;
@@ -109,8 +114,12 @@ fn queues_keep_the_distribution() {
     // a container barely wider than the largest disk rejects large radii often; the
     // rejected-radius queues must bring them back so that nothing is silently dropped
     let dom = Box2::new(DVec2::ZERO, DVec2::new(60.0, 2.0)).unwrap();
-    let psd = Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.1, max: 0.7 }, basis: Basis::Number }, 2).unwrap();
-    let p = pack_advancing_front(&dom, &psd, &AfParams::for_variant(Variant::AFMesh), &mut rng_from_seed(3), &NoProgress).unwrap();
+    let psd =
+        Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.1, max: 0.7 }, basis: Basis::Number }, 2)
+            .unwrap();
+    let p =
+        pack_advancing_front(&dom, &psd, &AfParams::for_variant(Variant::AFMesh), &mut rng_from_seed(3), &NoProgress)
+            .unwrap();
     let f = grainpack_core::psd::fidelity(&psd, &p.radii).unwrap();
     assert!(f.chi2_over_noise.unwrap() < 3.0, "{f:?}");
     assert!(p.stats.queue_prev + p.stats.queue_new <= 2 * AfParams::for_variant(Variant::AFMesh).max_queue_size + 2);
@@ -119,13 +128,17 @@ fn queues_keep_the_distribution() {
 #[test]
 fn seed_outside_is_refused() {
     let dom = Box2::new(DVec2::ZERO, DVec2::new(5.0, 5.0)).unwrap();
-    let psd = Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.1, max: 0.2 }, basis: Basis::Number }, 2).unwrap();
+    let psd =
+        Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.1, max: 0.2 }, basis: Basis::Number }, 2)
+            .unwrap();
     let mut params = AfParams::for_variant(Variant::AFMesh);
     params.seed_position = Some(DVec2::new(-1.0, 2.0));
     let e = pack_advancing_front(&dom, &psd, &params, &mut rng_from_seed(1), &NoProgress).unwrap_err();
     assert!(e.to_string().contains("seed_position"), "{e}");
     // a container smaller than one disk
     let tiny = Box2::new(DVec2::ZERO, DVec2::new(0.15, 0.15)).unwrap();
-    let e = pack_advancing_front(&tiny, &psd, &AfParams::for_variant(Variant::AFMesh), &mut rng_from_seed(1), &NoProgress).unwrap_err();
+    let e =
+        pack_advancing_front(&tiny, &psd, &AfParams::for_variant(Variant::AFMesh), &mut rng_from_seed(1), &NoProgress)
+            .unwrap_err();
     assert!(e.to_string().contains("fits"), "{e}");
 }

@@ -182,7 +182,10 @@ fn plate_with_holes_merges_and_fills_along_holes() {
 #[test]
 fn components_pack_apart() {
     let mut o = Outline::single(rect(0.0, 0.0, 10.0, 10.0), vec![]);
-    o.parts.push(grainpack_core::domain::PolygonWithHoles { outer: star(DVec2::new(30.0, 5.0), 5, 2.0, 5.0, 0.3), holes: vec![] });
+    o.parts.push(grainpack_core::domain::PolygonWithHoles {
+        outer: star(DVec2::new(30.0, 5.0), 5, 2.0, 5.0, 0.3),
+        holes: vec![],
+    });
     o.parts.push(grainpack_core::domain::PolygonWithHoles { outer: rect(50.0, 0.0, 50.3, 0.3), holes: vec![] });
     o.normalize();
     let psd = uniform(0.2, 0.5);

@@ -49,7 +49,8 @@ fn radius_ratio_one_to_fifty() {
 fn container_barely_larger_than_one_particle_is_refused_clearly() {
     let s = psd(RadiusDistribution::Constant { value: 1.0 });
     let d = Box2::new(DVec2::ZERO, DVec2::new(2.05, 2.05)).unwrap();
-    let e = pack_advancing_front(&d, &s, &AfParams::for_variant(Variant::AFMesh), &mut rng_from_seed(1), &NoProgress).unwrap_err();
+    let e = pack_advancing_front(&d, &s, &AfParams::for_variant(Variant::AFMesh), &mut rng_from_seed(1), &NoProgress)
+        .unwrap_err();
     assert!(e.to_string().contains("two touching particles"), "{e}");
     // room for two side by side around the centre: both are placed, nothing overlaps
     let d = Box2::new(DVec2::ZERO, DVec2::new(6.1, 2.05)).unwrap();

@@ -196,13 +196,19 @@ fn same_seed_same_packing_with_every_improvement() {
     params.boundary_strategy = true;
     params.boundary_min_radius = Some(0.06);
     params.densify = Some(Densify { holes: true, boundary_min_radius: Some(0.07) });
-    let bits = |p: &Packing2| p.centers.iter().zip(&p.radii).map(|(c, r)| (c.x.to_bits(), c.y.to_bits(), r.to_bits())).collect::<Vec<_>>();
+    let bits = |p: &Packing2| {
+        p.centers.iter().zip(&p.radii).map(|(c, r)| (c.x.to_bits(), c.y.to_bits(), r.to_bits())).collect::<Vec<_>>()
+    };
     let (a, _) = run(&dom, &psd, &params, 5);
     let (b, _) = run(&dom, &psd, &params, 5);
     assert_eq!(bits(&a), bits(&b));
     assert_eq!(a.mesh, b.mesh);
     assert_eq!(a.stats.hole_insertions, b.stats.hole_insertions);
-    assert!(a.stats.hole_insertions > 0 && a.stats.boundary_insertions > 0 && a.stats.densify_hole_insertions > 0, "{:?}", a.stats);
+    assert!(
+        a.stats.hole_insertions > 0 && a.stats.boundary_insertions > 0 && a.stats.densify_hole_insertions > 0,
+        "{:?}",
+        a.stats
+    );
 }
 
 mod random {

@@ -142,16 +142,31 @@ fn params(m: &Method) -> XpsParams {
 /// A 3D container, sized in units of the largest radius.
 #[derive(Debug, Clone)]
 enum Shape3 {
-    Box { size: [f64; 3] },
-    Sphere { radius: f64 },
-    Cylinder { radius: f64, height: f64 },
+    Box {
+        size: [f64; 3],
+    },
+    Sphere {
+        radius: f64,
+    },
+    Cylinder {
+        radius: f64,
+        height: f64,
+    },
     /// A regular tetrahedron of circumradius `size`, its corners moved by `jitter`
     /// (fractions of `size`).
-    Tetrahedron { size: f64, jitter: [[f64; 3]; 4] },
+    Tetrahedron {
+        size: f64,
+        jitter: [[f64; 3]; 4],
+    },
     /// A box of sides `size` sheared by `shear` (off-diagonal terms).
-    Sheared { size: [f64; 3], shear: [f64; 3] },
+    Sheared {
+        size: [f64; 3],
+        shear: [f64; 3],
+    },
     /// The octahedron with corners `±semi[a]` on each axis.
-    Octahedron { semi: [f64; 3] },
+    Octahedron {
+        semi: [f64; 3],
+    },
 }
 
 fn shape3_strategy() -> impl Strategy<Value = Shape3> {
@@ -183,7 +198,8 @@ fn polyhedron(shape: &Shape3, unit: f64, at: [f64; 3]) -> Option<Soup> {
         Shape3::Sheared { size, shear } => {
             let v = (0..8)
                 .map(|i| {
-                    let u = [(i & 1) as f64 * size[0], ((i >> 1) & 1) as f64 * size[1], ((i >> 2) & 1) as f64 * size[2]];
+                    let u =
+                        [(i & 1) as f64 * size[0], ((i >> 1) & 1) as f64 * size[1], ((i >> 2) & 1) as f64 * size[2]];
                     [u[0] + shear[0] * u[1], u[1] + shear[1] * u[2], u[2] + shear[2] * u[0]]
                 })
                 .collect();
@@ -245,9 +261,19 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 
 /// The exact signed distance of a container, computed here from its definition.
 enum Exact3 {
-    Box { lo: [f64; 3], hi: [f64; 3] },
-    Sphere { c: [f64; 3], r: f64 },
-    Cylinder { c: [f64; 3], r: f64, h: f64 },
+    Box {
+        lo: [f64; 3],
+        hi: [f64; 3],
+    },
+    Sphere {
+        c: [f64; 3],
+        r: f64,
+    },
+    Cylinder {
+        c: [f64; 3],
+        r: f64,
+        h: f64,
+    },
     /// Outward unit normals and a point of every face plane (convex: inside, the distance
     /// is the smallest plane distance; outside it is negative).
     Convex(Vec<([f64; 3], [f64; 3])>),
@@ -279,15 +305,27 @@ fn container3(shape: &Shape3, unit: f64, at: [f64; 3], r_min: f64, r_max: f64) -
     match shape {
         Shape3::Box { size } => {
             let hi = std::array::from_fn(|a| at[a] + scale(size[a]));
-            Container3 { domain: Box::new(Box3::new(at, hi).unwrap()), exact: Exact3::Box { lo: at, hi }, extent: scale(size[0].max(size[1]).max(size[2])) }
+            Container3 {
+                domain: Box::new(Box3::new(at, hi).unwrap()),
+                exact: Exact3::Box { lo: at, hi },
+                extent: scale(size[0].max(size[1]).max(size[2])),
+            }
         }
         Shape3::Sphere { radius } => {
             let r = scale(*radius);
-            Container3 { domain: Box::new(Sphere3::new(at, r).unwrap()), exact: Exact3::Sphere { c: at, r }, extent: 2.0 * r }
+            Container3 {
+                domain: Box::new(Sphere3::new(at, r).unwrap()),
+                exact: Exact3::Sphere { c: at, r },
+                extent: 2.0 * r,
+            }
         }
         Shape3::Cylinder { radius, height } => {
             let (r, h) = (scale(*radius), scale(*height));
-            Container3 { domain: Box::new(Cylinder3::new(at, r, h).unwrap()), exact: Exact3::Cylinder { c: at, r, h }, extent: h.max(2.0 * r) }
+            Container3 {
+                domain: Box::new(Cylinder3::new(at, r, h).unwrap()),
+                exact: Exact3::Cylinder { c: at, r, h },
+                extent: h.max(2.0 * r),
+            }
         }
         _ => {
             let (v, tris) = polyhedron(shape, unit, at).expect("a polyhedron");
@@ -308,7 +346,11 @@ fn container3(shape: &Shape3, unit: f64, at: [f64; 3], r_min: f64, r_max: f64) -
             // as the runner chooses: a cell of about r_min (here at most 48 cells), a band of 2 r_max
             let cells = (ext / r_min).ceil().clamp(16.0, 48.0) as usize;
             let band = 2.0 * r_max + ext / cells as f64;
-            Container3 { domain: Box::new(MeshSdf::build(mesh, cells, band, true)), exact: Exact3::Convex(planes), extent: ext }
+            Container3 {
+                domain: Box::new(MeshSdf::build(mesh, cells, band, true)),
+                exact: Exact3::Convex(planes),
+                extent: ext,
+            }
         }
     }
 }
@@ -416,7 +458,14 @@ fn case_3d_with(
     let field = Field3(c.domain.as_ref());
     let p = xps::pack::<3, _>(&field, &psd, &params(method), &mut rng_from_seed(seed), &NoProgress)
         .map_err(|e| TestCaseError::fail(format!("packing refused: {e}")))?;
-    check_packing(&p, &psd, &|x: &[f64; 3]| c.exact.inside_distance(*x), c.extent, method.relax_steps.is_none(), containment_rel)
+    check_packing(
+        &p,
+        &psd,
+        &|x: &[f64; 3]| c.exact.inside_distance(*x),
+        c.extent,
+        method.relax_steps.is_none(),
+        containment_rel,
+    )
 }
 
 /// One 2D scenario (sizes in units of the largest radius, `at` of the smallest): pack and
@@ -438,7 +487,14 @@ fn case_2d(
     let size = size.map(|x| x * psd.r_max());
     let at = at.map(|x| x * r_min);
     let p = pack2(round, size, at, &psd, method, seed);
-    check_packing(&p, &psd, &exact2(round, size, at), size[0].max(size[1]), method.relax_steps.is_none(), containment_rel)
+    check_packing(
+        &p,
+        &psd,
+        &exact2(round, size, at),
+        size[0].max(size[1]),
+        method.relax_steps.is_none(),
+        containment_rel,
+    )
 }
 
 // ---------------------------------------------------------------------------------------
@@ -522,7 +578,12 @@ fn the_checks_can_fail() {
     let psd = make_psd(&Dist::Uniform, 1.0, 2.0, false, 3);
     let exact = Exact3::Box { lo: [0.0; 3], hi: [10.0; 3] };
     let inside = |x: &[f64; 3]| exact.inside_distance(*x);
-    let good = XpsPacking::<3> { centers: vec![[2.0; 3], [5.0, 2.0, 2.0]], radii: vec![1.5, 1.5], partial: false, stats: Default::default() };
+    let good = XpsPacking::<3> {
+        centers: vec![[2.0; 3], [5.0, 2.0, 2.0]],
+        radii: vec![1.5, 1.5],
+        partial: false,
+        stats: Default::default(),
+    };
     assert!(check_packing(&good, &psd, &inside, 10.0, true, CONTAINMENT_REL).is_ok());
     let mut overlapping = good.clone();
     overlapping.centers[1][0] = 4.99;
@@ -551,16 +612,49 @@ fn the_checks_can_fail() {
 /// relaxation ends with exact walls.
 #[test]
 fn relaxed_spheres_stay_within_the_insertion_slack() {
-    let m = Method { insertions: 2, grid: 5, radius_tolerance: 0.01, overlap_tolerance: 0.13236043943409082, relax_steps: Some(45), inflate: 1.0 };
+    let m = Method {
+        insertions: 2,
+        grid: 5,
+        radius_tolerance: 0.01,
+        overlap_tolerance: 0.13236043943409082,
+        relax_steps: Some(45),
+        inflate: 1.0,
+    };
     let cylinder = Shape3::Cylinder { radius: 2.2279724978945343, height: 5.752604808017325 };
-    let a = case_3d_with(&cylinder, &Dist::Uniform, 1.0492678255501364, false, &m, 0.05, [0.0; 3], 5682, CONTAINMENT_REL);
-    let m = Method { insertions: 3, grid: 7, radius_tolerance: 0.05, overlap_tolerance: 0.3711743075609921, relax_steps: Some(265), inflate: 1.0 };
+    let a =
+        case_3d_with(&cylinder, &Dist::Uniform, 1.0492678255501364, false, &m, 0.05, [0.0; 3], 5682, CONTAINMENT_REL);
+    let m = Method {
+        insertions: 3,
+        grid: 7,
+        radius_tolerance: 0.05,
+        overlap_tolerance: 0.3711743075609921,
+        relax_steps: Some(265),
+        inflate: 1.0,
+    };
     let cuboid = Shape3::Box { size: [6.030409812746155, 4.839805625704709, 6.168997640784309] };
     let hist = Dist::Histogram(vec![0.5405420583103427, 0.8969800240378516]);
     let b = case_3d_with(&cuboid, &hist, 1.285065678829246, true, &m, 0.05, [0.0; 3], 1344, CONTAINMENT_REL);
     // 2D, a disk in the corner of a box (2.6e-6 r)
-    let m = Method { insertions: 6, grid: 6, radius_tolerance: 0.01, overlap_tolerance: 0.2400905954194313, relax_steps: Some(281), inflate: 1.0 };
+    let m = Method {
+        insertions: 6,
+        grid: 6,
+        radius_tolerance: 0.01,
+        overlap_tolerance: 0.2400905954194313,
+        relax_steps: Some(281),
+        inflate: 1.0,
+    };
     let hist = Dist::Histogram(vec![0.7827225289424705, 0.4636757497224361]);
-    let c = case_2d(false, [5.808288098597464, 4.499874849504497], &hist, 3.2904407280924977, false, &m, 0.05, [0.0; 2], 7158, CONTAINMENT_REL);
+    let c = case_2d(
+        false,
+        [5.808288098597464, 4.499874849504497],
+        &hist,
+        3.2904407280924977,
+        false,
+        &m,
+        0.05,
+        [0.0; 2],
+        7158,
+        CONTAINMENT_REL,
+    );
     assert!(a.is_ok() && b.is_ok() && c.is_ok(), "cylinder: {a:?}; box: {b:?}; square: {c:?}");
 }

@@ -58,11 +58,21 @@ fn with_format(ext: &str, file: &[u8]) -> Vec<u8> {
 
 /// Unit tetrahedron and unit cube (outward), as vertices and faces (the cube's as quads).
 fn tetrahedron() -> (Vec<[f32; 3]>, Vec<Vec<u32>>) {
-    (vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], vec![vec![0, 2, 1], vec![0, 1, 3], vec![0, 3, 2], vec![1, 2, 3]])
+    (
+        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        vec![vec![0, 2, 1], vec![0, 1, 3], vec![0, 3, 2], vec![1, 2, 3]],
+    )
 }
 fn cube() -> (Vec<[f32; 3]>, Vec<Vec<u32>>) {
     let v = (0..8).map(|i| [(i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32]).collect();
-    let f = vec![vec![0, 2, 3, 1], vec![4, 5, 7, 6], vec![0, 1, 5, 4], vec![2, 6, 7, 3], vec![0, 4, 6, 2], vec![1, 3, 7, 5]];
+    let f = vec![
+        vec![0, 2, 3, 1],
+        vec![4, 5, 7, 6],
+        vec![0, 1, 5, 4],
+        vec![2, 6, 7, 3],
+        vec![0, 4, 6, 2],
+        vec![1, 3, 7, 5],
+    ];
     (v, f)
 }
 fn triangles(faces: &[Vec<u32>]) -> Vec<[u32; 3]> {
@@ -175,13 +185,21 @@ fn main() {
     put(&scen, "image.toml", b"[domain]\ntype = \"image\"\nfile = \"a.raw\"\nwidth = 4\nheight = 4\ndtype = \"u16\"\nthreshold = 128\n[radii]\ntype = \"histogram\"\nedges = [0.1, 0.2, 0.3]\nweights = [1, 2]\nbasis = \"volume\"\n");
 
     let gj = corpus.join("geojson");
-    put(&gj, "poly.geojson", br#"{"type":"Polygon","coordinates":[[[0,0],[10,0],[10,10],[0,10],[0,0]],[[2,2],[2,4],[4,4],[4,2],[2,2]]]}"#);
+    put(
+        &gj,
+        "poly.geojson",
+        br#"{"type":"Polygon","coordinates":[[[0,0],[10,0],[10,10],[0,10],[0,0]],[[2,2],[2,4],[4,4],[4,2],[2,2]]]}"#,
+    );
     put(&gj, "fc.geojson", br#"{"type":"FeatureCollection","features":[{"type":"Feature","geometry":{"type":"MultiPolygon","coordinates":[[[[0,0],[1,0],[1,1],[0,0]]],[[[5,5],[6,5],[6,6,1],[5,5]]]]}},{"type":"Feature","geometry":null},{"type":"Feature","geometry":{"type":"GeometryCollection","geometries":[{"type":"Point","coordinates":[0,0]}]}}]}"#);
 
     let wkt = corpus.join("wkt");
     put(&wkt, "poly.wkt", b"POLYGON ((0 0, 10 0, 10 10, 0 10, 0 0), (2 2, 2 4, 4 4, 4 2, 2 2))");
     put(&wkt, "multi.wkt", b"MULTIPOLYGON (((0 0, 1 0, 1 1, 0 0)), ((5 5, 6 5, 6 6, 5 5)))");
-    put(&wkt, "gc.wkt", b"GEOMETRYCOLLECTION (POINT (1 1), POLYGON Z ((0 0 1, 1 0 1, 1 1 1, 0 0 1)), LINESTRING EMPTY)");
+    put(
+        &wkt,
+        "gc.wkt",
+        b"GEOMETRYCOLLECTION (POINT (1 1), POLYGON Z ((0 0 1, 1 0 1, 1 1 1, 0 0 1)), LINESTRING EMPTY)",
+    );
 
     let svg = corpus.join("svg");
     put(&svg, "path.svg", br#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10"><path d="M0 0 H10 V10 H0 Z M1 1 h2 v2 h-2 z"/></svg>"#);
@@ -189,7 +207,9 @@ fn main() {
 
     let img = corpus.join("image");
     let raw = corpus.join("raw");
-    let g = image::GrayImage::from_fn(12, 9, |x, y| image::Luma([if (x / 3 + y / 2) % 2 == 0 { 255 } else { (x * 20) as u8 }]));
+    let g = image::GrayImage::from_fn(12, 9, |x, y| {
+        image::Luma([if (x / 3 + y / 2) % 2 == 0 { 255 } else { (x * 20) as u8 }])
+    });
     let dynimg = image::DynamicImage::ImageLuma8(g.clone());
     put(&img, "grey.png", &encode(&dynimg, image::ImageFormat::Png));
     put(&img, "grey.tif", &encode(&dynimg, image::ImageFormat::Tiff));
@@ -241,7 +261,11 @@ fn main() {
                     }
                     let tile = image::imageops::crop_imm(&full, x, y, 48, 48).to_image();
                     let stem = p.file_stem().unwrap().to_string_lossy().to_string();
-                    put(&img, &format!("{stem}-{k}.png"), &encode(&image::DynamicImage::ImageLuma8(tile.clone()), image::ImageFormat::Png));
+                    put(
+                        &img,
+                        &format!("{stem}-{k}.png"),
+                        &encode(&image::DynamicImage::ImageLuma8(tile.clone()), image::ImageFormat::Png),
+                    );
                     let mut r = vec![47u8, 47, 0, 0];
                     r.extend(tile.as_raw());
                     put(&raw, &format!("{stem}-{k}.raw"), &r);

@@ -58,9 +58,13 @@ impl GrainpackError {
     /// Whether the error is the user's input (exit code 2) rather than a failure.
     pub fn is_input_error(&self) -> bool {
         match self {
-            GrainpackError::Scenario(_) | GrainpackError::Unsupported { .. } | GrainpackError::InputData { .. }
+            GrainpackError::Scenario(_)
+            | GrainpackError::Unsupported { .. }
+            | GrainpackError::InputData { .. }
             | GrainpackError::Resources { .. } => true,
-            GrainpackError::Core { source, .. } => matches!(source, CoreError::InvalidParameter { .. } | CoreError::Domain(_)),
+            GrainpackError::Core { source, .. } => {
+                matches!(source, CoreError::InvalidParameter { .. } | CoreError::Domain(_))
+            }
             _ => false,
         }
     }

@@ -67,7 +67,11 @@ impl Estimate {
 
     /// "about 2.9e15 particles (box area 1e12 / mean disk area 3.1e-4 at density 0.9)".
     pub fn describe(&self) -> String {
-        let (m, p, d) = if self.dimension == 2 { ("area", "disk area", DENSITY_2D) } else { ("volume", "sphere volume", DENSITY_3D) };
+        let (m, p, d) = if self.dimension == 2 {
+            ("area", "disk area", DENSITY_2D)
+        } else {
+            ("volume", "sphere volume", DENSITY_3D)
+        };
         format!(
             "about {} particles ({} {m} {} / mean {p} {} at density {d})",
             count(self.particles),
@@ -244,7 +248,8 @@ mod tests {
     use crate::parse_scenario;
 
     fn scenario(domain: &str, radii: &str) -> Scenario {
-        let text = format!("dimension = 2\n[domain]\n{domain}\n[radii]\n{radii}\n[method]\nalgorithm = \"advancing-front\"\n");
+        let text =
+            format!("dimension = 2\n[domain]\n{domain}\n[radii]\n{radii}\n[method]\nalgorithm = \"advancing-front\"\n");
         parse_scenario(&text, None, Path::new("."), &[]).unwrap()
     }
 
@@ -269,16 +274,23 @@ mod tests {
 
     #[test]
     fn huge_runs_are_refused_with_the_estimate() {
-        let s = scenario("type = \"box\"\nmin = [0.0, 0.0]\nmax = [1e6, 1e6]", "type = \"uniform\"\nmin = 0.01\nmax = 0.02");
+        let s = scenario(
+            "type = \"box\"\nmin = [0.0, 0.0]\nmax = [1e6, 1e6]",
+            "type = \"uniform\"\nmin = 0.01\nmax = 0.02",
+        );
         let e = estimate(&s).unwrap();
         let err = check_estimate("big.toml", &e, Some(8 << 30), None).unwrap_err();
         assert!(err.is_input_error());
         let m = err.to_string();
-        assert!(m.starts_with("big.toml: domain: the run would pack about ") && m.contains("8.0 GiB is available"), "{m}");
+        assert!(
+            m.starts_with("big.toml: domain: the run would pack about ") && m.contains("8.0 GiB is available"),
+            "{m}"
+        );
         let err = check_estimate("big.toml", &e, None, Some(1000)).unwrap_err();
         assert!(err.to_string().contains("--max-particles") && err.to_string().contains("limit of 1000"), "{err}");
         // A normal run passes, with or without a memory figure.
-        let small = scenario("type = \"circle\"\ncenter = [0.0, 0.0]\nradius = 10.0", "type = \"constant\"\nvalue = 0.5");
+        let small =
+            scenario("type = \"circle\"\ncenter = [0.0, 0.0]\nradius = 10.0", "type = \"constant\"\nvalue = 0.5");
         let e = estimate(&small).unwrap();
         assert!(check_estimate("s.toml", &e, Some(1 << 30), Some(10_000)).is_ok());
         assert!(check_estimate("s.toml", &e, None, None).is_ok());
@@ -300,11 +312,18 @@ mod tests {
         let err = check_field("f.toml", (n, nodes, need), Some(64 << 30)).unwrap_err();
         assert!(err.is_input_error());
         let m = err.to_string();
-        assert!(m.starts_with("f.toml: method.sdf_resolution: a distance field of 4294967295 cells along the longest side"), "{m}");
+        assert!(
+            m.starts_with("f.toml: method.sdf_resolution: a distance field of 4294967295 cells along the longest side"),
+            "{m}"
+        );
         assert!(m.contains("but only 64.0 GiB is available"), "{m}");
         // a mesh in 3D: n^3 nodes; a field that fits passes; no memory figure, no refusal
         let dir = tempfile::tempdir().unwrap();
-        std::fs::write(dir.path().join("t.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n").unwrap();
+        std::fs::write(
+            dir.path().join("t.obj"),
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+        )
+        .unwrap();
         let text = "dimension = 3\n[domain]\ntype = \"mesh\"\nfile = \"t.obj\"\n[radii]\ntype = \"constant\"\nvalue = 0.05\n[method]\nalgorithm = \"xprotosphere\"\nsdf_resolution = 2000\n";
         let s = parse_scenario(text, None, dir.path(), &[]).unwrap();
         let f = field_estimate(&s).unwrap();

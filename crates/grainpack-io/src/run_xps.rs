@@ -117,7 +117,12 @@ pub fn build_domain_3d(scenario: &Scenario, spec: &XpsSpec, psd: &Psd) -> Result
 }
 
 /// Run an XProtoSphere scenario.
-pub fn run_xps(scenario: &Scenario, spec: &XpsSpec, psd: &Psd, progress: &dyn Progress) -> Result<RunOutput, GrainpackError> {
+pub fn run_xps(
+    scenario: &Scenario,
+    spec: &XpsSpec,
+    psd: &Psd,
+    progress: &dyn Progress,
+) -> Result<RunOutput, GrainpackError> {
     let t_total = Instant::now();
     let file = scenario.display_file();
     let params = xps_params(spec);
@@ -130,7 +135,8 @@ pub fn run_xps(scenario: &Scenario, spec: &XpsSpec, psd: &Psd, progress: &dyn Pr
             let setup_s = t_setup.elapsed().as_secs_f64();
             let field = Field3(built.domain.as_ref());
             let t_pack = Instant::now();
-            let packing = xps::pack::<3, _>(&field, psd, &params, &mut rng, progress).map_err(|e| GrainpackError::core(&file, e))?;
+            let packing = xps::pack::<3, _>(&field, psd, &params, &mut rng, progress)
+                .map_err(|e| GrainpackError::core(&file, e))?;
             let pack_s = t_pack.elapsed().as_secs_f64();
             let extra = json!({
                 "domain": { "type": built.domain.kind(), "volume": field.measure() },
@@ -148,7 +154,8 @@ pub fn run_xps(scenario: &Scenario, spec: &XpsSpec, psd: &Psd, progress: &dyn Pr
             let field = DiscreteField2::new(domain.as_ref(), cells);
             let setup_s = t_setup.elapsed().as_secs_f64();
             let t_pack = Instant::now();
-            let packing = xps::pack::<2, _>(&field, psd, &params, &mut rng, progress).map_err(|e| GrainpackError::core(&file, e))?;
+            let packing = xps::pack::<2, _>(&field, psd, &params, &mut rng, progress)
+                .map_err(|e| GrainpackError::core(&file, e))?;
             let pack_s = t_pack.elapsed().as_secs_f64();
             let extra = json!({
                 "domain": { "type": domain.kind(), "area": field.measure() },
@@ -156,7 +163,9 @@ pub fn run_xps(scenario: &Scenario, spec: &XpsSpec, psd: &Psd, progress: &dyn Pr
             });
             Ok(measure(scenario, spec, psd, &field, packing, extra, (t_total, setup_s, pack_s)))
         }
-        d => Err(GrainpackError::unsupported(&file, "dimension", format!("dimension {d}: xprotosphere packs in 2 or 3"))),
+        d => {
+            Err(GrainpackError::unsupported(&file, "dimension", format!("dimension {d}: xprotosphere packs in 2 or 3")))
+        }
     }
 }
 
@@ -173,8 +182,7 @@ fn measure<const D: usize, F: Field<D>>(
     let n = p.radii.len();
     let contacts = metrics::contacts_nd(&p.centers, &p.radii, spec.contact_tolerance);
     let (z, per) = metrics::coordination(n, &contacts);
-    let centers3: Vec<[f64; 3]> =
-        p.centers.iter().map(|c| [c[0], c[1], if D == 3 { c[D - 1] } else { 0.0 }]).collect();
+    let centers3: Vec<[f64; 3]> = p.centers.iter().map(|c| [c[0], c[1], if D == 3 { c[D - 1] } else { 0.0 }]).collect();
     let fabric: Vec<f64> = if D == 3 {
         metrics::fabric_eigenvalues_3d(&centers3, &contacts).to_vec()
     } else {

@@ -99,7 +99,10 @@ pub fn build_domain_2d(scenario: &Scenario) -> Result<Box<dyn Domain2>, Grainpac
         other => Err(GrainpackError::unsupported(
             &file,
             "domain.type",
-            format!("domain type '{}' is a 3D container; 2D packings take box, circle, polygon or image", other.type_name()),
+            format!(
+                "domain type '{}' is a 3D container; 2D packings take box, circle, polygon or image",
+                other.type_name()
+            ),
         )),
     }
 }
@@ -120,7 +123,10 @@ fn smallest_radius(scenario: &Scenario, psd: &Psd) -> f64 {
 
 /// The normalised, validated outline of a polygon or image scenario and the radius range
 /// its distance field must serve.
-fn polygon_outline(scenario: &Scenario, psd: &Psd) -> Result<(grainpack_core::domain::Outline, f64, f64), GrainpackError> {
+fn polygon_outline(
+    scenario: &Scenario,
+    psd: &Psd,
+) -> Result<(grainpack_core::domain::Outline, f64, f64), GrainpackError> {
     let file = scenario.display_file();
     let outline = crate::readers::load_outline(&scenario.domain.spec, Path::new(&file))?;
     Ok((outline, smallest_radius(scenario, psd), psd.r_max()))
@@ -145,7 +151,11 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
     match &scenario.method {
         MethodSpec::AdvancingFront(params) => {
             if scenario.dimension != 2 {
-                return Err(GrainpackError::unsupported(&file, "method.algorithm", "advancing-front packs disks (dimension = 2)".into()));
+                return Err(GrainpackError::unsupported(
+                    &file,
+                    "method.algorithm",
+                    "advancing-front packs disks (dimension = 2)".into(),
+                ));
             }
             let t_setup = Instant::now();
             // Far from the origin the spacing of doubles exceeds the collision tolerance
@@ -163,7 +173,8 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
                         offset = bb.center();
                         outline.translate(-offset);
                     }
-                    let parts = PolygonDomain::split(&outline, r_lo, r_hi).map_err(|e| GrainpackError::core(&file, e))?;
+                    let parts =
+                        PolygonDomain::split(&outline, r_lo, r_hi).map_err(|e| GrainpackError::core(&file, e))?;
                     if let Some(info) = outline_info.as_mut() {
                         info.2 = parts.iter().map(|d| d.hole_count()).sum::<usize>();
                     }
@@ -193,7 +204,11 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
             let mut per_params = vec![params.clone(); components.len()];
             if let Some(sp) = params.seed_position {
                 let home = components.iter().position(|c| c.signed_distance(sp) > 0.0).ok_or_else(|| {
-                    GrainpackError::unsupported(&file, "domain.seed_position", format!("[{}, {}] is outside the container", sp.x + offset.x, sp.y + offset.y))
+                    GrainpackError::unsupported(
+                        &file,
+                        "domain.seed_position",
+                        format!("[{}, {}] is outside the container", sp.x + offset.x, sp.y + offset.y),
+                    )
                 })?;
                 for (k, p) in per_params.iter_mut().enumerate() {
                     if k != home {
@@ -252,8 +267,12 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
                 out.metrics["domain"]["components"] = json!(refs.len());
                 out.metrics["domain"]["components_packed"] = json!(packed.len());
                 out.metrics["domain"]["components_too_small"] = json!(too_small.len());
-                out.metrics["domain"]["component_particles"] = json!(packed.iter().map(|(k, p)| (k, p.centers.len())).collect::<Vec<_>>());
-                out.metrics["domain"]["component_time_s"] = json!(packed.iter().map(|(k, p)| (k, p.stats.generation_s + p.stats.boundary_s + p.stats.densify_s)).collect::<Vec<_>>());
+                out.metrics["domain"]["component_particles"] =
+                    json!(packed.iter().map(|(k, p)| (k, p.centers.len())).collect::<Vec<_>>());
+                out.metrics["domain"]["component_time_s"] = json!(packed
+                    .iter()
+                    .map(|(k, p)| (k, p.stats.generation_s + p.stats.boundary_s + p.stats.densify_s))
+                    .collect::<Vec<_>>());
                 out.metrics["domain"]["holes"] = json!(holes);
                 out.metrics["domain"]["segments"] = json!(field_stats.iter().map(|(_, _, n)| n).sum::<usize>());
                 out.metrics["distance_field"] = json!({
@@ -289,7 +308,14 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
     }
 }
 
-fn measure_2d(scenario: &Scenario, area: f64, bb: grainpack_core::Aabb2, psd: &Psd, parts: &[(u32, Packing2)], contact_rel: f64) -> RunOutput {
+fn measure_2d(
+    scenario: &Scenario,
+    area: f64,
+    bb: grainpack_core::Aabb2,
+    psd: &Psd,
+    parts: &[(u32, Packing2)],
+    contact_rel: f64,
+) -> RunOutput {
     let n: usize = parts.iter().map(|(_, p)| p.centers.len()).sum();
     let mut centers = Vec::with_capacity(n);
     let mut radii = Vec::with_capacity(n);
@@ -307,7 +333,9 @@ fn measure_2d(scenario: &Scenario, area: f64, bb: grainpack_core::Aabb2, psd: &P
         centers.extend_from_slice(&p.centers);
         radii.extend_from_slice(&p.radii);
         component.extend(std::iter::repeat_n(*k, p.centers.len()));
-        contacts.extend(metrics::contacts_2d(&p.centers, &p.radii, contact_rel).into_iter().map(|(a, b)| (a + off, b + off)));
+        contacts.extend(
+            metrics::contacts_2d(&p.centers, &p.radii, contact_rel).into_iter().map(|(a, b)| (a + off, b + off)),
+        );
         // polygons around domain holes are not voids: out of the statistics (thesis 6.10.2)
         for (id, f) in p.mesh.faces() {
             polygons.push(f.verts.iter().map(|v| v + off).collect());
@@ -409,7 +437,9 @@ fn measure_2d(scenario: &Scenario, area: f64, bb: grainpack_core::Aabb2, psd: &P
 fn picture_options(scenario: &Scenario, out: &RunOutput) -> crate::pictures::PictureOptions {
     use crate::pictures::Outline;
     let outline = match &scenario.domain.spec {
-        DomainSpec::Box { min, max } if min.len() == 2 => Some(Outline::Rect { min: [min[0], min[1]], max: [max[0], max[1]] }),
+        DomainSpec::Box { min, max } if min.len() == 2 => {
+            Some(Outline::Rect { min: [min[0], min[1]], max: [max[0], max[1]] })
+        }
         DomainSpec::Circle { center, radius } => Some(Outline::Circle { center: *center, radius: *radius }),
         _ => None,
     };

@@ -41,10 +41,7 @@ pub fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> Result<Toml, (String, String)
         return Ok(Toml::Boolean(b.is_true()));
     }
     if v.is_instance_of::<PyInt>() {
-        return v
-            .extract::<i64>()
-            .map(Toml::Integer)
-            .map_err(|_| err(format!("integer {v} does not fit in 64 bits")));
+        return v.extract::<i64>().map(Toml::Integer).map_err(|_| err(format!("integer {v} does not fit in 64 bits")));
     }
     if let Ok(f) = v.cast::<PyFloat>() {
         return Ok(Toml::Float(f.value()));

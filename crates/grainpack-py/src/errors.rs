@@ -13,20 +13,15 @@
 //! module initialisation by calling `type(name, bases, namespace)`, which is what a
 //! `class` statement does; they are cached per process.
 
+use grainpack_core::CoreError;
 use grainpack_io::scenario::ScenarioError as ScenarioProblems;
 use grainpack_io::GrainpackError as RustError;
-use grainpack_core::CoreError;
 use pyo3::exceptions::{PyException, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList, PyTuple, PyType};
 
-pyo3::create_exception!(
-    grainpack,
-    GrainpackError,
-    PyException,
-    "Base class of every error grainpack raises."
-);
+pyo3::create_exception!(grainpack, GrainpackError, PyException, "Base class of every error grainpack raises.");
 
 static SCENARIO_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static PACKING_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
@@ -83,7 +78,9 @@ pub fn packing_interrupted(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
 /// The `(file, key, message)` problems of an input error.
 fn problems_of(err: &RustError) -> Vec<(String, String, String)> {
     match err {
-        RustError::Scenario(s) => s.problems().iter().map(|p| (p.file.clone(), p.key.clone(), p.message.clone())).collect(),
+        RustError::Scenario(s) => {
+            s.problems().iter().map(|p| (p.file.clone(), p.key.clone(), p.message.clone())).collect()
+        }
         RustError::Unsupported { file, key, message }
         | RustError::InputData { file, key, message }
         | RustError::Resources { file, key, message } => vec![(file.clone(), key.clone(), message.clone())],
@@ -160,9 +157,7 @@ pub fn internal(py: Python<'_>, panic: &str) -> PyErr {
 /// `KeyboardInterrupt` that stopped the run).
 pub fn interrupted(py: Python<'_>, packing: Bound<'_, PyAny>, n: usize, cause: PyErr) -> PyErr {
     let built = (|| -> PyResult<PyErr> {
-        let msg = format!(
-            "interrupted: the packing stopped after {n} particles; the partial result is in `.packing`"
-        );
+        let msg = format!("interrupted: the packing stopped after {n} particles; the partial result is in `.packing`");
         let e = instance(packing_interrupted(py)?, msg)?;
         e.setattr("packing", packing)?;
         let err = PyErr::from_value(e);

@@ -60,7 +60,11 @@ fn no_sphere_leaves_the_container() {
     for _ in 0..2000 {
         relax.step();
         for (p, &ri) in relax.x.iter().zip(&r) {
-            assert!(ball.signed_distance(*p) >= ri * (1.0 - 1e-6) - 1e-12, "sphere left: d {} r {ri}", ball.signed_distance(*p));
+            assert!(
+                ball.signed_distance(*p) >= ri * (1.0 - 1e-6) - 1e-12,
+                "sphere left: d {} r {ri}",
+                ball.signed_distance(*p)
+            );
         }
     }
 }
@@ -128,7 +132,11 @@ fn fire_resolves_overlaps_and_keeps_spheres_inside() {
     for _ in 0..1500 {
         relax.step();
         for (p, &ri) in relax.x.iter().zip(&r) {
-            assert!(ball.signed_distance(*p) >= ri * (1.0 - 1e-6) - 1e-12, "sphere left: d {} r {ri}", ball.signed_distance(*p));
+            assert!(
+                ball.signed_distance(*p) >= ri * (1.0 - 1e-6) - 1e-12,
+                "sphere left: d {} r {ri}",
+                ball.signed_distance(*p)
+            );
         }
     }
     assert!(relax.energy() < 1e-3 * e0, "energy {e0} -> {}", relax.energy());
@@ -201,7 +209,10 @@ fn relaxation_does_not_depend_on_the_thread_count() {
     for integ in [Integrator::Fire, Integrator::Paper] {
         let one = run(1, integ);
         let three = run(3, integ);
-        assert!(one.iter().zip(&three).all(|(a, b)| a.iter().zip(b).all(|(u, v)| u.to_bits() == v.to_bits())), "{integ:?}");
+        assert!(
+            one.iter().zip(&three).all(|(a, b)| a.iter().zip(b).all(|(u, v)| u.to_bits() == v.to_bits())),
+            "{integ:?}"
+        );
     }
 }
 

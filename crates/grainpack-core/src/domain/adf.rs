@@ -226,7 +226,10 @@ impl Adf {
                 // rule 3: interpolation error at the centre and the edge midpoints
                 let mids = [(i0 + h2, j0), (i0, j0 + h2), (i0 + s, j0 + h2), (i0 + h2, j0 + s)];
                 let bil = |u: f64, v: f64| {
-                    corners[0] * (1.0 - u) * (1.0 - v) + corners[1] * u * (1.0 - v) + corners[2] * (1.0 - u) * v + corners[3] * u * v
+                    corners[0] * (1.0 - u) * (1.0 - v)
+                        + corners[1] * u * (1.0 - v)
+                        + corners[2] * (1.0 - u) * v
+                        + corners[3] * u * v
                 };
                 let mut worst = (ed0 - bil(0.5, 0.5)).abs();
                 for (k, &(mi, mj)) in mids.iter().enumerate() {
@@ -241,9 +244,21 @@ impl Adf {
                 adf.nodes[node].first_child = first;
                 adf.nodes[node].leaf = Leaf::Inner;
                 for q in 0..4u64 {
-                    adf.nodes.push(Node { center, half: 0.25 * size, ed0: 0.0, first_child: NO_CHILD, leaf: Leaf::Inner });
+                    adf.nodes.push(Node {
+                        center,
+                        half: 0.25 * size,
+                        ed0: 0.0,
+                        first_child: NO_CHILD,
+                        leaf: Leaf::Inner,
+                    });
                     let (di, dj) = (q & 1, q >> 1);
-                    queue.push_back(Cell { node: first + q as u32, level: cell.level + 1, i: i0 + di * h2, j: j0 + dj * h2, size: h2 });
+                    queue.push_back(Cell {
+                        node: first + q as u32,
+                        level: cell.level + 1,
+                        i: i0 + di * h2,
+                        j: j0 + dj * h2,
+                        size: h2,
+                    });
                 }
                 continue;
             }
@@ -272,8 +287,10 @@ impl Adf {
         adf.stats.nodes = adf.nodes.len();
         adf.stats.candidates = adf.cand.len();
         adf.stats.exact_samples = b.samples;
-        adf.stats.memory_bytes =
-            adf.nodes.len() * std::mem::size_of::<Node>() + adf.cand.len() * 4 + adf.corners.len() * 32 + adf.jump.len() * 4;
+        adf.stats.memory_bytes = adf.nodes.len() * std::mem::size_of::<Node>()
+            + adf.cand.len() * 4
+            + adf.corners.len() * 32
+            + adf.jump.len() * 4;
         adf.stats.build_s = t0.elapsed().as_secs_f64();
         adf
     }

@@ -19,7 +19,10 @@ impl Box2 {
         if !(min.x < max.x && min.y < max.y) {
             return Err(CoreError::param(
                 "domain.max",
-                format!("must be greater than domain.min on every axis (min = [{}, {}], max = [{}, {}])", min.x, min.y, max.x, max.y),
+                format!(
+                    "must be greater than domain.min on every axis (min = [{}, {}], max = [{}, {}])",
+                    min.x, min.y, max.x, max.y
+                ),
             ));
         }
         Ok(Box2 { aabb: Aabb2::new(min, max) })

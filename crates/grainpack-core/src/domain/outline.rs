@@ -178,7 +178,15 @@ mod tests {
 
     #[test]
     fn normalize_orients_and_closes() {
-        let sq = |o: f64, s: f64| vec![DVec2::new(o, o), DVec2::new(o, o + s), DVec2::new(o + s, o + s), DVec2::new(o + s, o), DVec2::new(o, o)];
+        let sq = |o: f64, s: f64| {
+            vec![
+                DVec2::new(o, o),
+                DVec2::new(o, o + s),
+                DVec2::new(o + s, o + s),
+                DVec2::new(o + s, o),
+                DVec2::new(o, o),
+            ]
+        };
         let mut out = Outline::single(sq(0.0, 10.0), vec![sq(2.0, 1.0).into_iter().rev().collect()]);
         out.normalize();
         assert_eq!(out.parts[0].outer.len(), 4);
@@ -190,10 +198,8 @@ mod tests {
 
     #[test]
     fn too_few_points_is_refused_with_its_place() {
-        let mut out = Outline::single(
-            vec![DVec2::ZERO, DVec2::X, DVec2::Y],
-            vec![vec![DVec2::splat(0.1), DVec2::splat(0.2)]],
-        );
+        let mut out =
+            Outline::single(vec![DVec2::ZERO, DVec2::X, DVec2::Y], vec![vec![DVec2::splat(0.1), DVec2::splat(0.2)]]);
         out.normalize();
         let e = out.validate().unwrap_err();
         assert_eq!((e.part, e.ring), (0, 1));

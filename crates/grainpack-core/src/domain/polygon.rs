@@ -65,7 +65,8 @@ impl PolygonDomain {
         if !(area > 0.0) {
             return Err(CoreError::Domain(format!("the outline has no area ({area})")));
         }
-        let (m, a) = outline.parts.iter().map(centroid).fold((DVec2::ZERO, 0.0), |(m, a), (c, ai)| (m + c * ai, a + ai));
+        let (m, a) =
+            outline.parts.iter().map(centroid).fold((DVec2::ZERO, 0.0), |(m, a), (c, ai)| (m + c * ai, a + ai));
         let adf = Adf::build(&segs, params);
         Ok(PolygonDomain { outline, segs, adf, area, bbox, centroid: m / a, params, far_tree: None })
     }
@@ -232,7 +233,10 @@ mod tests {
             assert!(d.signed_distance(p) < 0.0);
             assert!(a == 100.0 || a == 105.0);
         }
-        assert!((d.signed_distance(DVec2::new(5.0, 5.0)) - 5.0).abs() < 1e-12 || d.signed_distance(DVec2::new(5.0, 5.0)) >= 1.35);
+        assert!(
+            (d.signed_distance(DVec2::new(5.0, 5.0)) - 5.0).abs() < 1e-12
+                || d.signed_distance(DVec2::new(5.0, 5.0)) >= 1.35
+        );
         assert!((d.signed_distance(DVec2::new(9.5, 15.0)) - 0.5).abs() < 1e-12);
         assert!((d.signed_distance(DVec2::new(15.0, 15.0)) + 5.0).abs() < 5.0);
         assert!(d.signed_distance(DVec2::new(-1.0, 15.0)) < 0.0);

@@ -394,11 +394,7 @@ impl MeshSdf {
     }
     #[inline]
     fn node(&self, i: usize, j: usize, k: usize) -> [f64; 3] {
-        [
-            self.origin[0] + i as f64 * self.h,
-            self.origin[1] + j as f64 * self.h,
-            self.origin[2] + k as f64 * self.h,
-        ]
+        [self.origin[0] + i as f64 * self.h, self.origin[1] + j as f64 * self.h, self.origin[2] + k as f64 * self.h]
     }
     fn tri_verts(&self, t: u32) -> ([f64; 3], [f64; 3], [f64; 3]) {
         let [a, b, c] = self.corners[t as usize];
@@ -438,7 +434,9 @@ impl MeshSdf {
                 let mut tri = vec![NO_TRI; nx * ny];
                 for &t in &per_k[k] {
                     let (a, b, c) = self.tri_verts(t);
-                    let (Some((i0, i1)), Some((j0, j1))) = (boxes[t as usize][0], boxes[t as usize][1]) else { continue };
+                    let (Some((i0, i1)), Some((j0, j1))) = (boxes[t as usize][0], boxes[t as usize][1]) else {
+                        continue;
+                    };
                     for j in j0..=j1 {
                         for i in i0..=i1 {
                             let p = self.node(i, j, k);
@@ -486,7 +484,8 @@ impl MeshSdf {
                 let mut hits: Vec<Vec<f64>> = vec![Vec::new(); ny];
                 for &t in &per_k[k] {
                     let (a, b, c) = self.tri_verts(t);
-                    let Some((j0, j1)) = self.range(1, a[1].min(b[1]).min(c[1]) - dy, a[1].max(b[1]).max(c[1]) - dy) else {
+                    let Some((j0, j1)) = self.range(1, a[1].min(b[1]).min(c[1]) - dy, a[1].max(b[1]).max(c[1]) - dy)
+                    else {
                         continue;
                     };
                     for (j, row) in hits.iter_mut().enumerate().take(j1 + 1).skip(j0) {

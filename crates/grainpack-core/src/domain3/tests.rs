@@ -9,7 +9,12 @@ use rand::Rng as _;
 fn brute(mesh: &TriMesh, p: [f64; 3]) -> f64 {
     let mut best = f64::INFINITY;
     for t in &mesh.triangles {
-        let (q, _) = closest_point_on_triangle(p, mesh.vertices[t[0] as usize], mesh.vertices[t[1] as usize], mesh.vertices[t[2] as usize]);
+        let (q, _) = closest_point_on_triangle(
+            p,
+            mesh.vertices[t[0] as usize],
+            mesh.vertices[t[1] as usize],
+            mesh.vertices[t[2] as usize],
+        );
         best = best.min(norm(sub(p, q)));
     }
     if winding_number(p, &mesh.vertices, &mesh.triangles) > 0.5 {
@@ -20,11 +25,21 @@ fn brute(mesh: &TriMesh, p: [f64; 3]) -> f64 {
 }
 
 pub(crate) fn cube_mesh(s: f64) -> TriMesh {
-    let v: Vec<[f64; 3]> = (0..8).map(|i| [s * (i & 1) as f64, s * ((i >> 1) & 1) as f64, s * ((i >> 2) & 1) as f64]).collect();
+    let v: Vec<[f64; 3]> =
+        (0..8).map(|i| [s * (i & 1) as f64, s * ((i >> 1) & 1) as f64, s * ((i >> 2) & 1) as f64]).collect();
     let t = vec![
-        [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], // z = 0 (outward -z), z = s
-        [0, 1, 4], [1, 5, 4], [2, 6, 3], [3, 6, 7], // y = 0, y = s
-        [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5], // x = 0, x = s
+        [0, 2, 1],
+        [1, 2, 3],
+        [4, 5, 6],
+        [5, 7, 6], // z = 0 (outward -z), z = s
+        [0, 1, 4],
+        [1, 5, 4],
+        [2, 6, 3],
+        [3, 6, 7], // y = 0, y = s
+        [0, 4, 2],
+        [2, 4, 6],
+        [1, 3, 5],
+        [3, 7, 5], // x = 0, x = s
     ];
     TriMesh { vertices: v, triangles: t }
 }
@@ -32,13 +47,40 @@ pub(crate) fn cube_mesh(s: f64) -> TriMesh {
 pub(crate) fn icosphere(r: f64, subdiv: usize) -> TriMesh {
     let phi = (1.0 + 5f64.sqrt()) / 2.0;
     let mut v: Vec<[f64; 3]> = vec![
-        [-1.0, phi, 0.0], [1.0, phi, 0.0], [-1.0, -phi, 0.0], [1.0, -phi, 0.0],
-        [0.0, -1.0, phi], [0.0, 1.0, phi], [0.0, -1.0, -phi], [0.0, 1.0, -phi],
-        [phi, 0.0, -1.0], [phi, 0.0, 1.0], [-phi, 0.0, -1.0], [-phi, 0.0, 1.0],
+        [-1.0, phi, 0.0],
+        [1.0, phi, 0.0],
+        [-1.0, -phi, 0.0],
+        [1.0, -phi, 0.0],
+        [0.0, -1.0, phi],
+        [0.0, 1.0, phi],
+        [0.0, -1.0, -phi],
+        [0.0, 1.0, -phi],
+        [phi, 0.0, -1.0],
+        [phi, 0.0, 1.0],
+        [-phi, 0.0, -1.0],
+        [-phi, 0.0, 1.0],
     ];
     let mut t: Vec<[u32; 3]> = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
-        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
     ];
     for _ in 0..subdiv {
         let mut mid = std::collections::HashMap::new();
@@ -96,11 +138,15 @@ fn check_field(mut mesh: TriMesh, cells: usize, band: f64, samples: usize, seed:
     let mut exact_count = 0usize;
     let mut band_count = 0usize;
     for _ in 0..samples {
-        let p: [f64; 3] = std::array::from_fn(|a| lo[a] - 0.1 * (hi[a] - lo[a]) + rng.random::<f64>() * 1.2 * (hi[a] - lo[a]));
+        let p: [f64; 3] =
+            std::array::from_fn(|a| lo[a] - 0.1 * (hi[a] - lo[a]) + rng.random::<f64>() * 1.2 * (hi[a] - lo[a]));
         let exact = brute(&reference, p);
         let got = sdf.signed_distance(p);
         let refined = sdf.exact_distance_gradient(p).0;
-        assert!((refined - exact).abs() < 1e-9 || exact.abs() > 0.5 * sdf.stats.band, "exact query at {p:?}: {refined} vs {exact}");
+        assert!(
+            (refined - exact).abs() < 1e-9 || exact.abs() > 0.5 * sdf.stats.band,
+            "exact query at {p:?}: {refined} vs {exact}"
+        );
         if exact.abs() < 0.5 * sdf.stats.band {
             worst_band = worst_band.max((got - exact).abs());
             band_count += 1;
@@ -108,7 +154,10 @@ fn check_field(mut mesh: TriMesh, cells: usize, band: f64, samples: usize, seed:
         } else {
             // far field: chamfer distance, same sign, a few per cent
             assert_eq!(got > 0.0, exact > 0.0, "sign at {p:?}: got {got}, exact {exact}");
-            assert!((got - exact).abs() < 0.1 * exact.abs() + 2.0 * sdf.cell(), "far field at {p:?}: got {got}, exact {exact}");
+            assert!(
+                (got - exact).abs() < 0.1 * exact.abs() + 2.0 * sdf.cell(),
+                "far field at {p:?}: got {got}, exact {exact}"
+            );
         }
     }
     assert!(exact_count as f64 >= 0.85 * band_count as f64, "{exact_count} of {band_count} exact");

@@ -90,7 +90,8 @@ impl TriMesh {
             remap.push(id);
         }
         let welded = vertices.len() - out.len();
-        let tris = triangles.iter().map(|t| [remap[t[0] as usize], remap[t[1] as usize], remap[t[2] as usize]]).collect();
+        let tris =
+            triangles.iter().map(|t| [remap[t[0] as usize], remap[t[1] as usize], remap[t[2] as usize]]).collect();
         Ok((TriMesh { vertices: out, triangles: tris }, welded))
     }
 
@@ -121,7 +122,8 @@ impl TriMesh {
         self.triangles
             .iter()
             .map(|t| {
-                let (a, b, c) = (self.vertices[t[0] as usize], self.vertices[t[1] as usize], self.vertices[t[2] as usize]);
+                let (a, b, c) =
+                    (self.vertices[t[0] as usize], self.vertices[t[1] as usize], self.vertices[t[2] as usize]);
                 dot(a, cross(b, c))
             })
             .sum::<f64>()
@@ -139,7 +141,8 @@ impl TriMesh {
             if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
                 return false;
             }
-            let n = cross(sub(verts[t[1] as usize], verts[t[0] as usize]), sub(verts[t[2] as usize], verts[t[0] as usize]));
+            let n =
+                cross(sub(verts[t[1] as usize], verts[t[0] as usize]), sub(verts[t[2] as usize], verts[t[0] as usize]));
             dot(n, n) > 0.0
         });
         rep.degenerate_dropped = before - self.triangles.len();
@@ -177,7 +180,10 @@ impl TriMesh {
         rep.nonmanifold_edges = edges.values().filter(|v| v.len() > 2).count();
         rep.closed = rep.boundary_edges == 0 && rep.nonmanifold_edges == 0;
         if !rep.closed && !allow_open {
-            return Err(MeshDefect::NotClosed { boundary_edges: rep.boundary_edges, nonmanifold_edges: rep.nonmanifold_edges });
+            return Err(MeshDefect::NotClosed {
+                boundary_edges: rep.boundary_edges,
+                nonmanifold_edges: rep.nonmanifold_edges,
+            });
         }
         // 4. orientation: propagate the winding of a seed triangle over manifold edges
         let nt = self.triangles.len();

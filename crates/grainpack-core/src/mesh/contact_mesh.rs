@@ -217,10 +217,7 @@ impl ContactMesh {
 
     #[inline]
     fn index_of(&self, v: u32, to: u32) -> usize {
-        self.adj[v as usize]
-            .iter()
-            .position(|e| e.to == to)
-            .expect("mesh: directed edge missing its twin")
+        self.adj[v as usize].iter().position(|e| e.to == to).expect("mesh: directed edge missing its twin")
     }
 
     /// Next directed edge of the face on the left of `u -> v`: returns `t` for `v -> t`.
@@ -259,10 +256,8 @@ impl ContactMesh {
         if host != OUTER {
             let f = self.face(host).expect("mesh: host face is live");
             let m = f.verts.len();
-            let mut pos: SmallVec<[usize; 8]> = contacts
-                .iter()
-                .filter_map(|x| f.verts.iter().position(|v| v == x))
-                .collect();
+            let mut pos: SmallVec<[usize; 8]> =
+                contacts.iter().filter_map(|x| f.verts.iter().position(|v| v == x)).collect();
             pos.sort_unstable();
             let mut max_sides = 0;
             if pos.len() >= 2 {
@@ -379,7 +374,13 @@ impl ContactMesh {
     /// Insert vertex `w` (centre `pts[w]`) touching `contacts`, all on the boundary of one
     /// face (the first contact is the parent that decides the host face; contacts not on
     /// that face are dropped). Returns the ids of the polygons created, and the host.
-    pub fn insert_vertex(&mut self, w: u32, contacts: &[u32], pts: &[DVec2], radii: &[f64]) -> (u32, SmallVec<[u32; 4]>) {
+    pub fn insert_vertex(
+        &mut self,
+        w: u32,
+        contacts: &[u32],
+        pts: &[DVec2],
+        radii: &[f64],
+    ) -> (u32, SmallVec<[u32; 4]>) {
         self.ensure_vertex(w);
         let pw = pts[w as usize];
         let mut cs: SmallVec<[u32; 8]> = contacts.iter().copied().filter(|&x| x != w).collect();
@@ -390,10 +391,8 @@ impl ContactMesh {
             return (host, created);
         }
         // spokes at w, sorted counter-clockwise
-        let mut spokes: SmallVec<[HalfEdge; 8]> = cs
-            .iter()
-            .map(|&x| HalfEdge { to: x, face: host, angle: pseudo_angle(pts[x as usize] - pw) })
-            .collect();
+        let mut spokes: SmallVec<[HalfEdge; 8]> =
+            cs.iter().map(|&x| HalfEdge { to: x, face: host, angle: pseudo_angle(pts[x as usize] - pw) }).collect();
         spokes.sort_by(|a, b| a.angle.total_cmp(&b.angle));
         for e in &spokes {
             let x = e.to;
@@ -437,16 +436,8 @@ impl ContactMesh {
             area2: f64,
             done: bool,
         }
-        let mut tr: Vec<Tracer> = spokes
-            .iter()
-            .map(|e| Tracer {
-                verts: vec![w],
-                u: w,
-                v: e.to,
-                area2: 0.0,
-                done: false,
-            })
-            .collect();
+        let mut tr: Vec<Tracer> =
+            spokes.iter().map(|e| Tracer { verts: vec![w], u: w, v: e.to, area2: 0.0, done: false }).collect();
         // A walk closing with negative area is (part of) the outer region. More than one
         // happens when the new disk joins two separate clusters of the pack: each partial
         // walk then belongs to the one outer region.
@@ -606,7 +597,10 @@ impl ContactMesh {
         let stars: usize = self
             .adj
             .iter()
-            .map(|s| std::mem::size_of::<Star>() + if s.spilled() { s.capacity() * std::mem::size_of::<HalfEdge>() } else { 0 })
+            .map(|s| {
+                std::mem::size_of::<Star>()
+                    + if s.spilled() { s.capacity() * std::mem::size_of::<HalfEdge>() } else { 0 }
+            })
             .sum();
         let faces: usize = self
             .faces
@@ -714,7 +708,12 @@ mod tests {
     #[test]
     fn preview_matches_insertion_on_outer_loop() {
         // chain 0-1-2-3 (an open arc); a disk touching 0 and 3 closes a pentagon
-        let pts0 = [DVec2::new(0.0, 0.0), DVec2::new(2.0, 0.0), DVec2::new(3.0, 3f64.sqrt()), DVec2::new(2.0, 2.0 * 3f64.sqrt())];
+        let pts0 = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(2.0, 0.0),
+            DVec2::new(3.0, 3f64.sqrt()),
+            DVec2::new(2.0, 2.0 * 3f64.sqrt()),
+        ];
         let mut pts = pts0.to_vec();
         let mut radii = vec![1.0; 4];
         let mut m = ContactMesh::new();

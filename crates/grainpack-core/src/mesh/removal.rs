@@ -66,10 +66,8 @@ impl ContactMesh {
             }
         }
         // 2. remember the boundary walks of the dead polygons, then free them
-        let walks: Vec<(u32, Vec<u32>)> = dead
-            .iter()
-            .map(|&f| (f, self.face(f).map(|x| x.verts.clone()).unwrap_or_default()))
-            .collect();
+        let walks: Vec<(u32, Vec<u32>)> =
+            dead.iter().map(|&f| (f, self.face(f).map(|x| x.verts.clone()).unwrap_or_default())).collect();
         for &f in &dead {
             self.free_face(f);
         }
@@ -142,12 +140,15 @@ impl ContactMesh {
                 debug_assert!(star.is_empty(), "renumbered: dropped vertex {v} has edges");
                 continue;
             }
-            adj[m as usize] = star.iter().map(|e| super::contact_mesh::HalfEdge { to: map[e.to as usize], ..*e }).collect();
+            adj[m as usize] =
+                star.iter().map(|e| super::contact_mesh::HalfEdge { to: map[e.to as usize], ..*e }).collect();
         }
         let faces = self
             .faces
             .iter()
-            .map(|f| f.as_ref().map(|f| Face { verts: f.verts.iter().map(|&v| map[v as usize]).collect(), ..f.clone() }))
+            .map(|f| {
+                f.as_ref().map(|f| Face { verts: f.verts.iter().map(|&v| map[v as usize]).collect(), ..f.clone() })
+            })
             .collect();
         ContactMesh { adj, faces, free: self.free.clone(), live: self.live, journal: None }
     }

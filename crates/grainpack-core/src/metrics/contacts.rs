@@ -13,7 +13,12 @@ use crate::grid::HashGrid2;
 /// If the slices differ in length, hold more than `u32::MAX` particles, a radius is
 /// negative or not finite, the largest radius is not positive, or `rel` is not a finite
 /// number above -1.
-pub(crate) fn for_each_close_pair_2d(centers: &[DVec2], radii: &[f64], rel: f64, mut f: impl FnMut(u32, u32, f64, f64)) {
+pub(crate) fn for_each_close_pair_2d(
+    centers: &[DVec2],
+    radii: &[f64],
+    rel: f64,
+    mut f: impl FnMut(u32, u32, f64, f64),
+) {
     assert_eq!(centers.len(), radii.len(), "one radius per centre");
     assert!(rel.is_finite() && rel > -1.0, "relative gap must be finite and > -1, got {rel}");
     let n = centers.len();

@@ -77,11 +77,11 @@ mod tests {
     fn counts_only_overlaps_beyond_round_off() {
         let c = [
             DVec2::ZERO,
-            DVec2::new(1.8, 0.0),           // overlaps disk 0 by 0.2 (rel 0.1)
+            DVec2::new(1.8, 0.0), // overlaps disk 0 by 0.2 (rel 0.1)
             DVec2::new(10.0, 0.0),
-            DVec2::new(12.0 - 1e-9, 0.0),   // gap -1e-9 > -(1e-9 · 1 + 1e-9 · 2): round-off
+            DVec2::new(12.0 - 1e-9, 0.0), // gap -1e-9 > -(1e-9 · 1 + 1e-9 · 2): round-off
             DVec2::new(20.0, 0.0),
-            DVec2::new(22.0 - 4e-9, 0.0),   // gap -4e-9: counted
+            DVec2::new(22.0 - 4e-9, 0.0), // gap -4e-9: counted
         ];
         let r = [1.0; 6];
         let s = overlap_stats_2d(&c, &r);

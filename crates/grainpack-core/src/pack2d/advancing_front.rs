@@ -491,7 +491,9 @@ impl<'a> AfState<'a> {
         if self.params.wall_candidates && self.domain.signed_distance(cc) < reach {
             let mut pts: SmallVec<[DVec2; 4]> = SmallVec::new();
             self.wall_tangent_points(cc, rc, r, &mut pts);
-            return pts.iter().any(|&p| self.domain.contains_disk(p, r, self.eps) && !nb.collides(p, r, usize::MAX, self.eps));
+            return pts
+                .iter()
+                .any(|&p| self.domain.contains_disk(p, r, self.eps) && !nb.collides(p, r, usize::MAX, self.eps));
         }
         false
     }
@@ -619,7 +621,15 @@ impl<'a> AfState<'a> {
         self.stats.queue_new = self.queues.newly.len();
         self.stats.queue_prev_max = self.queues.prev_max;
         let hole_faces = self.domain_hole_faces();
-        Packing2 { centers: self.centers, radii: self.radii, mesh: self.mesh, first: self.first, stats: self.stats, partial, hole_faces }
+        Packing2 {
+            centers: self.centers,
+            radii: self.radii,
+            mesh: self.mesh,
+            first: self.first,
+            stats: self.stats,
+            partial,
+            hole_faces,
+        }
     }
 }
 
@@ -654,7 +664,8 @@ pub fn pack_advancing_front(
         let t = Instant::now();
         st.stats.pre_densify_n = st.alive.iter().filter(|&&a| a).count() as u64;
         st.stats.pre_densify_mean_radius =
-            st.radii.iter().zip(&st.alive).filter(|(_, &a)| a).map(|(r, _)| *r).sum::<f64>() / st.stats.pre_densify_n.max(1) as f64;
+            st.radii.iter().zip(&st.alive).filter(|(_, &a)| a).map(|(r, _)| *r).sum::<f64>()
+                / st.stats.pre_densify_n.max(1) as f64;
         // the thesis fills holes and the boundary down to the same Br_min (Table 6.15)
         let lo = d.boundary_min_radius.or(params.boundary_min_radius).unwrap_or(psd.r_min());
         // holes, then the boundary; the boundary disks close new polygons whose holes the

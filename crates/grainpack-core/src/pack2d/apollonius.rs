@@ -90,7 +90,9 @@ pub(crate) fn tangent_circles(c: [(DVec2, f64); 3]) -> SmallVec<[(DVec2, f64); 2
         let Some((x, r)) = polish(x, r, &pts, &rad) else { continue };
         if r > MIN_RADIUS_REL && residual(x, r, &pts, &rad) <= RESIDUAL_TOL {
             // the two roots may coincide (double root): keep one
-            if out.iter().any(|&(y, s): &(DVec2, f64)| (y - (o + x * scale)).length() <= 1e-9 * scale && (s - r * scale).abs() <= 1e-9 * scale) {
+            if out.iter().any(|&(y, s): &(DVec2, f64)| {
+                (y - (o + x * scale)).length() <= 1e-9 * scale && (s - r * scale).abs() <= 1e-9 * scale
+            }) {
                 continue;
             }
             out.push((o + x * scale, r * scale));

@@ -138,15 +138,21 @@ mod tests {
     use super::*;
     use crate::domain::{Box2, Domain2};
     use crate::geometry::DVec2;
+    use crate::pack2d::Variant;
     use crate::progress::NoProgress;
     use crate::psd::{Basis, PsdSpec, RadiusDistribution};
-    use crate::pack2d::Variant;
 
     #[test]
     fn components_are_independent_of_each_other_and_of_threads() {
-        let psd = Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.2, max: 0.5 }, basis: Basis::Number }, 2).unwrap();
+        let psd = Psd::new(
+            PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.2, max: 0.5 }, basis: Basis::Number },
+            2,
+        )
+        .unwrap();
         let boxes: Vec<Box2> = (0..4)
-            .map(|k| Box2::new(DVec2::new(20.0 * k as f64, 0.0), DVec2::new(20.0 * k as f64 + 8.0 + k as f64, 6.0)).unwrap())
+            .map(|k| {
+                Box2::new(DVec2::new(20.0 * k as f64, 0.0), DVec2::new(20.0 * k as f64 + 8.0 + k as f64, 6.0)).unwrap()
+            })
             .chain(std::iter::once(Box2::new(DVec2::new(-10.0, 0.0), DVec2::new(-9.7, 0.3)).unwrap()))
             .collect();
         let params = vec![AfParams::for_variant(Variant::AFMesh); boxes.len()];

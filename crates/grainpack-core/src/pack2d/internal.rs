@@ -299,7 +299,9 @@ impl AfState<'_> {
         for (i, j) in [(0, 1), (1, 2), (2, 0)] {
             let (a, b) = (t[i], t[j]);
             let (ca, cb) = (self.centers[a as usize], self.centers[b as usize]);
-            for p in halo_intersection(ca, self.radii[a as usize] + r, cb, self.radii[b as usize] + r, self.eps).points() {
+            for p in
+                halo_intersection(ca, self.radii[a as usize] + r, cb, self.radii[b as usize] + r, self.eps).points()
+            {
                 if !self.domain.contains_disk(p, r, self.eps) {
                     continue;
                 }
@@ -311,7 +313,8 @@ impl AfState<'_> {
                     None => true,
                     Some((q, cq)) => {
                         contacts.len() > cq.len()
-                            || (contacts.len() == cq.len() && (p - h.center).length_squared() < (*q - h.center).length_squared())
+                            || (contacts.len() == cq.len()
+                                && (p - h.center).length_squared() < (*q - h.center).length_squared())
                     }
                 };
                 if better {
@@ -385,7 +388,11 @@ mod tests {
     #[test]
     fn hexagon_hole_is_registered_and_filled() {
         let dom = Box2::new(DVec2::splat(-10.0), DVec2::splat(10.0)).unwrap();
-        let psd = Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.5, max: 1.5 }, basis: Basis::Number }, 2).unwrap();
+        let psd = Psd::new(
+            PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.5, max: 1.5 }, basis: Basis::Number },
+            2,
+        )
+        .unwrap();
         let params = AfParams::for_variant(Variant::AFMeshIS);
         let mut st = hexagon(&dom, &psd, &params);
         assert_eq!(st.mesh.polygon_count(), 1);
@@ -417,7 +424,11 @@ mod tests {
     #[test]
     fn hole_avoids_a_particle_dangling_inside() {
         let dom = Box2::new(DVec2::splat(-10.0), DVec2::splat(10.0)).unwrap();
-        let psd = Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.2, max: 1.5 }, basis: Basis::Number }, 2).unwrap();
+        let psd = Psd::new(
+            PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.2, max: 1.5 }, basis: Basis::Number },
+            2,
+        )
+        .unwrap();
         let params = AfParams::for_variant(Variant::AFMeshIS);
         let mut st = hexagon(&dom, &psd, &params);
         let face = st.mesh.faces().next().unwrap().0;
@@ -432,14 +443,20 @@ mod tests {
             assert!(gap > -1e-9, "hole overlaps {i} by {}", -gap);
         }
         // it touches three particles
-        let touching = (0..7).filter(|&i| ((st.centers[i] - h.center).length() - st.radii[i] - h.tangent_radius).abs() < 1e-9).count();
+        let touching = (0..7)
+            .filter(|&i| ((st.centers[i] - h.center).length() - st.radii[i] - h.tangent_radius).abs() < 1e-9)
+            .count();
         assert!(touching >= 3, "{h:?}");
     }
 
     #[test]
     fn densify_fills_the_hexagon_largest_first() {
         let dom = Box2::new(DVec2::splat(-10.0), DVec2::splat(10.0)).unwrap();
-        let psd = Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.1, max: 1.5 }, basis: Basis::Number }, 2).unwrap();
+        let psd = Psd::new(
+            PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.1, max: 1.5 }, basis: Basis::Number },
+            2,
+        )
+        .unwrap();
         let params = AfParams::for_variant(Variant::AFMesh);
         let mut st = hexagon(&dom, &psd, &params);
         assert!(st.holes.is_empty()); // no IS: nothing tracked
@@ -508,7 +525,15 @@ mod tests {
         assert!(!point_in_polygon(DVec2::new(3.0, 1.0), &sq));
         assert!(!point_in_polygon(DVec2::new(-0.1, 1.0), &sq));
         // a walk with a dangling spike (vertex repeated): the spike does not change insideness
-        let spiked = [DVec2::ZERO, DVec2::new(2.0, 0.0), DVec2::new(1.0, 1.0), DVec2::new(1.5, 1.5), DVec2::new(1.0, 1.0), DVec2::new(2.0, 2.0), DVec2::new(0.0, 2.0)];
+        let spiked = [
+            DVec2::ZERO,
+            DVec2::new(2.0, 0.0),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(1.5, 1.5),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(2.0, 2.0),
+            DVec2::new(0.0, 2.0),
+        ];
         assert!(point_in_polygon(DVec2::new(0.5, 1.0), &spiked));
         assert!(!point_in_polygon(DVec2::new(3.0, 1.0), &spiked));
     }

@@ -8,9 +8,9 @@ mod densify;
 mod internal;
 mod neighborhood;
 mod outer_loop;
+pub mod params;
 mod ranking;
 mod wall;
-pub mod params;
 
 pub use advancing_front::{pack_advancing_front, AfStats, Packing2};
 pub use components::{pack_components, ComponentResult, MIN_COMPONENT_PARTICLES};

@@ -30,7 +30,16 @@ impl Neighborhood {
     /// (a disk tangent to a front of radius `r_c` with radius `r` can only touch or hit
     /// particles with `|c_q - c| < r_c + 2 r + r_q`: pass `reach = r_c + 2 r + eps`).
     /// `r_max` bounds the radii, for the grid box.
-    pub fn gather(&mut self, grid: &HashGrid2, centers: &[DVec2], radii: &[f64], center: DVec2, reach: f64, r_max: f64, skip: u32) {
+    pub fn gather(
+        &mut self,
+        grid: &HashGrid2,
+        centers: &[DVec2],
+        radii: &[f64],
+        center: DVec2,
+        reach: f64,
+        r_max: f64,
+        skip: u32,
+    ) {
         self.ids.clear();
         self.pos.clear();
         self.rad.clear();
@@ -69,7 +78,16 @@ impl Neighborhood {
     /// overlap beyond `eps` collides; gaps below `min(contact_rel * (r + r_q), cap)` are
     /// appended to `contacts` (as particle ids).
     #[inline]
-    pub fn fit(&self, p: DVec2, r: f64, skip: usize, eps: f64, contact_rel: f64, cap: f64, contacts: &mut SmallVec<[u32; 8]>) -> Fit {
+    pub fn fit(
+        &self,
+        p: DVec2,
+        r: f64,
+        skip: usize,
+        eps: f64,
+        contact_rel: f64,
+        cap: f64,
+        contacts: &mut SmallVec<[u32; 8]>,
+    ) -> Fit {
         for i in 0..self.pos.len() {
             let sum = r + self.rad[i];
             let gap_tol = contact_rel * sum;

@@ -147,12 +147,7 @@ impl AfState<'_> {
         let ch = self.mesh.pending_changes();
         let void = |a: f64, s: f64| a - s;
         let old_void: f64 = ch.destroyed.iter().map(|(_, f)| void(f.area, f.solid)).sum();
-        let new_void: f64 = ch
-            .created
-            .iter()
-            .filter_map(|&id| self.mesh.face(id))
-            .map(|f| void(f.area, f.solid))
-            .sum();
+        let new_void: f64 = ch.created.iter().filter_map(|&id| self.mesh.face(id)).map(|f| void(f.area, f.solid)).sum();
         let old_area: f64 = ch.destroyed.iter().map(|(_, f)| f.area).sum();
         let new_area: f64 = ch.created.iter().filter_map(|&id| self.mesh.face(id)).map(|f| f.area).sum();
         // The thesis keeps a relocation whose new polygons hold less void than the removed
@@ -304,7 +299,11 @@ mod tests {
     #[test]
     fn forced_rollback_restores_pack_grid_and_mesh_exactly() {
         let dom = Box2::new(DVec2::ZERO, DVec2::new(14.0, 14.0)).unwrap();
-        let psd = Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.1, max: 0.5 }, basis: Basis::Number }, 2).unwrap();
+        let psd = Psd::new(
+            PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.1, max: 0.5 }, basis: Basis::Number },
+            2,
+        )
+        .unwrap();
         let params = AfParams::for_variant(Variant::AFMesh);
         let mut st = AfState::new(&dom, &psd, &params);
         let mut rng = rng_from_seed(4);
@@ -317,8 +316,15 @@ mod tests {
         let mut tried = 0;
         for f in targets.into_iter().take(25) {
             let Some(set) = st.withdrawal_set(f) else { continue };
-            let (centers, radii, alive, grid, mesh, fronts, rejections) =
-                (st.centers.clone(), st.radii.clone(), st.alive.clone(), st.grid.clone(), st.mesh.clone(), st.fronts.clone(), st.rejections.clone());
+            let (centers, radii, alive, grid, mesh, fronts, rejections) = (
+                st.centers.clone(),
+                st.radii.clone(),
+                st.alive.clone(),
+                st.grid.clone(),
+                st.mesh.clone(),
+                st.fronts.clone(),
+                st.rejections.clone(),
+            );
             st.mesh.begin_journal();
             st.grid.begin_journal();
             let saved = super::Saved {
@@ -327,7 +333,11 @@ mod tests {
                 fronts_len: st.fronts.len(),
                 set: set.clone(),
             };
-            let local: Vec<u32> = set.iter().flat_map(|&v| st.mesh.star(v).iter().map(|e| e.to).collect::<Vec<_>>()).filter(|u| !set.contains(u)).collect();
+            let local: Vec<u32> = set
+                .iter()
+                .flat_map(|&v| st.mesh.star(v).iter().map(|e| e.to).collect::<Vec<_>>())
+                .filter(|u| !set.contains(u))
+                .collect();
             st.mesh.remove_vertices(&set, &st.centers, &st.radii);
             for &v in &set {
                 assert!(st.grid.remove(v, st.centers[v as usize]));

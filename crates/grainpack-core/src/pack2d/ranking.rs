@@ -44,7 +44,11 @@ pub(crate) fn best(c: &[Candidate], ranking: Ranking, r_new: f64) -> usize {
     }
 }
 
-fn argmin_by_key(c: &[Candidate], keep: impl Fn(&Candidate) -> bool, key: impl Fn(&Candidate) -> (u64, u64, u64, f64)) -> usize {
+fn argmin_by_key(
+    c: &[Candidate],
+    keep: impl Fn(&Candidate) -> bool,
+    key: impl Fn(&Candidate) -> (u64, u64, u64, f64),
+) -> usize {
     let mut best: Option<(usize, (u64, u64, u64, f64))> = None;
     for (i, a) in c.iter().enumerate() {
         if !keep(a) {
@@ -69,7 +73,12 @@ mod tests {
             p: DVec2::ZERO,
             contacts: SmallVec::new(),
             df,
-            preview: InsertPreview { host: if inside { 0 } else { OUTER }, contacts: np + 1, new_polygons: np, max_sides: ps },
+            preview: InsertPreview {
+                host: if inside { 0 } else { OUTER },
+                contacts: np + 1,
+                new_polygons: np,
+                max_sides: ps,
+            },
         }
     }
 

@@ -61,12 +61,22 @@ pub struct Psd {
 enum Sampler {
     Constant(f64),
     /// Ascending values with the cumulative number fractions (`cum[last] = 1`).
-    Discrete { values: Vec<f64>, cum: Vec<f64> },
+    Discrete {
+        values: Vec<f64>,
+        cum: Vec<f64>,
+    },
     /// Bins `[edges[i], edges[i+1]]` with density `∝ r^-power` inside; `cum` has one entry
     /// per edge, from 0 to 1.
-    Bins { edges: Vec<f64>, cum: Vec<f64>, power: f64 },
+    Bins {
+        edges: Vec<f64>,
+        cum: Vec<f64>,
+        power: f64,
+    },
     /// A truncated normal in `r` (`log = false`) or in `ln r` (`log = true`).
-    Truncated { law: TruncNormal, log: bool },
+    Truncated {
+        law: TruncNormal,
+        log: bool,
+    },
     /// Number density `∝ N(mean, std) · r^-dim` on `[lo, hi]`, tabulated.
     Table(Table),
 }
@@ -223,11 +233,9 @@ impl Psd {
         let volume = spec.basis == Basis::Volume;
         let sampler = match &spec.distribution {
             RadiusDistribution::Constant { value } => Sampler::Constant(*value),
-            RadiusDistribution::Uniform { min, max } => Sampler::Bins {
-                edges: vec![*min, *max],
-                cum: vec![0.0, 1.0],
-                power: if volume { d } else { 0.0 },
-            },
+            RadiusDistribution::Uniform { min, max } => {
+                Sampler::Bins { edges: vec![*min, *max], cum: vec![0.0, 1.0], power: if volume { d } else { 0.0 } }
+            }
             RadiusDistribution::LogNormal { mu, sigma, min, max } => {
                 // mass lognormal(mu, sigma) <=> number lognormal(mu - d sigma^2, sigma)
                 let mu_n = if volume { mu - d * sigma * sigma } else { *mu };
@@ -423,7 +431,11 @@ impl Psd {
         };
         let lo = self.r_min.powi(k);
         let hi = self.r_max.powi(k);
-        let m = if m.is_finite() && m >= lo * (1.0 - 1e-12) && m <= hi * (1.0 + 1e-12) { m } else { self.quantile_moment(k) };
+        let m = if m.is_finite() && m >= lo * (1.0 - 1e-12) && m <= hi * (1.0 + 1e-12) {
+            m
+        } else {
+            self.quantile_moment(k)
+        };
         unit_measure(self.dimension) * m.clamp(lo, hi)
     }
 
@@ -432,7 +444,8 @@ impl Psd {
         let kf = f64::from(k);
         match &self.spec.distribution {
             RadiusDistribution::LogNormal { mu, sigma, min, max } => {
-                let mu_n = if self.spec.basis == Basis::Volume { mu - f64::from(self.dimension) * sigma * sigma } else { *mu };
+                let mu_n =
+                    if self.spec.basis == Basis::Volume { mu - f64::from(self.dimension) * sigma * sigma } else { *mu };
                 let a = (min.ln() - mu_n) / sigma;
                 let b = (max.ln() - mu_n) / sigma;
                 // E[r^k] = exp(k mu + k² σ²/2) · P[a - kσ, b - kσ] / P[a, b]
@@ -507,7 +520,9 @@ fn support(dist: &RadiusDistribution, sampler: &Sampler) -> (f64, f64) {
             (edges[first], edges[last + 1])
         }
         Sampler::Truncated { .. } | Sampler::Table(_) => match dist {
-            RadiusDistribution::LogNormal { min, max, .. } | RadiusDistribution::Normal { min, max, .. } => (*min, *max),
+            RadiusDistribution::LogNormal { min, max, .. } | RadiusDistribution::Normal { min, max, .. } => {
+                (*min, *max)
+            }
             _ => unreachable!("truncated samplers come from (log)normal specs"),
         },
     }

@@ -157,12 +157,7 @@ fn max_mass_z(r: &[f64], t: &TargetBins, dim: i32) -> f64 {
             }
             continue;
         }
-        let var = w
-            .iter()
-            .zip(&idx)
-            .map(|(w, &j)| (w * (if j == i { 1.0 } else { 0.0 } - f)).powi(2))
-            .sum::<f64>()
-            / n;
+        let var = w.iter().zip(&idx).map(|(w, &j)| (w * (if j == i { 1.0 } else { 0.0 } - f)).powi(2)).sum::<f64>() / n;
         let se = (var / n).sqrt() / mean_w;
         worst = worst.max(dev / se);
     }
@@ -297,7 +292,11 @@ fn mean_measure_matches_sample_means() {
             let mc = m.iter().sum::<f64>() / N as f64;
             let se = (m.iter().map(|x| (x - mc).powi(2)).sum::<f64>() / (N * N) as f64).sqrt();
             let dev = (p.mean_measure() - mc).abs();
-            assert!(dev <= 5.0 * se + 1e-9 * mc, "{d:?} {basis:?} dim {dim}: mean_measure {} vs sample {mc} ± {se}", p.mean_measure());
+            assert!(
+                dev <= 5.0 * se + 1e-9 * mc,
+                "{d:?} {basis:?} dim {dim}: mean_measure {} vs sample {mc} ± {se}",
+                p.mean_measure()
+            );
             assert!(dev < 0.03 * mc);
         }
     }
@@ -344,7 +343,8 @@ fn fidelity_by_hand() {
     let kl = f0 * (f0 / 0.25).ln() + f1 * (f1 / 0.75).ln();
     assert!((f.kullback_leibler.unwrap() - kl).abs() < 1e-15);
     let (m0, m1) = (0.5 * (f0 + 0.25), 0.5 * (f1 + 0.75));
-    let js = 0.5 * (f0 * (f0 / m0).ln() + f1 * (f1 / m1).ln()) + 0.5 * (0.25 * (0.25 / m0).ln() + 0.75 * (0.75 / m1).ln());
+    let js =
+        0.5 * (f0 * (f0 / m0).ln() + f1 * (f1 / m1).ln()) + 0.5 * (0.25 * (0.25 / m0).ln() + 0.75 * (0.75 / m1).ln());
     assert!((f.jensen_shannon.unwrap() - js).abs() < 1e-15);
     assert!(fidelity(&p, &[]).is_none());
 
@@ -536,12 +536,13 @@ fn fidelity_reproduces_verify_py() {
         [5.8383074165529365, 265.37760984331527, 0.15798537858156622, 0.134227392979279, 0.8162113431004911],
         12,
     );
-    let mass = |d: RadiusDistribution, basis: Basis, dim: u8, lo: f64, hi: f64, chi2: f64, max_abs: f64, bins: usize| {
-        let f = fidelity(&psd(d, basis, dim), &golden_radii(lo, hi)).unwrap();
-        assert_eq!((f.basis, f.bins, f.outside_range), (Basis::Volume, bins, 45));
-        close(f.chi2, chi2, "mass chi2");
-        close(f.max_abs_fraction_error.unwrap(), max_abs, "max_abs_fraction_error");
-    };
+    let mass =
+        |d: RadiusDistribution, basis: Basis, dim: u8, lo: f64, hi: f64, chi2: f64, max_abs: f64, bins: usize| {
+            let f = fidelity(&psd(d, basis, dim), &golden_radii(lo, hi)).unwrap();
+            assert_eq!((f.basis, f.bins, f.outside_range), (Basis::Volume, bins, 45));
+            close(f.chi2, chi2, "mass chi2");
+            close(f.max_abs_fraction_error.unwrap(), max_abs, "max_abs_fraction_error");
+        };
     mass(
         Sieve { diameters: vec![0.25, 0.5, 1.0, 2.0, 4.0], passing: vec![5.0, 20.0, 70.0, 70.0, 100.0] },
         Basis::Number,

@@ -49,10 +49,7 @@ fn range(min: f64, max: f64) -> Result<(), CoreError> {
 fn weights(w: &[f64], expected: usize, what: &str) -> Result<(), CoreError> {
     let key = "radii.weights";
     if w.len() != expected {
-        return Err(CoreError::param(
-            key,
-            format!("has {} entries; {what} needs exactly {expected}", w.len()),
-        ));
+        return Err(CoreError::param(key, format!("has {} entries; {what} needs exactly {expected}", w.len())));
     }
     for (i, &x) in w.iter().enumerate() {
         if !(x.is_finite() && x >= 0.0) {
@@ -79,7 +76,11 @@ fn truncation(mu: f64, sigma: f64, min: f64, max: f64, log: bool) -> Result<(), 
     }
     // blame the bound on the far side of the mean
     let key = if lo + hi > 2.0 * mu { "radii.min" } else { "radii.max" };
-    let law = if log { format!("ln r ~ N(mu = {mu}, sigma = {sigma})") } else { format!("r ~ N(mean = {mu}, std = {sigma})") };
+    let law = if log {
+        format!("ln r ~ N(mu = {mu}, sigma = {sigma})")
+    } else {
+        format!("r ~ N(mean = {mu}, std = {sigma})")
+    };
     Err(CoreError::param(
         key,
         format!(
@@ -323,7 +324,10 @@ mod tests {
     #[test]
     fn sieve_checks() {
         assert_eq!(key_of(Sieve { diameters: vec![1.0], passing: vec![100.0] }, 2), "radii.diameters");
-        assert_eq!(key_of(Sieve { diameters: vec![1.0, 2.0, 1.5], passing: vec![0.0, 50.0, 100.0] }, 2), "radii.diameters");
+        assert_eq!(
+            key_of(Sieve { diameters: vec![1.0, 2.0, 1.5], passing: vec![0.0, 50.0, 100.0] }, 2),
+            "radii.diameters"
+        );
         assert_eq!(key_of(Sieve { diameters: vec![1.0, 2.0], passing: vec![0.0] }, 2), "radii.passing");
         assert_eq!(key_of(Sieve { diameters: vec![1.0, 2.0], passing: vec![0.0, 101.0] }, 2), "radii.passing");
         assert_eq!(key_of(Sieve { diameters: vec![1.0, 2.0], passing: vec![-1.0, 100.0] }, 2), "radii.passing");
@@ -332,7 +336,10 @@ mod tests {
         assert_eq!(key_of(Sieve { diameters: vec![2.0, 1.0], passing: vec![40.0, 60.0] }, 2), "radii.passing");
         assert_eq!(key_of(Sieve { diameters: vec![1.0, 2.0], passing: vec![30.0, 30.0] }, 2), "radii.passing");
         // descending listing with passing decreasing along the list is fine
-        let ok = PsdSpec { distribution: Sieve { diameters: vec![2.0, 1.0], passing: vec![100.0, 0.0] }, basis: Basis::Number };
+        let ok = PsdSpec {
+            distribution: Sieve { diameters: vec![2.0, 1.0], passing: vec![100.0, 0.0] },
+            basis: Basis::Number,
+        };
         assert!(Psd::new(ok, 3).is_ok());
     }
 }

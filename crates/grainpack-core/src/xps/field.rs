@@ -124,10 +124,7 @@ impl<'a> DiscreteField2<'a> {
         let h = ext / cells.max(4) as f64;
         let pad = 2.0;
         let origin = [bb.min.x - pad * h, bb.min.y - pad * h];
-        let n = [
-            ((bb.max.x - bb.min.x) / h).ceil() as usize + 5,
-            ((bb.max.y - bb.min.y) / h).ceil() as usize + 5,
-        ];
+        let n = [((bb.max.x - bb.min.x) / h).ceil() as usize + 5, ((bb.max.y - bb.min.y) / h).ceil() as usize + 5];
         let sd: Vec<f64> = (0..n[1])
             .into_par_iter()
             .flat_map_iter(|j| {

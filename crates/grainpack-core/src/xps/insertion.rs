@@ -53,7 +53,11 @@ pub struct Quotas<'a> {
 /// The candidates that may be inserted at all: radius within tolerance of the target and
 /// inside `[r_min, r_max]`, and the sphere inside the exact container (the expensive test
 /// for meshes, so it runs once per candidate, in parallel, before [`select`]).
-pub fn admissible<const D: usize, F: Field<D>>(cands: Vec<Candidate<D>>, rule: &InsertionRule, field: &F) -> Vec<Candidate<D>> {
+pub fn admissible<const D: usize, F: Field<D>>(
+    cands: Vec<Candidate<D>>,
+    rule: &InsertionRule,
+    field: &F,
+) -> Vec<Candidate<D>> {
     use rayon::prelude::*;
     let eps = 1e-9 * rule.r_min;
     cands

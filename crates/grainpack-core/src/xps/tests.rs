@@ -14,7 +14,8 @@ use crate::psd::{Basis, Psd, PsdSpec, RadiusDistribution};
 use crate::{rng_from_seed, DVec2};
 
 fn uniform(lo: f64, hi: f64, dim: u8) -> Psd {
-    Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: lo, max: hi }, basis: Basis::Number }, dim).unwrap()
+    Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: lo, max: hi }, basis: Basis::Number }, dim)
+        .unwrap()
 }
 
 fn params(relax: bool) -> XpsParams {
@@ -63,9 +64,18 @@ fn a_prototype_walks_to_its_target_radius() {
     let ball = Sphere3::new([0.0; 3], 1.0).unwrap();
     let field = Field3(&ball);
     let index = SphereIndex::<3>::build([-1.0; 3], [1.0; 3], 0.1, 0.5, &[], &[]);
-    let ctx = WalkContext { field: &field, index: &index, cooling_k: 0.01, radius_tolerance: 0.01, overlap: 0.0, budget: step_budget(0.01) };
+    let ctx = WalkContext {
+        field: &field,
+        index: &index,
+        cooling_k: 0.01,
+        radius_tolerance: 0.01,
+        overlap: 0.0,
+        budget: step_budget(0.01),
+    };
     for &(target, start) in &[(0.3, [0.9, 0.0, 0.0]), (0.5, [0.0, 0.6, 0.0]), (0.2, [0.0, 0.0, 0.0])] {
-        let (p, r) = ctx.walk(&Prototype { p: start, target, offset_spacing: None }).unwrap_or_else(|| panic!("{target} from {start:?} does not converge"));
+        let (p, r) = ctx
+            .walk(&Prototype { p: start, target, offset_spacing: None })
+            .unwrap_or_else(|| panic!("{target} from {start:?} does not converge"));
         assert!((r / target - 1.0).abs() < 0.01, "target {target}: r {r}");
         assert!((ball.signed_distance(p) - r).abs() < 1e-12);
     }
@@ -87,7 +97,14 @@ fn a_prototype_keeps_its_distance_to_inserted_spheres() {
     let centers = [[0.5, 0.5, 0.5]];
     let radii = [0.2];
     let index = SphereIndex::<3>::build([0.0; 3], [1.0; 3], 0.05, 0.2, &centers, &radii);
-    let ctx = WalkContext { field: &field, index: &index, cooling_k: 0.01, radius_tolerance: 0.01, overlap: 0.0, budget: step_budget(0.01) };
+    let ctx = WalkContext {
+        field: &field,
+        index: &index,
+        cooling_k: 0.01,
+        radius_tolerance: 0.01,
+        overlap: 0.0,
+        budget: step_budget(0.01),
+    };
     let (p, r) = ctx.walk(&Prototype { p: [0.5, 0.72, 0.5], target: 0.08, offset_spacing: None }).expect("converges");
     let gap = vector::norm(&vector::sub(&p, &centers[0])) - radii[0];
     assert!(gap >= r - 1e-12 && b.signed_distance(p) >= r - 1e-12);
@@ -105,12 +122,18 @@ fn insertion_filter_sorts_and_rejects() {
     let c = |p: [f64; 3], r: f64, t: f64, id| Candidate { p, r, target: t, id };
     let cands = vec![
         c([0.3, 0.5, 0.5], 0.10, 0.10, 0),
-        c([0.5, 0.5, 0.5], 0.15, 0.15, 1), // largest: first
-        c([0.7, 0.5, 0.5], 0.10, 0.12, 2), // off target by 17%: rejected
-        c([0.5, 0.5, 0.7], 0.10, 0.10, 3), // overlaps 1 by 0.05 = 0.5 r
+        c([0.5, 0.5, 0.5], 0.15, 0.15, 1),  // largest: first
+        c([0.7, 0.5, 0.5], 0.10, 0.12, 2),  // off target by 17%: rejected
+        c([0.5, 0.5, 0.7], 0.10, 0.10, 3),  // overlaps 1 by 0.05 = 0.5 r
         c([0.95, 0.5, 0.5], 0.10, 0.10, 4), // outside the box
     ];
-    let rule = InsertionRule { radius_tolerance: 0.01, overlap_tolerance: 0.0, r_min: 0.05, r_max: 0.2, containment_slack: 1e-6 };
+    let rule = InsertionRule {
+        radius_tolerance: 0.01,
+        overlap_tolerance: 0.0,
+        r_min: 0.05,
+        r_max: 0.2,
+        containment_slack: 1e-6,
+    };
     let mut cands = admissible(cands, &rule, &field);
     assert_eq!(cands.len(), 3, "off target and outside go first");
     let got = select(&mut cands, &rule, None);

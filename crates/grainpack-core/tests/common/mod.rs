@@ -53,9 +53,8 @@ pub fn check_packing_with(p: &Packing2, dom: &dyn Domain2, psd: &Psd, r_lo: f64)
             return Err(format!("polygon porosity {}", f.porosity()));
         }
     }
-    let outer: usize = (0..n as u32)
-        .map(|v| p.mesh.star(v).iter().filter(|e| e.face == grainpack_core::mesh::OUTER).count())
-        .sum();
+    let outer: usize =
+        (0..n as u32).map(|v| p.mesh.star(v).iter().filter(|e| e.face == grainpack_core::mesh::OUTER).count()).sum();
     if sides + outer != 2 * p.mesh.edge_count() {
         return Err(format!("{sides} polygon sides + {outer} outer-loop edges != 2 x {} edges", p.mesh.edge_count()));
     }
@@ -67,4 +66,3 @@ pub fn check_packing_with(p: &Packing2, dom: &dyn Domain2, psd: &Psd, r_lo: f64)
 pub fn check_packing(p: &Packing2, dom: &dyn Domain2, psd: &Psd) -> Result<(), String> {
     check_packing_with(p, dom, psd, psd.r_min())
 }
-

@@ -167,7 +167,8 @@ impl Canvas {
         .round() as i64;
         let y0 = y.round() as i64;
         let (pw, ph) = (i64::from(self.width()), i64::from(self.height()));
-        let px = PremultipliedColorU8::from_rgba(colour.0, colour.1, colour.2, 255).unwrap_or(PremultipliedColorU8::TRANSPARENT);
+        let px = PremultipliedColorU8::from_rgba(colour.0, colour.1, colour.2, 255)
+            .unwrap_or(PremultipliedColorU8::TRANSPARENT);
         let pixels = self.pixmap.pixels_mut();
         for (k, ch) in text.chars().enumerate() {
             let code = if ch.is_ascii() { ch as usize } else { '?' as usize };
@@ -204,7 +205,8 @@ impl Canvas {
         let x0 = x.round() as i64 - (GLYPH as i64 * scale_i) / 2;
         let y_bottom = y.round() as i64 + len / 2;
         let (pw, ph) = (i64::from(self.width()), i64::from(self.height()));
-        let px = PremultipliedColorU8::from_rgba(colour.0, colour.1, colour.2, 255).unwrap_or(PremultipliedColorU8::TRANSPARENT);
+        let px = PremultipliedColorU8::from_rgba(colour.0, colour.1, colour.2, 255)
+            .unwrap_or(PremultipliedColorU8::TRANSPARENT);
         let pixels = self.pixmap.pixels_mut();
         for (k, ch) in text.chars().enumerate() {
             let code = if ch.is_ascii() { ch as usize } else { '?' as usize };

@@ -25,13 +25,8 @@ pub const TARGET: Rgb = Rgb(215, 50, 40);
 
 /// Stops of the radius scale, from the smallest radius (dark violet) to the largest
 /// (yellow), evenly spaced.
-const VIRIDIS: [[f64; 3]; 5] = [
-    [68.0, 1.0, 84.0],
-    [59.0, 82.0, 139.0],
-    [33.0, 145.0, 140.0],
-    [94.0, 201.0, 98.0],
-    [253.0, 231.0, 37.0],
-];
+const VIRIDIS: [[f64; 3]; 5] =
+    [[68.0, 1.0, 84.0], [59.0, 82.0, 139.0], [33.0, 145.0, 140.0], [94.0, 201.0, 98.0], [253.0, 231.0, 37.0]];
 
 /// The radius colour for `t` in `[0, 1]` (clamped; NaN counts as 0): linear between
 /// the [`VIRIDIS`] stops.

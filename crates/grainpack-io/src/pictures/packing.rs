@@ -3,8 +3,8 @@
 //! sections through the middle of the packing along each axis.
 
 use super::canvas::{Align, Canvas};
-use super::colour::{polygon_fill, viridis, Rgb, GREY, INK, POLYGON_FILLS};
 use super::chart::{format_tick, LABEL_SCALE, TITLE_SCALE};
+use super::colour::{polygon_fill, viridis, Rgb, GREY, INK, POLYGON_FILLS};
 use crate::writers::PackingView;
 use std::io;
 
@@ -154,7 +154,10 @@ fn draw_outline(c: &mut Canvas, f: &Frame, outline: &Outline) {
 pub fn packing_picture(view: &PackingView<'_>, opts: &PictureOptions) -> io::Result<Canvas> {
     view.validate()?;
     if view.dimension != 2 {
-        return Err(io::Error::new(io::ErrorKind::InvalidInput, "the packing picture is of 2D packings; use the slice picture in 3D"));
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "the packing picture is of 2D packings; use the slice picture in 3D",
+        ));
     }
     let (mut lo, mut hi) = ([view.bounds.0[0], view.bounds.0[1]], [view.bounds.1[0], view.bounds.1[1]]);
     // the particles' own extent counts too (bounds may be the container's only)
@@ -165,15 +168,19 @@ pub fn packing_picture(view: &PackingView<'_>, opts: &PictureOptions) -> io::Res
         }
     }
     let f = Frame::fit(lo, hi, opts.size, MARGIN, TOP);
-    let mut c = Canvas::new((MARGIN + f.width() + MARGIN + LEGEND) as u32, (TOP + f.height() + MARGIN).max(560.0) as u32)?;
+    let mut c =
+        Canvas::new((MARGIN + f.width() + MARGIN + LEGEND) as u32, (TOP + f.height() + MARGIN).max(560.0) as u32)?;
     if opts.polygons {
         if let Some(polys) = view.polygons {
             let mut by_sides: Vec<Vec<Vec<(f32, f32)>>> = vec![Vec::new(); POLYGON_FILLS.len()];
             for poly in polys {
-                let pts: Vec<(f32, f32)> = poly.iter().map(|&v| {
-                    let p = view.centers[v as usize];
-                    f.map(p[0], p[1])
-                }).collect();
+                let pts: Vec<(f32, f32)> = poly
+                    .iter()
+                    .map(|&v| {
+                        let p = view.centers[v as usize];
+                        f.map(p[0], p[1])
+                    })
+                    .collect();
                 by_sides[poly.len().clamp(3, 7) - 3].push(pts);
             }
             for (k, group) in by_sides.iter().enumerate() {
@@ -182,7 +189,8 @@ pub fn packing_picture(view: &PackingView<'_>, opts: &PictureOptions) -> io::Res
         }
     }
     let (rmin, rmax) = radius_range(view.radii);
-    let disks: Vec<(f64, f64, f64, f64)> = view.centers.iter().zip(view.radii).map(|(p, &r)| (p[0], p[1], r, r)).collect();
+    let disks: Vec<(f64, f64, f64, f64)> =
+        view.centers.iter().zip(view.radii).map(|(p, &r)| (p[0], p[1], r, r)).collect();
     draw_disks(&mut c, &f, &disks, rmin, rmax);
     if let Some(o) = &opts.outline {
         draw_outline(&mut c, &f, o);
@@ -290,7 +298,11 @@ mod tests {
     #[test]
     fn packing_picture_shows_disks_polygons_and_the_scale() {
         let s = Sample::new_2d();
-        let opts = PictureOptions { size: 400, outline: Some(Outline::Rect { min: [0.0, 0.0], max: [2.0, 2.0] }), ..Default::default() };
+        let opts = PictureOptions {
+            size: 400,
+            outline: Some(Outline::Rect { min: [0.0, 0.0], max: [2.0, 2.0] }),
+            ..Default::default()
+        };
         let c = packing_picture(&s.view(2), &opts).unwrap();
         assert!(c.width() > 400 && c.height() >= 400);
         // bounds: x from 0.3 - 1/3 to 2, y from 0 to 2; scale = 400 / 2 px per unit
@@ -311,7 +323,8 @@ mod tests {
     #[test]
     fn packing_picture_without_polygons_and_refusing_3d() {
         let s = Sample::new_2d();
-        let c = packing_picture(&s.view(2), &PictureOptions { size: 300, polygons: false, ..Default::default() }).unwrap();
+        let c =
+            packing_picture(&s.view(2), &PictureOptions { size: 300, polygons: false, ..Default::default() }).unwrap();
         let f = Frame::fit([0.3 - 1.0 / 3.0, 0.0], [2.0, 2.0], 300, MARGIN, TOP);
         let (px, py) = f.map(1.0, 1.0);
         assert_eq!(c.pixel(px as u32, py as u32), Some(Rgb(255, 255, 255)));

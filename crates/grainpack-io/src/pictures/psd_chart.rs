@@ -54,7 +54,13 @@ pub fn observed_fractions(target: &TargetBins, radii: &[f64], dimension: u8) -> 
 /// Equal bins over the radii's own range, number basis: the chart without a target.
 fn own_bins(radii: &[f64]) -> TargetBins {
     let (lo, hi) = radii.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &r| (a.min(r), b.max(r)));
-    let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else if lo.is_finite() { (lo * 0.9, lo * 1.1 + 1e-12) } else { (0.0, 1.0) };
+    let (lo, hi) = if lo.is_finite() && hi > lo {
+        (lo, hi)
+    } else if lo.is_finite() {
+        (lo * 0.9, lo * 1.1 + 1e-12)
+    } else {
+        (0.0, 1.0)
+    };
     let step = (hi - lo) / FALLBACK_BINS as f64;
     let mut edges: Vec<f64> = (0..=FALLBACK_BINS).map(|i| lo + i as f64 * step).collect();
     edges[FALLBACK_BINS] = hi;
@@ -63,7 +69,13 @@ fn own_bins(radii: &[f64]) -> TargetBins {
 
 /// The chart. `target` None draws the achieved distribution alone (equal bins over
 /// its range); `subtitle` goes under the title (e.g. the chi-square).
-pub fn psd_chart(radii: &[f64], dimension: u8, target: Option<&TargetBins>, title: &str, subtitle: &str) -> io::Result<Canvas> {
+pub fn psd_chart(
+    radii: &[f64],
+    dimension: u8,
+    target: Option<&TargetBins>,
+    title: &str,
+    subtitle: &str,
+) -> io::Result<Canvas> {
     let own;
     let bins = match target {
         Some(t) if !t.is_empty() => t,
@@ -83,7 +95,9 @@ pub fn psd_chart(radii: &[f64], dimension: u8, target: Option<&TargetBins>, titl
 
     // positions of bins on the radius axis
     let (centres, widths, edges): (Vec<f64>, Vec<f64>, Option<&Vec<f64>>) = match &bins.layout {
-        BinLayout::Edges(e) => (e.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect(), e.windows(2).map(|w| w[1] - w[0]).collect(), Some(e)),
+        BinLayout::Edges(e) => {
+            (e.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect(), e.windows(2).map(|w| w[1] - w[0]).collect(), Some(e))
+        }
         BinLayout::Values(v) => {
             let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
             let w = if hi > lo { (hi - lo) / (4.0 * v.len() as f64) } else { lo.abs().max(1e-12) * 0.1 };
@@ -190,7 +204,8 @@ mod tests {
     use grainpack_core::psd::{Psd, PsdSpec, RadiusDistribution};
 
     fn uniform(lo: f64, hi: f64) -> Psd {
-        Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: lo, max: hi }, basis: Basis::Number }, 2).unwrap()
+        Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: lo, max: hi }, basis: Basis::Number }, 2)
+            .unwrap()
     }
 
     #[test]
@@ -204,7 +219,8 @@ mod tests {
         assert_eq!(f[39], 0.5);
         assert_eq!(f[20], 0.25);
         assert!((f.iter().sum::<f64>() - 1.0).abs() < 1e-12);
-        let d = TargetBins { basis: Basis::Volume, layout: BinLayout::Values(vec![1.0, 2.0]), expected: vec![0.5, 0.5] };
+        let d =
+            TargetBins { basis: Basis::Volume, layout: BinLayout::Values(vec![1.0, 2.0]), expected: vec![0.5, 0.5] };
         // by mass in 2D: 1 radius of 1 (mass 1) and 1 of 2 (mass 4)
         assert_eq!(observed_fractions(&d, &[1.0, 2.0], 2), vec![0.2, 0.8]);
         // each radius counts for the nearest value, weighted by its own mass

@@ -69,11 +69,29 @@ pub fn rose_chart(directions: &[(f64, f64)], title: &str, subtitle: &str) -> io:
     for &f in super::chart::nice_ticks(0.0, fmax, 4).iter().filter(|&&f| f > 0.0) {
         let r = (f / fmax * radius) as f32;
         c.stroke_circles(&[(cx as f32, cy as f32, r)], Rgb(200, 200, 200), 1.0);
-        c.text(cx as f32 + r * 0.707 + 4.0, cy as f32 - r * 0.707 - 16.0, &format_tick(f), LABEL_SCALE, GREY, Align::Left);
+        c.text(
+            cx as f32 + r * 0.707 + 4.0,
+            cy as f32 - r * 0.707 - 16.0,
+            &format_tick(f),
+            LABEL_SCALE,
+            GREY,
+            Align::Left,
+        );
     }
-    for (deg, dx, dy, align) in [(0, 1.0, 0.0, Align::Left), (90, 0.0, 1.0, Align::Centre), (180, -1.0, 0.0, Align::Right), (270, 0.0, -1.0, Align::Centre)] {
+    for (deg, dx, dy, align) in [
+        (0, 1.0, 0.0, Align::Left),
+        (90, 0.0, 1.0, Align::Centre),
+        (180, -1.0, 0.0, Align::Right),
+        (270, 0.0, -1.0, Align::Centre),
+    ] {
         let (x, y) = (cx + (radius + 30.0) * dx, cy - (radius + 30.0) * dy);
-        let y = if dy > 0.0 { y - 16.0 } else if dy < 0.0 { y } else { y - 8.0 };
+        let y = if dy > 0.0 {
+            y - 16.0
+        } else if dy < 0.0 {
+            y
+        } else {
+            y - 8.0
+        };
         c.text(x as f32, y as f32, &format!("{deg} deg"), LABEL_SCALE, INK, align);
     }
     Ok(c)
@@ -93,7 +111,7 @@ mod tests {
         assert_eq!(c[27], 1); // 270 deg
         assert_eq!(c[3], 1); // 26.6 deg
         assert_eq!(c[21], 1); // 206.6 deg
-        // symmetric: bin k and k + 18 always agree
+                              // symmetric: bin k and k + 18 always agree
         for k in 0..18 {
             assert_eq!(c[k], c[k + 18]);
         }

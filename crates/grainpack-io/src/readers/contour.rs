@@ -118,7 +118,8 @@ impl Grid<'_> {
         DVec2::new((i as f64 + 0.5) * self.ps, (self.f.height as f64 - j as f64 - 0.5) * self.ps)
     }
     fn key(&self, a: (isize, isize), b: (isize, isize)) -> EdgeKey {
-        let (lo, dir) = if a.1 == b.1 { (if a.0 < b.0 { a } else { b }, 0) } else { (if a.1 < b.1 { a } else { b }, 1) };
+        let (lo, dir) =
+            if a.1 == b.1 { (if a.0 < b.0 { a } else { b }, 0) } else { (if a.1 < b.1 { a } else { b }, 1) };
         let (pc, pr) = ((lo.0 + 1) as u64, (lo.1 + 1) as u64);
         2 * (pr * (self.f.width as u64 + 2) + pc) + dir
     }

@@ -14,8 +14,9 @@ use serde_json::Value;
 
 /// Parses GeoJSON text into an outline.
 pub fn parse(text: &str) -> Result<Outline, ReadError> {
-    let v: Value = serde_json::from_str(text)
-        .map_err(|e| ReadError::at(format!("line {}, column {}", e.line(), e.column()), format!("invalid JSON: {e}")))?;
+    let v: Value = serde_json::from_str(text).map_err(|e| {
+        ReadError::at(format!("line {}, column {}", e.line(), e.column()), format!("invalid JSON: {e}"))
+    })?;
     let mut parts = Vec::new();
     walk(&v, "", &mut parts, 0)?;
     if parts.is_empty() {
@@ -44,7 +45,9 @@ fn walk(v: &Value, path: &str, parts: &mut Vec<PolygonWithHoles>, depth: usize) 
     };
     let ty = match obj.get("type") {
         Some(Value::String(t)) => t.as_str(),
-        Some(other) => return Err(ReadError::at(join(path, "type"), format!("expected a string, found {}", kind(other)))),
+        Some(other) => {
+            return Err(ReadError::at(join(path, "type"), format!("expected a string, found {}", kind(other))))
+        }
         None => return Err(ReadError::at(here(path), "a GeoJSON object needs a \"type\"")),
     };
     let field = |name: &str| -> Result<&Value, ReadError> {
@@ -125,7 +128,9 @@ fn polygon(v: &Value, path: &str) -> Result<PolygonWithHoles, ReadError> {
                 return Err(ReadError::at(pp, format!("a position needs [x, y], found {} number(s)", xy.len())));
             }
             let num = |k: usize| {
-                xy[k].as_f64().ok_or_else(|| ReadError::at(&pp, format!("coordinate {k} is {}, not a number", kind(&xy[k]))))
+                xy[k]
+                    .as_f64()
+                    .ok_or_else(|| ReadError::at(&pp, format!("coordinate {k} is {}, not a number", kind(&xy[k]))))
             };
             ring.push(DVec2::new(num(0)?, num(1)?));
         }

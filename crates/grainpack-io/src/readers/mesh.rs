@@ -183,14 +183,16 @@ fn parse_stl(bytes: &[u8]) -> Result<Soup, String> {
                 Ok(n) if bytes.len() == STL_HEADER + n * STL_RECORD => {
                     let mut b = bytes.to_vec();
                     b[0] = b'S'; // stl_io then takes the binary path; the header text is ignored
-                    stl_io::read_stl(&mut std::io::Cursor::new(b)).map_err(|e| format!("cannot read STL: {}", one_line(&e.to_string())))?
+                    stl_io::read_stl(&mut std::io::Cursor::new(b))
+                        .map_err(|e| format!("cannot read STL: {}", one_line(&e.to_string())))?
                 }
                 _ => return Err(format!("cannot read STL: {}", one_line(&e.to_string()))),
             },
         }
     } else {
         stl_binary_count(bytes)?;
-        stl_io::read_stl(&mut std::io::Cursor::new(bytes)).map_err(|e| format!("cannot read STL: {}", one_line(&e.to_string())))?
+        stl_io::read_stl(&mut std::io::Cursor::new(bytes))
+            .map_err(|e| format!("cannot read STL: {}", one_line(&e.to_string())))?
     };
     vertex_base(m.vertices.len())?;
     let verts = m.vertices.iter().map(|v| [v.0[0] as f64, v.0[1] as f64, v.0[2] as f64]).collect();
@@ -221,7 +223,10 @@ fn check_ply_header(bytes: &[u8]) -> Result<(), String> {
             for run in line.split(|b| !b.is_ascii_digit()).filter(|r| !r.is_empty()) {
                 // digits only, so this fails only when the number is too large
                 if std::str::from_utf8(run).ok().and_then(|r| r.parse::<u64>().ok()).is_none() {
-                    return Err(format!("cannot read PLY: the header line '{}' holds a number that does not fit in 64 bits", one_line(&String::from_utf8_lossy(line))));
+                    return Err(format!(
+                        "cannot read PLY: the header line '{}' holds a number that does not fit in 64 bits",
+                        one_line(&String::from_utf8_lossy(line))
+                    ));
                 }
             }
         }
@@ -466,7 +471,8 @@ mod tests {
         let e = parse_mesh(big.as_bytes(), "ply").err().unwrap();
         assert!(e.contains("does not fit in 64 bits"), "{e}");
         assert_one_line(&e);
-        let e = parse_mesh(b"ply\nformat binary_little_endian 184467440737095516160.0\nend_header\n", "ply").err().unwrap();
+        let e =
+            parse_mesh(b"ply\nformat binary_little_endian 184467440737095516160.0\nend_header\n", "ply").err().unwrap();
         assert!(e.contains("does not fit in 64 bits"), "{e}");
         // elements without properties take no bytes: ply-rs would loop 10^15 times
         let e = parse_mesh(b"ply\nformat binary_little_endian 1.0\nelement junk 1000000000000000\nend_header\n", "ply")
@@ -488,7 +494,11 @@ mod tests {
         let e = parse_mesh(ply.as_bytes(), "ply").err().unwrap();
         assert!(e.starts_with("cannot read PLY: "), "{e}");
         assert_one_line(&e);
-        let long = format!("ply\nformat ascii 1.0\ncomment {}\nelement vertex 1\nproperty float x\nend_header\n{}\n", "a", "1 ".repeat(5000));
+        let long = format!(
+            "ply\nformat ascii 1.0\ncomment {}\nelement vertex 1\nproperty float x\nend_header\n{}\n",
+            "a",
+            "1 ".repeat(5000)
+        );
         let e = parse_mesh(long.as_bytes(), "ply").err().unwrap();
         assert_one_line(&e);
         let ply = ascii_ply().replace("3 1 2 3\n", "3 1 2 7\n");

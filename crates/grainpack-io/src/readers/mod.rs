@@ -129,8 +129,9 @@ pub fn load_outline(spec: &DomainSpec, scenario_file: &Path) -> Result<Outline, 
                 .map_err(|e| GrainpackError::input_data(&sf, "domain.file", format!("{data}: {e}")))?;
             out.scale(*scale);
             out.normalize();
-            out.validate()
-                .map_err(|e| GrainpackError::input_data(&sf, "domain.file", format!("{data}: {}", outline_message(&e, false))))?;
+            out.validate().map_err(|e| {
+                GrainpackError::input_data(&sf, "domain.file", format!("{data}: {}", outline_message(&e, false)))
+            })?;
             Ok(out)
         }
         DomainSpec::Image { file, solid, pixel_size, raw } => {
@@ -144,7 +145,11 @@ pub fn load_outline(spec: &DomainSpec, scenario_file: &Path) -> Result<Outline, 
             })?;
             out.normalize();
             out.validate().map_err(|e| {
-                GrainpackError::input_data(&sf, "domain.file", format!("{data}: contour {}", outline_message(&e, false)))
+                GrainpackError::input_data(
+                    &sf,
+                    "domain.file",
+                    format!("{data}: contour {}", outline_message(&e, false)),
+                )
             })?;
             Ok(out)
         }

@@ -174,9 +174,8 @@ fn transform_of(doc: &roxmltree::Document<'_>, node: &roxmltree::Node<'_, '_>) -
     let chain: Vec<_> = node.ancestors().filter(|n| n.is_element()).collect();
     for n in chain.iter().rev() {
         if let Some(t) = n.attribute("transform") {
-            let parsed: svgtypes::Transform = t
-                .parse()
-                .map_err(|e| ReadError::at(describe(doc, n), format!("cannot read transform `{t}`: {e}")))?;
+            let parsed: svgtypes::Transform =
+                t.parse().map_err(|e| ReadError::at(describe(doc, n), format!("cannot read transform `{t}`: {e}")))?;
             ts = ts.then_inner(&Affine([parsed.a, parsed.b, parsed.c, parsed.d, parsed.e, parsed.f]));
         }
     }
@@ -203,8 +202,9 @@ fn element_subpaths(node: &roxmltree::Node<'_, '_>, name: &str) -> Result<Vec<Su
     match name {
         "path" => path_subpaths(node.attribute("d").unwrap_or("")),
         "polygon" | "polyline" => {
-            let pts: Vec<DVec2> =
-                svgtypes::PointsParser::from(node.attribute("points").unwrap_or("")).map(|(x, y)| DVec2::new(x, y)).collect();
+            let pts: Vec<DVec2> = svgtypes::PointsParser::from(node.attribute("points").unwrap_or(""))
+                .map(|(x, y)| DVec2::new(x, y))
+                .collect();
             Ok(match pts.split_first() {
                 Some((s, rest)) => vec![sp(*s, rest.iter().map(|p| Piece::Line(*p)).collect())],
                 None => vec![],
@@ -214,7 +214,10 @@ fn element_subpaths(node: &roxmltree::Node<'_, '_>, name: &str) -> Result<Vec<Su
             let (x, y) = (attr(node, "x", Some(0.0))?, attr(node, "y", Some(0.0))?);
             let (w, h) = (attr(node, "width", None)?, attr(node, "height", None)?);
             let p = DVec2::new;
-            Ok(vec![sp(p(x, y), vec![Piece::Line(p(x + w, y)), Piece::Line(p(x + w, y + h)), Piece::Line(p(x, y + h))])])
+            Ok(vec![sp(
+                p(x, y),
+                vec![Piece::Line(p(x + w, y)), Piece::Line(p(x + w, y + h)), Piece::Line(p(x, y + h))],
+            )])
         }
         "circle" | "ellipse" => {
             let (cx, cy) = (attr(node, "cx", Some(0.0))?, attr(node, "cy", Some(0.0))?);
@@ -483,8 +486,18 @@ mod tests {
     fn long_runs_of_closepath_do_not_overflow_the_stack() {
         // svgtypes recursed once per repeated closepath (fuzz finding: 22,000 `z` crashed);
         // half a million in a thread with a 1 MiB stack
-        let svg = format!("<svg><path d='M0 0 H10 V10 {} z Z\tz M 20 0 h 5 v 5 z{}'/></svg>", "z".repeat(500_000), " z".repeat(1000));
-        let o = std::thread::Builder::new().stack_size(1 << 20).spawn(move || parse(&svg)).unwrap().join().unwrap().unwrap();
+        let svg = format!(
+            "<svg><path d='M0 0 H10 V10 {} z Z\tz M 20 0 h 5 v 5 z{}'/></svg>",
+            "z".repeat(500_000),
+            " z".repeat(1000)
+        );
+        let o = std::thread::Builder::new()
+            .stack_size(1 << 20)
+            .spawn(move || parse(&svg))
+            .unwrap()
+            .join()
+            .unwrap()
+            .unwrap();
         assert_eq!(o.parts.len(), 2);
         assert!((o.area() - 62.5).abs() < 1e-9, "{}", o.area());
         assert_eq!(collapse_closepaths("M0 0 z z\nZ L 1 1 Z"), "M0 0 z \n L 1 1 Z");
@@ -499,11 +512,18 @@ mod tests {
         // (an arc that draws nothing leaves the current point, so each of these starts at 0 0)
         let flat = " A 1 1 0 0 1 1e-17 0";
         let svg = format!("<svg><path d='M 0 0 L 10 0 L 10 10 z M 0 0{}'/></svg>", flat.repeat(100_000));
-        let e = std::thread::Builder::new().stack_size(1 << 20).spawn(move || parse(&svg)).unwrap().join().unwrap().unwrap_err();
+        let e = std::thread::Builder::new()
+            .stack_size(1 << 20)
+            .spawn(move || parse(&svg))
+            .unwrap()
+            .join()
+            .unwrap()
+            .unwrap_err();
         assert!(e.message.contains("more than 10000 arcs (A) and closepaths (Z) in a row"), "{e}");
         // arcs broken up by other commands are fine, however many
         let many = " a 1 1 0 0 1 2 0 z m 3 0".repeat(20_000);
-        let o = parse(&format!("<svg><path d='M 0 0 L 10 0 L 10 10 z M 0 20{many} a 1 1 0 0 1 2 0 z'/></svg>")).unwrap();
+        let o =
+            parse(&format!("<svg><path d='M 0 0 L 10 0 L 10 10 z M 0 20{many} a 1 1 0 0 1 2 0 z'/></svg>")).unwrap();
         assert_eq!(o.parts.len(), 20_002);
     }
 }

@@ -69,7 +69,11 @@ fn polygon_file_errors_name_scenario_key_file_and_place() {
     let cases: [(&str, &[u8], &str); 6] = [
         ("t.geojson", b"{\"type\": \"Polygon\", \"coordinates\": [[[0,0],[1,0]", "line 1"),
         ("g.geojson", b"\x00\xff\xfe", "not UTF-8"),
-        ("h.geojson", br#"{"type":"Polygon","coordinates":[[[0,0],[4,0],[4,4],[0,4]],[[5,5],[6,5],[6,6]]]}"#, "outside the outer ring"),
+        (
+            "h.geojson",
+            br#"{"type":"Polygon","coordinates":[[[0,0],[4,0],[4,4],[0,4]],[[5,5],[6,5],[6,6]]]}"#,
+            "outside the outer ring",
+        ),
         ("s.wkt", b"POLYGON ((0 0, 2 2, 2 0, 0 3, 0 0))", "crosses"),
         ("e.svg", b"<svg><path d='M0 0 L 1 0'/></svg>", "degenerate"),
         ("z.wkt", b"POLYGON ((0 0, 1 1, 2 2, 0 0))", "zero area"),
@@ -98,7 +102,12 @@ fn images_load_with_their_solid_rule() {
     let img = ::image::open(&f).unwrap();
     let t = dir.path().join("a.tif");
     img.save(&t).unwrap();
-    let spec = |t: f64| DomainSpec::Image { file: dir.path().join("a.tif"), solid: Solid::Threshold(t), pixel_size: 1.0, raw: None };
+    let spec = |t: f64| DomainSpec::Image {
+        file: dir.path().join("a.tif"),
+        solid: Solid::Threshold(t),
+        pixel_size: 1.0,
+        raw: None,
+    };
     assert!((load_outline(&spec(128.0), Path::new("s.toml")).unwrap().area() - 3.5).abs() < 1e-12);
     // A higher threshold moves the crossings towards the solid centres: t = 55.5 / 255 of
     // a pixel out from them, a square of side 1 + 2t less four corner triangles.
@@ -120,11 +129,16 @@ fn image_refusals() {
     let spec = DomainSpec::Image { file: black.clone(), solid: Solid::White, pixel_size: 1.0, raw: None };
     let (m, input) = err_text(load_outline(&spec, Path::new("s.toml")));
     assert!(input);
-    assert!(m.starts_with("s.toml: domain.solid: ") && m.contains("no pixel is solid") && m.contains("values from 0 to 0"), "{m}");
+    assert!(
+        m.starts_with("s.toml: domain.solid: ") && m.contains("no pixel is solid") && m.contains("values from 0 to 0"),
+        "{m}"
+    );
     let spec = DomainSpec::Image { file: black, solid: Solid::Threshold(1.0), pixel_size: 1.0, raw: None };
     assert!(err_text(load_outline(&spec, Path::new("s.toml"))).0.contains("domain.threshold"));
     let bytes = std::fs::read(png(&dir, "ok.png", &["#.", ".#"])).unwrap();
-    for (name, data) in [("trunc.png", &bytes[..bytes.len() / 2]), ("garbage.png", b"hello world".as_slice()), ("empty.tif", b"")] {
+    for (name, data) in
+        [("trunc.png", &bytes[..bytes.len() / 2]), ("garbage.png", b"hello world".as_slice()), ("empty.tif", b"")]
+    {
         let f = write(&dir, name, data);
         let spec = DomainSpec::Image { file: f, solid: Solid::White, pixel_size: 1.0, raw: None };
         let (m, input) = err_text(load_outline(&spec, Path::new("s.toml")));
@@ -190,4 +204,3 @@ fn berea_slice_contours() {
     // Corners cut by marching squares: within a few percent of the pixel count.
     assert!((o.area() / solid_px as f64 - 1.0).abs() < 0.03);
 }
-

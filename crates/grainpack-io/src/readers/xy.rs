@@ -9,10 +9,9 @@ use grainpack_core::DVec2;
 pub fn parse(text: &str) -> Result<Outline, ReadError> {
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
     let (l0, first) = lines.next().ok_or_else(|| ReadError::new("the file is empty; expected a point count"))?;
-    let n: usize = first
-        .trim()
-        .parse()
-        .map_err(|_| ReadError::at(format!("line {}", l0 + 1), format!("expected the point count, found `{}`", first.trim())))?;
+    let n: usize = first.trim().parse().map_err(|_| {
+        ReadError::at(format!("line {}", l0 + 1), format!("expected the point count, found `{}`", first.trim()))
+    })?;
     let mut ring = Vec::with_capacity(n.min(1 << 20));
     for (i, line) in lines {
         let loc = || format!("line {}", i + 1);

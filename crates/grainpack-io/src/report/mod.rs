@@ -12,7 +12,9 @@ mod neighbours;
 mod run_folder;
 
 pub use neighbours::find_contacts;
-pub use run_folder::{read_contacts, read_particles, read_vtk_polygons, Particles, RunFolder, DEFAULT_CONTACT_THRESHOLD};
+pub use run_folder::{
+    read_contacts, read_particles, read_vtk_polygons, Particles, RunFolder, DEFAULT_CONTACT_THRESHOLD,
+};
 
 use crate::pictures::{packing_picture, psd_chart, rose_chart, slice_picture, PictureOptions};
 use crate::writers::PackingView;
@@ -41,7 +43,11 @@ pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, Grai
     }
     let mut written = Vec::new();
 
-    let view = PackingView { polygons: run.polygons.as_deref(), contacts: &run.contacts, ..PackingView::new(run.dimension, &run.centers, &run.radii) };
+    let view = PackingView {
+        polygons: run.polygons.as_deref(),
+        contacts: &run.contacts,
+        ..PackingView::new(run.dimension, &run.centers, &run.radii)
+    };
     let opts = PictureOptions { title: Some(title.clone()), outline: run.outline(), ..PictureOptions::default() };
     let (name, picture) = if run.dimension == 2 {
         ("packing.png", packing_picture(&view, &opts))

@@ -79,7 +79,13 @@ mod tests {
         for dim in [2u8, 3] {
             let n = 400;
             let c: Vec<[f64; 3]> = (0..n)
-                .map(|_| [rng.random::<f64>() * 10.0 - 5.0, rng.random::<f64>() * 10.0, if dim == 3 { rng.random::<f64>() * 10.0 } else { 0.0 }])
+                .map(|_| {
+                    [
+                        rng.random::<f64>() * 10.0 - 5.0,
+                        rng.random::<f64>() * 10.0,
+                        if dim == 3 { rng.random::<f64>() * 10.0 } else { 0.0 },
+                    ]
+                })
                 .collect();
             let r: Vec<f64> = (0..n).map(|_| 0.1 + rng.random::<f64>() * 0.4).collect();
             let got = find_contacts(dim, &c, &r, 0.05);

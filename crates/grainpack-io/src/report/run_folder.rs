@@ -41,7 +41,8 @@ fn bad(file: &Path, key: &str, message: impl Into<String>) -> GrainpackError {
 }
 
 fn read_text(path: &Path) -> Result<String, GrainpackError> {
-    std::fs::read_to_string(path).map_err(|e| bad(path, "", format!("cannot read it: {e} (is this the output folder of a grainpack run?)")))
+    std::fs::read_to_string(path)
+        .map_err(|e| bad(path, "", format!("cannot read it: {e} (is this the output folder of a grainpack run?)")))
 }
 
 /// The particles of a `particles.csv`.
@@ -82,7 +83,11 @@ pub fn read_particles(path: &Path) -> Result<Particles, GrainpackError> {
             return Err(bad(path, &key, format!("expected {cols} values ({header}), found {}", vals.len())));
         }
         if !vals.iter().all(|v| v.is_finite()) || vals[cols - 1] < 0.0 {
-            return Err(bad(path, &key, format!("coordinates must be finite and the radius non-negative, found {line:?}")));
+            return Err(bad(
+                path,
+                &key,
+                format!("coordinates must be finite and the radius non-negative, found {line:?}"),
+            ));
         }
         let z = if dimension == 3 { vals[2] } else { 0.0 };
         centers.push([vals[0], vals[1], z]);
@@ -131,7 +136,8 @@ pub fn read_vtk_polygons(path: &Path, n: usize) -> Result<Option<Vec<Vec<u32>>>,
             Some(&"CELLS") => {
                 let count = count_after(&f, "CELLS")?;
                 for _ in 0..count {
-                    let (k, line) = lines.next().ok_or_else(|| bad(path, "CELLS", "the file ends inside the CELLS section"))?;
+                    let (k, line) =
+                        lines.next().ok_or_else(|| bad(path, "CELLS", "the file ends inside the CELLS section"))?;
                     let key = format!("line {}", k + 1);
                     let ids: Vec<u32> = line
                         .split_whitespace()
@@ -140,7 +146,11 @@ pub fn read_vtk_polygons(path: &Path, n: usize) -> Result<Option<Vec<Vec<u32>>>,
                         .map_err(|_| bad(path, &key, "expected a cell's vertex count and indices"))?;
                     let Some((&m, verts)) = ids.split_first() else { return Err(bad(path, &key, "empty cell line")) };
                     if m as usize != verts.len() || verts.iter().any(|&v| v as usize >= n) {
-                        return Err(bad(path, &key, format!("a cell must list its size and then indices of the {n} particles")));
+                        return Err(bad(
+                            path,
+                            &key,
+                            format!("a cell must list its size and then indices of the {n} particles"),
+                        ));
                     }
                     cells.push(verts.to_vec());
                 }
@@ -152,8 +162,13 @@ pub fn read_vtk_polygons(path: &Path, n: usize) -> Result<Option<Vec<Vec<u32>>>,
                 }
                 let mut polys = Vec::new();
                 for cell in cells.drain(..) {
-                    let (k, line) = lines.next().ok_or_else(|| bad(path, "CELL_TYPES", "the file ends inside the CELL_TYPES section"))?;
-                    let t: u8 = line.trim().parse().map_err(|_| bad(path, &format!("line {}", k + 1), "expected a cell type"))?;
+                    let (k, line) = lines
+                        .next()
+                        .ok_or_else(|| bad(path, "CELL_TYPES", "the file ends inside the CELL_TYPES section"))?;
+                    let t: u8 = line
+                        .trim()
+                        .parse()
+                        .map_err(|_| bad(path, &format!("line {}", k + 1), "expected a cell type"))?;
                     if t == VTK_POLYGON {
                         if cell.len() < 3 {
                             return Err(bad(path, &format!("line {}", k + 1), "a polygon needs 3 vertices"));
@@ -181,12 +196,17 @@ impl RunFolder {
         let Particles { dimension, centers, radii } = read_particles(&dir.join("particles.csv"))?;
         if let Some(d) = metrics["dimension"].as_u64() {
             if d != u64::from(dimension) {
-                return Err(bad(&metrics_path, "dimension", format!("says {d} but particles.csv has dimension {dimension}")));
+                return Err(bad(
+                    &metrics_path,
+                    "dimension",
+                    format!("says {d} but particles.csv has dimension {dimension}"),
+                ));
             }
         }
-        let name = metrics["name"].as_str().map(str::to_string).unwrap_or_else(|| {
-            dir.file_name().map_or_else(|| "run".to_string(), |s| s.to_string_lossy().into_owned())
-        });
+        let name = metrics["name"]
+            .as_str()
+            .map(str::to_string)
+            .unwrap_or_else(|| dir.file_name().map_or_else(|| "run".to_string(), |s| s.to_string_lossy().into_owned()));
         let contacts_path = dir.join("contacts.csv");
         let (contacts, contacts_from_file) = if contacts_path.is_file() {
             (read_contacts(&contacts_path, radii.len())?, true)
@@ -196,7 +216,17 @@ impl RunFolder {
         };
         let vtk = dir.join(format!("{name}.vtk"));
         let polygons = if dimension == 2 && vtk.is_file() { read_vtk_polygons(&vtk, radii.len())? } else { None };
-        Ok(RunFolder { dir: dir.to_path_buf(), name, dimension, centers, radii, contacts, contacts_from_file, polygons, metrics })
+        Ok(RunFolder {
+            dir: dir.to_path_buf(),
+            name,
+            dimension,
+            centers,
+            radii,
+            contacts,
+            contacts_from_file,
+            polygons,
+            metrics,
+        })
     }
 
     /// The target size distribution of the run's scenario (`metrics.json` `"scenario"`),
@@ -238,7 +268,8 @@ impl RunFolder {
         match dom.get("type")?.as_str()? {
             "box" => {
                 let (a, b) = (nums(dom.get("min")?)?, nums(dom.get("max")?)?);
-                (a.len() >= 2 && b.len() >= 2).then(|| crate::pictures::Outline::Rect { min: [a[0], a[1]], max: [b[0], b[1]] })
+                (a.len() >= 2 && b.len() >= 2)
+                    .then(|| crate::pictures::Outline::Rect { min: [a[0], a[1]], max: [b[0], b[1]] })
             }
             "circle" => {
                 let c = nums(dom.get("center")?)?;

@@ -39,7 +39,13 @@ fn run_3d(dir: &Path) {
         for j in 0..7 {
             for k in 0..7 {
                 let r = if (i + j + k) % 2 == 0 { 0.01 } else { 0.005 };
-                csv += &format!("{},{},{},{}\n", 0.01 + 0.02 * i as f64, 0.01 + 0.02 * j as f64, 0.01 + 0.02 * k as f64, r);
+                csv += &format!(
+                    "{},{},{},{}\n",
+                    0.01 + 0.02 * i as f64,
+                    0.01 + 0.02 * j as f64,
+                    0.01 + 0.02 * k as f64,
+                    r
+                );
             }
         }
     }

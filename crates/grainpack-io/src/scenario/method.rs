@@ -1,8 +1,8 @@
 //! The `[method]` table: which packer and its parameters.
 
-use grainpack_core::dem::Integrator;
 use super::error::Problems;
 use super::reader::{describe, unknown_name, Section};
+use grainpack_core::dem::Integrator;
 use grainpack_core::pack2d::{AfParams, Densify, Ranking, Variant};
 use serde::Serialize;
 use toml::Value;

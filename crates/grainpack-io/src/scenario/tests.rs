@@ -59,7 +59,12 @@ fn shared_scenarios_carry_their_values() {
     let bagi = load("bagi2005.toml");
     let a = af(&bagi);
     assert_eq!(a.variant, Variant::AFMeshOLSIS);
-    assert!(a.internal_strategy && a.outer_loop_strategy && !a.boundary_strategy && a.ranking == grainpack_core::pack2d::Ranking::Mesh);
+    assert!(
+        a.internal_strategy
+            && a.outer_loop_strategy
+            && !a.boundary_strategy
+            && a.ranking == grainpack_core::pack2d::Ranking::Mesh
+    );
     assert_eq!((a.ols_trigger.porosity, a.ols_trigger.sides), (Some(0.222), Some(5)));
     assert_eq!((a.max_rejections, a.max_queue_size), (6, 10));
     assert_eq!(bagi.radii.distribution, RadiusDistribution::Uniform { min: 0.06, max: 0.42 });
@@ -407,7 +412,10 @@ fn overrides_round_trip() {
     assert_eq!(sc.radii.distribution, RadiusDistribution::Uniform { min: 0.1, max: 0.25 });
     let a = af(&sc);
     assert_eq!(a.variant, Variant::AF16);
-    assert!(a.ranking == grainpack_core::pack2d::Ranking::Df && !a.outer_loop_strategy, "AF16's defaults, not AFMeshOLS's");
+    assert!(
+        a.ranking == grainpack_core::pack2d::Ranking::Df && !a.outer_loop_strategy,
+        "AF16's defaults, not AFMeshOLS's"
+    );
     assert_eq!((a.ols_trigger.porosity, a.ols_trigger.sides), (None, Some(6)));
     // the effective table records the overrides, for metadata
     assert_eq!(sc.effective["seed"].as_integer(), Some(7));
@@ -455,9 +463,11 @@ fn defaults_fill_what_is_not_written() {
     assert_eq!((xps(&sc3).relax.stall_steps, xps(&sc3).relax.local_reach), (grainpack_core::dem::STALL_STEPS, 0.0));
     // the faster settings, written and from the command line
     let fast = parse_scenario(
-        &format!("{text3}
+        &format!(
+            "{text3}
 [method]
-relax = {{ stall_steps = 100 }}"),
+relax = {{ stall_steps = 100 }}"
+        ),
         None,
         Path::new("."),
         &["method.relax.local_reach=2".to_string()],

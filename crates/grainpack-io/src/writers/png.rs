@@ -46,6 +46,8 @@ mod tests {
     fn png_failure_leaves_no_partial_file() {
         let s = Sample::new_2d();
         let polys = vec![vec![0u32, 1, 77]];
-        assert_failure_leaves_no_partial_file("packing.png", |p| write_png(p, &PackingView { polygons: Some(&polys), ..s.view(2) }));
+        assert_failure_leaves_no_partial_file("packing.png", |p| {
+            write_png(p, &PackingView { polygons: Some(&polys), ..s.view(2) })
+        });
     }
 }

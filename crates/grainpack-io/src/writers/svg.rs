@@ -4,8 +4,8 @@
 //! needed; a vector picture stays sharp at any zoom, which matters for 10^5 disks.
 
 use super::PackingView;
-use crate::pictures::colour::{polygon_fill, viridis};
 use crate::atomic::write_atomic;
+use crate::pictures::colour::{polygon_fill, viridis};
 use std::io;
 use std::path::Path;
 
@@ -26,7 +26,8 @@ pub fn write_svg(path: &Path, view: &PackingView<'_>) -> io::Result<()> {
         let (wx, wy) = ((hi[0] - lo[0]).max(f64::MIN_POSITIVE), (hi[1] - lo[1]).max(f64::MIN_POSITIVE));
         let px_w = 1000.0;
         let px_h = (px_w * wy / wx).clamp(50.0, 20000.0);
-        let (rmin, rmax) = view.radii.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &r| (a.min(r), b.max(r)));
+        let (rmin, rmax) =
+            view.radii.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &r| (a.min(r), b.max(r)));
         let span = if rmax > rmin { rmax - rmin } else { 1.0 };
         // flip y: a point (x, y) is drawn at (x, lo_y + hi_y - y)
         let fy = |y: f64| lo[1] + hi[1] - y;
@@ -54,7 +55,13 @@ pub fn write_svg(path: &Path, view: &PackingView<'_>) -> io::Result<()> {
         let stroke = (rmin * 0.08).max(wx * 1e-5);
         writeln!(w, r##"<g id="disks" stroke="#202020" stroke-width="{stroke}" fill-opacity="0.85">"##)?;
         for (c, &r) in view.centers.iter().zip(view.radii) {
-            writeln!(w, r#"<circle cx="{}" cy="{}" r="{r}" fill="{}"/>"#, c[0], fy(c[1]), radius_colour((r - rmin) / span))?;
+            writeln!(
+                w,
+                r#"<circle cx="{}" cy="{}" r="{r}" fill="{}"/>"#,
+                c[0],
+                fy(c[1]),
+                radius_colour((r - rmin) / span)
+            )?;
         }
         writeln!(w, "</g>\n</svg>")?;
         Ok(())

@@ -120,7 +120,14 @@ mod tests {
         let title = it.next().unwrap().to_string();
         assert_eq!(it.next(), Some("ASCII"));
         assert_eq!(it.next(), Some("DATASET UNSTRUCTURED_GRID"));
-        let mut v = Vtk { title, points: vec![], cells: vec![], types: vec![], scalars: HashMap::new(), cell_scalars: HashMap::new() };
+        let mut v = Vtk {
+            title,
+            points: vec![],
+            cells: vec![],
+            types: vec![],
+            scalars: HashMap::new(),
+            cell_scalars: HashMap::new(),
+        };
         let (mut section, mut count) = ("", 0usize);
         while let Some(line) = it.next() {
             let f: Vec<&str> = line.split_whitespace().collect();

@@ -117,7 +117,10 @@ pub(super) fn check_contacts(outline: &Outline) -> Result<(), OutlineError> {
     let n = segs.len();
     let size = bb.size().max(DVec2::splat(f64::MIN_POSITIVE));
     let mean_len = segs.iter().map(|(_, a, b)| (*b - *a).abs().max_element()).sum::<f64>() / n as f64;
-    let h = (size.x * size.y / (CELLS_PER_SEGMENT * n as f64)).sqrt().max(mean_len).max(size.max_element() / MAX_CELLS_PER_AXIS as f64);
+    let h = (size.x * size.y / (CELLS_PER_SEGMENT * n as f64))
+        .sqrt()
+        .max(mean_len)
+        .max(size.max_element() / MAX_CELLS_PER_AXIS as f64);
     let nx = ((size.x / h) as usize + 1).min(MAX_CELLS_PER_AXIS);
     let ny = ((size.y / h) as usize + 1).min(MAX_CELLS_PER_AXIS);
     let cell = |p: DVec2| -> (usize, usize) {
@@ -313,7 +316,8 @@ impl<'a> RingIndex<'a> {
 }
 
 fn bbox(ring: &[DVec2]) -> (DVec2, DVec2) {
-    ring.iter().fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+    ring.iter()
+        .fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
 }
 
 /// Pairs `(i, j)`, `i < j`, of boxes that overlap, by a sweep along x.
@@ -345,8 +349,8 @@ pub(super) fn check_nesting(outline: &Outline) -> Result<(), OutlineError> {
         let shell = RingIndex::new(&part.outer);
         for (hi, hole) in part.holes.iter().enumerate() {
             let (lo, up) = bbox(hole);
-            let outside = lo.x < slo.x || lo.y < slo.y || up.x > shi.x || up.y > shi.y
-                || shell.ring_side(hole) == Side::Outside;
+            let outside =
+                lo.x < slo.x || lo.y < slo.y || up.x > shi.x || up.y > shi.y || shell.ring_side(hole) == Side::Outside;
             if outside {
                 return Err(OutlineError {
                     part: pi,
@@ -364,7 +368,10 @@ pub(super) fn check_nesting(outline: &Outline) -> Result<(), OutlineError> {
                 return Err(OutlineError {
                     part: pi,
                     ring: inner + 1,
-                    message: format!("the hole lies inside hole {} of the same part; holes must not overlap", outer + 1),
+                    message: format!(
+                        "the hole lies inside hole {} of the same part; holes must not overlap",
+                        outer + 1
+                    ),
                 });
             }
         }
@@ -380,7 +387,10 @@ pub(super) fn check_nesting(outline: &Outline) -> Result<(), OutlineError> {
                 && !pb.holes.iter().any(|h| {
                     // Only a hole whose box holds `a`'s box can hold `a`.
                     let ((hl, hh), (al, ah)) = (bbox(h), boxes[a]);
-                    hl.x <= al.x && hl.y <= al.y && hh.x >= ah.x && hh.y >= ah.y
+                    hl.x <= al.x
+                        && hl.y <= al.y
+                        && hh.x >= ah.x
+                        && hh.y >= ah.y
                         && RingIndex::new(h).ring_side(&pa.outer) == Side::Inside
                 })
             {

@@ -52,7 +52,13 @@ fn single_pixel_is_a_diamond() {
     assert!((o.area() - 0.5 * 4.0).abs() < 1e-12);
     // Its vertices are the midpoints of the pixel's sides: (0, 1), (1, 0), (2, 1), (1, 2).
     for p in ring {
-        assert!(p == &DVec2::new(1.0, 0.0) || p == &DVec2::new(2.0, 1.0) || p == &DVec2::new(1.0, 2.0) || p == &DVec2::new(0.0, 1.0), "{p}");
+        assert!(
+            p == &DVec2::new(1.0, 0.0)
+                || p == &DVec2::new(2.0, 1.0)
+                || p == &DVec2::new(1.0, 2.0)
+                || p == &DVec2::new(0.0, 1.0),
+            "{p}"
+        );
     }
 }
 
