@@ -1,4 +1,9 @@
-"""Shared fixtures of the acceptance tests: the grainpack binary, ../shared, verify.py."""
+"""Shared fixtures of the acceptance tests: the grainpack binary, ../shared, verify.py.
+
+Where ../shared is absent (a user's clone) the tests skip with a note; in strict mode
+(``GRAINPACK_STRICT=1``, or ``CI=true``, as ``.ci/run`` sets) they fail instead, so CI
+cannot pass green without its acceptance data.
+"""
 import json
 import os
 import subprocess
@@ -9,6 +14,7 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 SHARED = Path(os.environ.get("GRAINPACK_SHARED", REPO.parent / "shared"))
+STRICT = os.environ.get("GRAINPACK_STRICT") == "1" or os.environ.get("CI") == "true"
 
 
 def grainpack_bin() -> Path:
@@ -27,7 +33,10 @@ def binary():
 @pytest.fixture(scope="session")
 def shared():
     if not (SHARED / "scenarios").is_dir():
-        pytest.skip(f"acceptance data not found at {SHARED} (../shared is only present in the project's CI): skipped")
+        message = f"acceptance data not found at {SHARED} (../shared is only present in the project's CI)"
+        if STRICT:
+            pytest.fail(f"{message}; GRAINPACK_STRICT=1 makes this a failure")
+        pytest.skip(f"{message}: skipped")
     return SHARED
 
 

@@ -56,13 +56,10 @@ def test_mesh_packs_and_verifies(binary, shared, tmp_path):
     assert metrics["sdf"]["band_nodes"] > 0
 
 
-def test_bunny_2d_or_polygons_not_yet_available(binary, shared, tmp_path):
-    """2D mode on the paper's bunny polygon, once polygon domains exist in this build."""
+def test_bunny_2d(binary, shared, tmp_path):
+    """2D mode on the paper's bunny polygon."""
     scen = shared / "scenarios" / "xps-bunny-2d.toml"
-    p = run_grainpack(binary, scen, tmp_path, "method.insertions=30", check=False)
-    if p.returncode == 2 and "polygon" in p.stderr:
-        pytest.skip("polygon domains are not in this build yet: " + p.stderr.strip())
-    assert p.returncode == 0, p.stderr
+    run_grainpack(binary, scen, tmp_path, "method.insertions=30")
     check(shared, scen, tmp_path)
 
 
