@@ -43,8 +43,9 @@ def main() -> int:
     if not scenario.is_file():
         print(f"{scenario} not found", file=sys.stderr)
         return 2
-    print(f"| variant | seed | particles | coordination | max disp. (u) | mean disp. (u) | max / mean (mean radii) | steps | thesis max / mean (u) |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    # the columns of BENCHMARKS.md's stability table (scripts/bench.sh --full copies the rows)
+    print("| case | command | particles | coordination | max disp. (u) | mean disp. (u) | max / mean (mean radii) | thesis max / mean (u) |")
+    print("|---|---|---|---|---|---|---|---|")
     for name, overrides in VARIANTS:
         for seed in range(1, args.seeds + 1):
             p = grainpack.pack(scenario, overrides={**overrides, "seed": seed})
@@ -55,11 +56,12 @@ def main() -> int:
             rm = float(p.radii.mean())
             tmax, tmean = THESIS[name]
             print(
-                f"| {name} | {seed} | {len(p)} | {p.metrics['coordination']:.3f} | {d.max():.3f} | {d.mean():.3f} | "
-                f"{d.max() / rm:.2f} / {d.mean() / rm:.2f} | {s.steps}{' (asleep)' if s.asleep else ''} | {tmax} / {tmean} |",
+                f"| {name}, seed {seed} | scripts/stability.py --seeds {args.seeds} | {len(p):,} | "
+                f"{p.metrics['coordination']:.3f} | {d.max():.3f} | {d.mean():.3f} | "
+                f"{d.max() / rm:.2f} / {d.mean() / rm:.2f} | {tmax} / {tmean} |",
                 flush=True,
             )
-            print(f"  ({wall:.1f} s of Box2D)", file=sys.stderr)
+            print(f"  ({wall:.1f} s of Box2D, {s.steps} steps{', asleep' if s.asleep else ''})", file=sys.stderr)
     return 0
 
 
