@@ -1,60 +1,255 @@
 #!/usr/bin/env bash
-# Benchmarks behind BENCHMARKS.md (not part of the test suite). Needs ../shared/scenarios.
-# Each case: wall time, peak memory (/usr/bin/time -v) and the run's own figures.
-# usage: scripts/bench.sh [RUNS]      (default 5 runs a case; the median is quoted)
+# Regenerates the tables of BENCHMARKS.md (not part of the test suite; needs ../shared).
+#
+#   scripts/bench.sh [--full] [--runs N] [--only TEXT] [--doc FILE] [--list]
+#
+# Every generated row of BENCHMARKS.md starts with its case name (`| bagi2005 AFMesh |`);
+# this script reruns the rows it selects and rewrites those lines only, so a partial rerun
+# updates its own rows and every other row keeps its figure. The document is rewritten
+# after each row: an interrupted run keeps the rows it finished.
+#
+#   (default)    the quick rows: the 2D thesis cases, throughput and memory, the complex
+#                containers, the small XProtoSphere cases (a few minutes on two cores)
+#   --full       also the slow rows: the full bunnies, the small armadillo, the every-mesh
+#                sweep (hours), the DEM clients and the Box2D stability table
+#   --runs N     runs a case, the median wall time is written (default 1)
+#   --only TEXT  only the rows whose case name contains TEXT (implies --full's rows)
+#   --doc FILE   update FILE instead of BENCHMARKS.md (to try the script without
+#                touching the document)
+#   --list       print the rows and their commands, run nothing
+#
+# Wall time, user time and peak memory come from /usr/bin/time -v, the packing's figures
+# from its metrics.json. Time the rows on an otherwise idle machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-RUNS=${1:-5}
-S=../shared/scenarios
-BIN=target/release/grainpack
-cargo build --release --locked -q
-OUT=$(mktemp -d)
-trap 'rm -rf "$OUT"' EXIT
+cargo build --release --locked -q -p grainpack-cli
+exec python3 - "$@" <<'PY'
+import argparse
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
 
-case_() {
-    local label=$1; shift
-    local walls=() peaks=()
-    for i in $(seq "$RUNS"); do
-        /usr/bin/time -v -o "$OUT/time.txt" "$BIN" run "$@" --out "$OUT/run" -q
-        walls+=("$(awk -F': ' '/Elapsed \(wall clock\)/ {n=split($2,a,":"); s=0; for(k=1;k<=n;k++) s=s*60+a[k]; print s}' "$OUT/time.txt")")
-        peaks+=("$(awk -F': ' '/Maximum resident set size/ {print $2}' "$OUT/time.txt")")
-    done
-    local wall peak
-    wall=$(printf '%s\n' "${walls[@]}" | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
-    peak=$(printf '%s\n' "${peaks[@]}" | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
-    python3 - "$label" "$wall" "$peak" "$OUT/run/metrics.json" <<'PY'
-import json, sys
-label, wall, peak, path = sys.argv[1], float(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
-m = json.load(open(path))
-t = m["time_s"]
-n = m["n"]
-print(f"| {label} | {n} | {m['density']:.4f} | {m['coordination']:.3f} | {wall:.2f} | {t['packing']:.2f} "
-      f"| {n / t['packing']:.0f} | {peak / 1024:.0f} | {peak * 1024 / n:.0f} |")
+ROOT = Path.cwd()
+BIN = Path(os.environ.get("GRAINPACK_BIN", ROOT / "target/release/grainpack"))
+SHARED = Path(os.environ.get("GRAINPACK_SHARED", ROOT.parent / "shared"))
+PY = os.environ.get("PYTHON", str(ROOT / ".venv/bin/python"))
+
+# The sweep's scenario: distribution A scaled by 1.58, about 50,000 spheres in the bunny.
+SWEEP = """name = "sweep"
+dimension = 3
+seed = 1
+[domain]
+type = "mesh"
+file = "{mesh}"
+fit = 1.0
+[radii]
+type = "histogram"
+edges   = [0.00474, 0.00948, 0.0158, 0.0237]
+weights = [0.90, 0.09, 0.01]
+[method]
+algorithm = "xprotosphere"
+overlap_tolerance = 0.6
+"""
+
+
+def row(table, case, scenario, sets=(), ref="", slow=False, text=None):
+    return dict(table=table, case=case, scenario=scenario, sets=list(sets), ref=ref, slow=slow, text=text)
+
+
+def thesis(case, scen, variant, ref):
+    sets = [f"method.variant={variant}"] if variant else []
+    return row("af", case, scen, sets, ref)
+
+
+ROWS = [
+    # 2D advancing front against the seed thesis (Lozano Ching)
+    thesis("lognormal-circle AF16", "lognormal-circle", "AF16", "0.808 / 4.192 (Table 6.3)"),
+    thesis("lognormal-circle AFMesh", "lognormal-circle", "AFMesh", "0.824 / 4.189 (Table 6.3)"),
+    thesis("lognormal-circle AFMeshOLSIS", "lognormal-circle", "AFMeshOLSIS", "0.853 / 4.633 (Table 6.3)"),
+    thesis("uniform-rect AFMesh", "uniform-rect", "AFMesh", "0.800 / 4.135 (Table 6.2)"),
+    thesis("bagi2005 AFMesh", "bagi2005", "AFMesh", "0.828 / 4.194, 38,610 disks (Table 6.15)"),
+    thesis("bagi2005 AFMeshOLSIS", "bagi2005", None, "0.8645 / 4.792 (Table 6.11, mean of 100)"),
+    thesis("bagi2005-ols AFMeshOLS", "bagi2005-ols", None, "0.8512 / 4.516 (Table 6.10)"),
+    thesis("benabbou2008 AFMeshOLS", "benabbou2008", None, "0.821 / 4.379 (Table 6.8, mean of 100)"),
+    thesis("bidisperse-1.4 AFMeshOLS", "bidisperse-1.4", None, "0.8212 / 4.278 (Table 6.1)"),
+    thesis("mono-circle AFMeshOLSISBS", "mono-circle", None, "0.883 / 5.73 (section 6.4)"),
+    thesis("bagi2005-densify", "bagi2005-densify", None, "0.892 / 4.912, 62,466 disks (Table 6.15)"),
+    thesis("ratio-1-6-strip AFMeshOLSIS", "ratio-1-6-strip", None, "0.853 / 4.660 (section 6.5)"),
+    thesis("ratio-1-2-strip AFMeshOLSIS", "ratio-1-2-strip", None, "0.825 / 4.343 (section 6.5)"),
+    # throughput and memory
+    row("tp", "Bagi box AF16", "bagi2005", ["method.variant=AF16"]),
+    row("tp", "Bagi box AFMesh", "bagi2005", ["method.variant=AFMesh"], "target <= 1.0 s; thesis 1.06 s (Table 6.15)"),
+    row("tp", "Bagi box AFMeshOLSIS", "bagi2005", [], "target <= 3 s; thesis 12.28 s (Table 6.11)"),
+    row("tp", "strip 2500x50 AF16", "ratio-1-2-strip", ["method.variant=AF16"]),
+    row("tp", "strip 2500x50 AFMesh", "ratio-1-2-strip", ["method.variant=AFMesh"]),
+    row("tp", "strip 2500x50 AFMeshOLSIS", "ratio-1-2-strip", [], "target <= 15 s; thesis 53 s, 6,700 disks/s (section 6.5)"),
+] + [
+    row("tp", f"square {side} {v}", "ratio-1-2-strip", [f"domain.max=[{side}, {side}]", f"method.variant={v}"])
+    for v in ("AFMesh", "AFMeshOLSIS") for side in ("59.4", "188", "594")
+] + [
+    # complex containers
+    row("cx", "af-holes-2d AFMeshOLSISBS", "af-holes-2d"),
+    row("cx", "af-dragon-2d AFMeshOLSISBS", "af-dragon-2d"),
+    row("cx", "af-berea-slice AFMeshOLSIS", "af-berea-slice", [], "771,970 disks, 0.83 / 4.38, 206 s (Table 6.17); target <= 60 s"),
+    # XProtoSphere against the paper's Table 1
+    row("xps", "xps-box-3d", "xps-box-3d"),
+    row("xps", "xps-bunny-2d", "xps-bunny-2d"),
+    row("xps", "xps-armadillo-small", "xps-armadillo-small", slow=True),
+    row("xps", "xps-bunny-A", "xps-bunny-A", [], "282k; 0.31; 3.5e-3; 384.5 s", slow=True),
+    row("xps", "xps-bunny-A steps 150", "xps-bunny-A", ["method.relax.steps=150"], "282k; 0.31; 3.5e-3; 384.5 s", slow=True),
+    row("xps", "xps-bunny-A fast", "xps-bunny-A", ["method.relax.stall_steps=100", "method.relax.local_reach=2"],
+        "282k; 0.31; 3.5e-3; 384.5 s", slow=True),
+    row("xps", "xps-bunny-B", "xps-bunny-B", [], "387k; 0.352; 6.1e-3; 571.0 s", slow=True),
+    row("xps", "xps-bunny-C", "xps-bunny-C", [], "206k; 0.38; 2.79e-2; 278.3 s", slow=True),
+] + [
+    row("mesh", m, None, slow=True, text=SWEEP)
+    for m in ("bunny.obj", "armadillo.obj", "bunny_xprotosphere.obj", "penguin.obj", "spot.obj",
+              "beast.obj", "cow.obj", "dragon.obj", "horse.ply", "suzanne.obj")
+]
+
+
+def command(r):
+    if r["table"] == "mesh":
+        return f"`scripts/bench.sh --only {r['case']}`"
+    sets = "".join(f" --set {s}" if " " not in s else f" --set '{s}'" for s in r["sets"])
+    return f"`grainpack run {r['scenario']}.toml{sets}`"
+
+
+def timed(r, out, runs):
+    """Runs row r `runs` times; returns (metrics, wall, user, peak_kib) or (None, stderr...)."""
+    scen = SHARED / "scenarios" / f"{r['scenario']}.toml" if r["scenario"] else out / "scenario.toml"
+    if r["text"]:
+        out.mkdir(parents=True, exist_ok=True)
+        scen.write_text(r["text"].format(mesh=SHARED / "data" / "meshes" / r["case"]))
+    walls, users, peaks = [], [], []
+    for _ in range(runs):
+        cmd = ["/usr/bin/time", "-v", str(BIN), "run", str(scen), "--out", str(out / "run"), "--quiet"]
+        for s in r["sets"]:
+            cmd += ["--set", s]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0:
+            lines = [ln for ln in p.stderr.splitlines() if not ln.startswith("\t") and "exit status" not in ln]
+            return None, " ".join(lines)[:160], 0, 0
+        t = p.stderr
+        wall = re.search(r"Elapsed \(wall clock\) time.*: (\S+)", t).group(1)
+        walls.append(sum(float(x) * 60**i for i, x in enumerate(reversed(wall.split(":")))))
+        users.append(float(re.search(r"User time \(seconds\): (\S+)", t).group(1)))
+        peaks.append(int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", t).group(1)))
+    m = json.loads((out / "run" / "metrics.json").read_text())
+    return m, statistics.median(walls), statistics.median(users), statistics.median(peaks)
+
+
+def get(m, *paths, default=float("nan")):
+    """The first of the dotted `paths` that metrics.json has (its keys may move)."""
+    for path in paths:
+        v = m
+        for k in path.split("."):
+            v = v.get(k) if isinstance(v, dict) else None
+        if v is not None:
+            return v
+    return default
+
+
+def sci(x):
+    """`3.8e-5`, not `3.8e-05`; 0 as `0`."""
+    if x == 0:
+        return "0"
+    mant, exp = f"{x:.1e}".split("e")
+    return f"{mant}e{int(exp)}"
+
+
+def cells(r, m, wall, user, peak):
+    n = int(get(m, "n"))
+    dens = get(m, "density")
+    z = get(m, "coordination")
+    pack = get(m, "time_s.packing", "time_s.total")
+    t = r["table"]
+    if t == "af":
+        return [f"{n:,}", f"{dens:.4f}", f"{z:.3f}", r["ref"]]
+    if t == "cx":
+        return [f"{n:,}", f"{dens:.4f}", f"{z:.3f}", f"{wall:.2f}", r["ref"]]
+    if t == "tp":
+        return [f"{n:,}", f"{wall:.2f}", f"{pack:.2f}", f"{peak / 1024:.0f}", f"{peak * 1024 / n:.0f}", r["ref"]]
+    por = get(m, "porosity", default=1.0 - dens)
+    ov = get(m, "overlap.max_rel")
+    bhd = get(m, "psd.bhattacharyya")
+    if t == "xps":
+        return [f"{n:,}", f"{por:.4f}", sci(ov), sci(bhd), f"{wall:,.0f} ({user:,.0f})", f"{peak / 1024:.0f}",
+                r["ref"]]
+    return ["packs", f"{n:,}", f"{por:.4f}", sci(bhd), f"{wall:,.0f} ({user:,.0f})"]
+
+
+def replace_row(doc, case, new_cells, cmd):
+    text = doc.read_text()
+    prefix = f"| {case} |"
+    lines = text.split("\n")
+    hits = [i for i, ln in enumerate(lines) if ln.startswith(prefix)]
+    if len(hits) != 1:
+        sys.exit(f"bench.sh: {doc} has {len(hits)} rows for `{case}` (expected one)")
+    lines[hits[0]] = "| " + " | ".join([case, cmd, *new_cells]) + " |"
+    doc.write_text("\n".join(lines))
+
+
+def clients(doc):
+    """The DEM clients' displacement table, from the summary tests/clients prints."""
+    env = dict(os.environ, GRAINPACK_REQUIRE_CLIENTS="1", GRAINPACK_BIN=str(BIN))
+    p = subprocess.run([PY, "-m", "pytest", "-q", "tests/clients", "-k", "liggghts or yade or box2d"],
+                       capture_output=True, text=True, env=env)
+    for ln in p.stdout.splitlines():
+        f = ln.split(None, 4)
+        if len(f) >= 4 and f[0] in ("LIGGGHTS", "YADE", "Box2D"):
+            replace_row(doc, f[0], [f[1], f"{float(f[2]):.3f}", f"{float(f[3]):.3f}", f[4] if len(f) > 4 else ""],
+                        "`pytest tests/clients`")
+            print(f"{f[0]}: updated")
+
+
+def stability(doc):
+    """The Box2D stability rows, from scripts/stability.py (one row per variant and seed)."""
+    p = subprocess.run([PY, "scripts/stability.py", str(SHARED), "--seeds", "3"], capture_output=True, text=True)
+    for ln in p.stdout.splitlines():
+        c = [x.strip() for x in ln.strip("|").split("|")]
+        if len(c) >= 2 and re.fullmatch(r"\S+, seed \d+", c[0]):
+            replace_row(doc, c[0], c[2:], f"`{c[1]}`")
+            print(f"{c[0]}: updated")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--full", action="store_true")
+    ap.add_argument("--runs", type=int, default=1)
+    ap.add_argument("--only")
+    ap.add_argument("--doc", default="BENCHMARKS.md")
+    ap.add_argument("--list", action="store_true")
+    a = ap.parse_args()
+    doc = Path(a.doc)
+    rows = [r for r in ROWS if (a.only and a.only in r["case"]) or (not a.only and (a.full or not r["slow"]))]
+    if a.list:
+        for r in rows:
+            print(f"{r['table']:5} {'slow' if r['slow'] else 'quick':5} {r['case']:32} {command(r)}")
+        return
+    if not (SHARED / "scenarios").is_dir():
+        sys.exit(f"bench.sh: {SHARED}/scenarios not found (set GRAINPACK_SHARED)")
+    print(f"load average before: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores", flush=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        for k, r in enumerate(rows):
+            m, wall, user, peak = timed(r, Path(tmp) / str(k), a.runs)
+            if m is None:
+                if r["table"] != "mesh":
+                    sys.exit(f"bench.sh: {r['case']} failed: {wall}")
+                new = [f"refused: {wall}", "", "", "", ""]
+            else:
+                new = cells(r, m, wall, user, peak)
+            replace_row(doc, r["case"], new, command(r))
+            print(f"{r['case']}: {' | '.join(new)}", flush=True)
+    if a.full and not a.only:
+        clients(doc)
+        stability(doc)
+
+
+main()
 PY
-}
-
-echo "| case | disks | density | Z | wall s (median of $RUNS) | packing s | disks/s | peak MiB | bytes/disk |"
-echo "|---|---|---|---|---|---|---|---|---|"
-case_ "bagi2005 AF16" $S/bagi2005.toml --set method.variant=AF16
-case_ "bagi2005 AFMesh" $S/bagi2005.toml --set method.variant=AFMesh
-case_ "bagi2005 AFMeshOLS" $S/bagi2005-ols.toml
-case_ "bagi2005 AFMeshOLSIS" $S/bagi2005.toml
-case_ "bagi2005-densify" $S/bagi2005-densify.toml
-case_ "ratio-1-6-strip AFMeshOLSIS" $S/ratio-1-6-strip.toml
-case_ "strip 2500x50 AF16" $S/ratio-1-2-strip.toml --set method.variant=AF16
-case_ "strip 2500x50 AFMesh" $S/ratio-1-2-strip.toml --set method.variant=AFMesh
-case_ "strip 2500x50 AFMeshOLSIS" $S/ratio-1-2-strip.toml
-RUNS=1
-# scaling: squares holding about 10^4, 10^5 and 10^6 disks (radii 0.2-0.4)
-for side in 59.4 188 594; do
-    case_ "square ${side} AFMeshOLSIS" $S/ratio-1-2-strip.toml --set "domain.max=[$side, $side]"
-done
-for side in 59.4 188 594; do
-    case_ "square ${side} AFMesh" $S/ratio-1-2-strip.toml --set "domain.max=[$side, $side]" --set method.variant=AFMesh
-done
-# complex containers (polygons with holes, silhouettes, the Berea micro-CT slice)
-RUNS=${1:-5}
-case_ "af-holes-2d AFMeshOLSISBS" $S/af-holes-2d.toml
-case_ "af-dragon-2d AFMeshOLSISBS" $S/af-dragon-2d.toml
-RUNS=${BEREA_RUNS:-3}
-case_ "af-berea-slice AFMeshOLSIS" $S/af-berea-slice.toml
