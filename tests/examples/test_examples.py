@@ -14,12 +14,16 @@ import json
 import os
 import shutil
 import subprocess
-import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.spatial import cKDTree
+
+try:
+    import tomllib
+except ImportError:  # Python < 3.11
+    import tomli as tomllib
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = REPO / "examples"
