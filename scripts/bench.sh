@@ -134,7 +134,9 @@ def timed(r, out, runs):
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode != 0:
             lines = [ln for ln in p.stderr.splitlines() if not ln.startswith("\t") and "exit status" not in ln]
-            return None, " ".join(lines)[:160], 0, 0
+            # the first problem, without the file, key and mesh path in front of it
+            msg = re.sub(r"^grainpack: error: \S+: [\w.]+: (\S+: )?", "", lines[0] if lines else "")
+            return None, re.split(r" \(|; ", msg)[0], 0, 0
         t = p.stderr
         wall = re.search(r"Elapsed \(wall clock\) time.*: (\S+)", t).group(1)
         walls.append(sum(float(x) * 60**i for i, x in enumerate(reversed(wall.split(":")))))
