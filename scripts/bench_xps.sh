@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# XProtoSphere benchmarks and the heavy acceptance runs (not part of scripts/test.sh):
+# XProtoSphere heavy runs checked with verify.py (not part of scripts/test.sh; the tables of
+# BENCHMARKS.md come from scripts/bench.sh, this script adds verify.py's figures):
 #   scripts/bench_xps.sh [scenarios|meshes|all] [OUT_DIR]
 # scenarios: xps-box-3d, xps-armadillo-small, xps-bunny-A/B/C as written, each timed with
 #            /usr/bin/time -v and checked with ../shared/tools/verify.py;
 # meshes:    every mesh of ../shared/data/meshes/ with distribution A scaled by 1.58 (about
-#            50,000 spheres in the bunny at fit = 1 when the sizes follow the target, as the
-#            issue asks; 1.78 until 2026-12-17): packs, or is refused with its defect
+#            50,000 spheres in the bunny at fit = 1 when the sizes follow the target):
+#            packs, or is refused with its defect
 #            (a mesh refused because its parts overlap is then packed with
 #            domain.allow_self_intersection = true, for the record, unless
 #            XPS_ALLOWED=0).
