@@ -2,7 +2,7 @@
 
 import os
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -86,17 +86,31 @@ class Packing:
     def to_png(self, path: Union[str, "os.PathLike[str]"], *, polygons: bool = True, size: int = 1600) -> Path:
         """PNG picture: the 2D packing, or sections through a 3D one."""
     def __len__(self) -> int: ...
+    @classmethod
+    def from_arrays(
+        cls,
+        centers: npt.ArrayLike,
+        radii: npt.ArrayLike,
+        domain: Mapping[str, Any],
+        *,
+        target: Optional[Mapping[str, Any]] = None,
+        contact_tolerance: float = 0.05,
+        name: str = "imported",
+        base_dir: Union[str, "os.PathLike[str]", None] = None,
+    ) -> "Packing":
+        """Particles from elsewhere, ``centers`` (n, 2) or (n, 3) and ``radii`` (n,),
+        measured in the container ``domain`` (a ``[domain]`` table)."""
 
 def pack(
     scenario: Union[str, "os.PathLike[str]", Mapping[str, Any], None] = None,
     overrides: Optional[Sequence[str]] = None,
     *,
     base_dir: Union[str, "os.PathLike[str]", None] = None,
+    progress: Optional[Callable[[int, int, str], Any]] = None,
+    max_particles: Optional[int] = None,
 ) -> Packing:
-    """Pack a scenario (path, dict or None for the default) with ``KEY=VALUE`` overrides."""
+    """Pack a scenario (path, dict or None for the default) with ``KEY=VALUE`` overrides;
+    ``progress(done, total, phase)`` is called while packing."""
 
 def report(run_dir: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathLike[str]", None] = None) -> List[Path]:
     """The pictures of a finished run folder; their paths."""
-
-def cli_main(argv: Sequence[str]) -> int:
-    """Run the ``grainpack`` command line (``argv[0]`` is the program name); the exit code."""

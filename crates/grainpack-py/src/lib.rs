@@ -3,23 +3,25 @@
 //! Everything goes through the same scenario reader and runner as the command line
 //! (`grainpack_io::runner`), so a scenario packed from Python and with `grainpack run`
 //! gives the same particles, bit for bit. The friendly Python API (`grainpack.pack` with
-//! keyword overrides) is in `python/grainpack/__init__.py`.
+//! keyword overrides and a progress bar, `grainpack.measure`) and the Python `grainpack`
+//! command (`grainpack.cli`) are in `python/grainpack/`; they call the functions here,
+//! never the Rust command line crate.
 
+mod arrays;
 mod convert;
 mod errors;
+mod imported;
 mod packing;
-mod signals;
+mod watch;
 
+use grainpack_io::estimate::check_resources;
 use grainpack_io::runner::{run_scenario, DEFAULT_SCENARIO as DEFAULT_TEXT};
 use grainpack_io::scenario::{load_scenario, parse_scenario, scenario_from_table};
 use grainpack_io::GrainpackError as RustError;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyMapping, PyString};
-use std::ffi::OsString;
-use std::io::Write;
 use std::path::PathBuf;
-use std::process::ExitCode;
 use toml::Table;
 
 pub use errors::GrainpackError;
@@ -57,15 +59,19 @@ fn source_of(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>) -> PyResult<So
 /// `scenario` is a path (str / os.PathLike) to a TOML file, a dict with the same
 /// structure, or None for the built-in default; `overrides` are ``KEY=VALUE`` strings
 /// as for ``grainpack run --set``; relative paths in a dict scenario are resolved against
-/// `base_dir` (default: the current folder). The scenario is read and packed with the
-/// GIL released.
+/// `base_dir` (default: the current folder). `progress` is None or a callable
+/// ``progress(done, total, phase)``; `max_particles` refuses a scenario expected to pack
+/// more particles (``grainpack run --max-particles``). The scenario is read and packed
+/// with the GIL released.
 #[pyfunction]
-#[pyo3(signature = (scenario=None, overrides=None, *, base_dir=None))]
+#[pyo3(signature = (scenario=None, overrides=None, *, base_dir=None, progress=None, max_particles=None))]
 fn pack(
     py: Python<'_>,
     scenario: Option<&Bound<'_, PyAny>>,
     overrides: Option<Vec<String>>,
     base_dir: Option<PathBuf>,
+    progress: Option<Bound<'_, PyAny>>,
+    max_particles: Option<u64>,
 ) -> PyResult<Packing> {
     let source = source_of(py, scenario)?;
     let overrides = overrides.unwrap_or_default();
@@ -73,7 +79,7 @@ fn pack(
         Some(d) => d,
         None => std::env::current_dir().unwrap_or_else(|_| PathBuf::from(".")),
     };
-    let watch = signals::SignalWatch::new();
+    let watch = watch::RunWatch::new(progress_callback(progress)?);
     let result = py.detach(|| {
         // A panic is a bug in grainpack; it must not take the interpreter down with it,
         // and the packer's state is local to this call, so nothing is left half-changed.
@@ -83,6 +89,9 @@ fn pack(
                 Source::File(path) => load_scenario(&path, &overrides)?,
                 Source::Table(table) => scenario_from_table(table, None, &base_dir, &overrides)?,
             };
+            if max_particles.is_some() {
+                check_resources(&sc, max_particles)?;
+            }
             let out = run_scenario(&sc, &watch)?;
             Ok((sc, out))
         })
@@ -103,25 +112,18 @@ fn pack(
     }
 }
 
-/// The number a process would exit with.
-fn exit_status(code: ExitCode) -> i32 {
-    // `ExitCode` is opaque; every code the CLI returns is built with `ExitCode::from(u8)`.
-    (0..=u8::MAX).find(|&k| ExitCode::from(k) == code).map_or(1, i32::from)
-}
-
-/// Run the ``grainpack`` command line with `argv` (``argv[0]`` is the program name) and
-/// return its exit code (0 ok, 1 failure, 2 bad input, 130 interrupted). It writes to the
-/// process's stdout/stderr directly and installs its own Ctrl-C handler: meant for the
-/// ``grainpack`` console script (:func:`grainpack.cli.main`).
-#[pyfunction]
-fn cli_main(py: Python<'_>, argv: Vec<OsString>) -> i32 {
-    let code = py.detach(|| {
-        let code = grainpack_cli::main_with_args(argv);
-        let _ = std::io::stdout().flush();
-        let _ = std::io::stderr().flush();
-        code
-    });
-    exit_status(code)
+/// The `progress` argument: None, or a callable (anything else is a `TypeError`).
+fn progress_callback(progress: Option<Bound<'_, PyAny>>) -> PyResult<Option<Py<PyAny>>> {
+    match progress.filter(|p| !p.is_none()) {
+        None => Ok(None),
+        Some(p) if p.is_callable() => Ok(Some(p.unbind())),
+        Some(p) => {
+            let type_name = p.get_type().name()?.to_string();
+            Err(PyTypeError::new_err(format!(
+                "progress must be a callable progress(done, total, phase), True or None, not {type_name}"
+            )))
+        }
+    }
 }
 
 /// The pictures of a finished run folder (``grainpack report DIR``): ``packing.png``
@@ -143,7 +145,7 @@ mod _grainpack {
     use super::*;
 
     #[pymodule_export]
-    use super::{cli_main, pack, report, GrainpackError, Packing};
+    use super::{pack, report, GrainpackError, Packing};
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -1,17 +1,22 @@
 //! The `Packing` class: the result of one run, with numpy views of its particles.
 
-use crate::convert::{json_to_py, table_to_py};
-use crate::errors::{catch_panic, internal, to_pyerr};
+use crate::arrays::{centers_arg, contact_tolerance_arg, radii_arg};
+use crate::convert::{json_to_py, mapping_to_table, table_to_py};
+use crate::errors::{catch_panic, input_problem, internal, to_pyerr};
+use crate::imported::{imported_scenario, measure_imported, Imported};
+use grainpack_core::tolerance::METRIC_CONTACT_REL;
 use grainpack_io::runner::{write_outputs, RunOutput};
 use grainpack_io::scenario::Scenario;
 use grainpack_io::writers::{self, PackingView};
 use grainpack_io::GrainpackError as RustError;
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::PyList;
+use pyo3::types::{PyList, PyMapping, PyType};
 use std::io;
 use std::path::{Path, PathBuf};
+use toml::Table;
 
 /// The result of :func:`grainpack.pack`: particles, contacts and metrics of one packing.
 ///
@@ -84,8 +89,112 @@ impl Packing {
     }
 }
 
+/// A scenario table argument (`domain`, `target`): a mapping such as a `Domain` or a dict.
+fn table_arg(py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Table> {
+    let Ok(map) = obj.cast::<PyMapping>() else {
+        let type_name = obj.get_type().name()?.to_string();
+        return Err(PyTypeError::new_err(format!("{name}: expected {what}, not {type_name}")));
+    };
+    mapping_to_table(map, name).map_err(|(key, msg)| input_problem(py, &key, msg))
+}
+
 #[pymethods]
 impl Packing {
+    /// A packing of particles that came from elsewhere (a YADE or LIGGGHTS dump, another
+    /// packer), measured in its container: ``metrics``, the writers (``write``,
+    /// ``to_vtk``, ``to_liggghts``, ...) and the pictures work on it as on a packing made
+    /// by :func:`grainpack.pack`.
+    ///
+    /// Parameters
+    /// ----------
+    /// centers : array_like of float, shape (n, 2) or (n, 3)
+    ///     Particle centres: disks in 2D, spheres in 3D.
+    /// radii : array_like of float, shape (n,)
+    ///     Particle radii, positive.
+    /// domain : Domain or dict
+    ///     The container, as the ``[domain]`` table of a scenario (``docs/scenarios.md``):
+    ///     e.g. ``Domain.box([0, 0, 0], [1, 1, 1])``; its dimension must match `centers`.
+    /// target : Distribution or dict, optional
+    ///     The size distribution the radii were drawn from (a ``[radii]`` table); when
+    ///     given, ``metrics["psd"]`` measures how well they follow it. Default: a
+    ///     histogram of the radii themselves, and ``metrics["psd"]`` is None.
+    /// contact_tolerance : float, optional
+    ///     Two particles touch when their gap is below this fraction of ``r_i + r_j``
+    ///     (the scenario key ``method.contact_tolerance``), in (0, 1]; default 0.05.
+    /// name : str, optional
+    ///     Used for output file names; default ``"imported"``.
+    /// base_dir : str or os.PathLike, optional
+    ///     Folder that relative file paths of `domain` are read from; default the
+    ///     current folder.
+    ///
+    /// Returns
+    /// -------
+    /// Packing
+    ///     With ``metrics["algorithm"] == "imported"`` and no ``polygons``.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     An array of the wrong shape or with a bad value; the message starts with the
+    ///     parameter's name (``centers: expected shape (n, 2) or (n, 3), got (4,)``).
+    /// ScenarioError
+    ///     `domain` or `target` is not a valid scenario table (also a ValueError).
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np, grainpack
+    /// >>> centers = np.array([[1.0, 1.0], [3.0, 1.0], [2.0, 2.75]])
+    /// >>> radii = np.ones(3)
+    /// >>> box = grainpack.Domain.box([0, 0], [4, 4])
+    /// >>> p = grainpack.Packing.from_arrays(centers, radii, box)
+    /// >>> len(p), p.dimension, p.metrics["contacts"], p.metrics["overlap"]["count"]
+    /// (3, 2, 3, 0)
+    /// >>> round(p.metrics["density"], 4)  # three unit disks in 16 square units
+    /// 0.589
+    /// >>> grainpack.Packing.from_arrays(centers[:, 0], radii, box)
+    /// Traceback (most recent call last):
+    ///     ...
+    /// ValueError: centers: expected shape (n, 2) or (n, 3), got (3,)
+    #[classmethod]
+    #[pyo3(signature = (centers, radii, domain, *, target = None, contact_tolerance = METRIC_CONTACT_REL,
+                        name = String::from("imported"), base_dir = None))]
+    #[allow(clippy::too_many_arguments)] // the Python signature
+    fn from_arrays(
+        _cls: &Bound<'_, PyType>,
+        py: Python<'_>,
+        centers: &Bound<'_, PyAny>,
+        radii: &Bound<'_, PyAny>,
+        domain: &Bound<'_, PyAny>,
+        target: Option<&Bound<'_, PyAny>>,
+        contact_tolerance: f64,
+        name: String,
+        base_dir: Option<PathBuf>,
+    ) -> PyResult<Packing> {
+        let (dimension, centers) = centers_arg(centers)?;
+        let radii = radii_arg(radii, centers.len())?;
+        let contact_tolerance = contact_tolerance_arg(contact_tolerance)?;
+        let domain = table_arg(py, "domain", domain, "a Domain or a dict (the [domain] table)")?;
+        let target = match target.filter(|t| !t.is_none()) {
+            Some(t) => Some(table_arg(py, "target", t, "a Distribution or a dict (the [radii] table)")?),
+            None => None,
+        };
+        let has_target = target.is_some();
+        let base_dir = base_dir.unwrap_or_else(|| std::env::current_dir().unwrap_or_else(|_| PathBuf::from(".")));
+        let what = Imported { domain, target, contact_tolerance, name };
+        let done = py.detach(|| {
+            catch_panic(|| {
+                let sc = imported_scenario(what, dimension, &radii, &base_dir)?;
+                let out = measure_imported(&sc, centers, radii, has_target)?;
+                Ok::<_, RustError>((sc, out))
+            })
+        });
+        match done {
+            Ok(Ok((sc, out))) => Packing::new(py, sc, out),
+            Ok(Err(e)) => Err(to_pyerr(py, e)),
+            Err(panic) => Err(internal(py, &panic)),
+        }
+    }
+
     /// Particle centres, float64 array of shape ``(n, dimension)``: ``(n, 2)`` for disks.
     #[getter]
     fn centers(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
