@@ -1,10 +1,12 @@
 """Dense random disk and sphere packings for DEM.
 
-A packing job is a *scenario* (see ``SCENARIOS.md``): the container, the particle size
-distribution, the method and what to write. :func:`pack` runs one, from a TOML file or
-a dict with the same structure, and returns a :class:`Packing` whose particles are
-numpy arrays. The same scenario and seed give the same packing, bit for bit, here and
-with the ``grainpack run`` command.
+A packing job is a *scenario* (its format: ``docs/scenarios.md``): the container, the
+particle size distribution, the method and what to write. :func:`pack` runs one, from a
+TOML file or a dict with the same structure, and returns a :class:`Packing` whose
+particles are numpy arrays. The same scenario and seed give the same packing, bit for
+bit, here and with the ``grainpack run`` command (``python -m grainpack``, module
+:mod:`grainpack.cli`). Particles made elsewhere are measured with :func:`measure`, or
+wrapped with :meth:`Packing.from_arrays` for the writers and pictures.
 
 Examples
 --------
@@ -22,11 +24,11 @@ True
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Iterable, Mapping
-from typing import Any, Union
+from typing import Any, Optional, Union
 
+from . import _progress
 from ._grainpack import (
     DEFAULT_SCENARIO,
     GrainpackError,
@@ -38,7 +40,8 @@ from ._grainpack import (
 )
 from ._grainpack import pack as _pack
 from ._grainpack import report as _report
-from .scenario import Distribution, Domain, Method, Scenario
+from ._scenario import Distribution, Domain, Method, Scenario
+from ._toml import override_strings, toml_value
 
 __all__ = [
     "DEFAULT_SCENARIO",
@@ -52,10 +55,18 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "__version__",
+    "measure",
     "pack",
     "report",
     "toml_value",
 ]
+
+#: Public submodules, imported on first use: the ``grainpack`` command.
+_SUBMODULES = ("cli",)
+
+for _cls in (Distribution, Domain, Method, Scenario):
+    _cls.__module__ = __name__
+del _cls
 
 ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any], None]
 
@@ -66,6 +77,8 @@ def pack(
     *,
     overrides: Union[Mapping[str, Any], Iterable[str], None] = None,
     base_dir: Union[str, "os.PathLike[str]", None] = None,
+    progress: Union[bool, _progress.ProgressCallback, None] = None,
+    max_particles: Optional[int] = None,
     **settings: Any,
 ) -> Packing:
     """Pack a scenario and return the packing.
@@ -91,6 +104,23 @@ def pack(
         Folder that relative file paths of a dict scenario (``domain.file``) are
         resolved against; default the current folder. A scenario file's paths are
         always resolved from the file's own folder.
+    progress : callable, bool or None, optional
+        ``progress(done, total, phase)`` is called while packing, from the packing
+        thread with the GIL held for the call only: at each change of phase and at most
+        ten times a second, then once as ``(n, n, "done")`` when the packing is
+        complete. `phase` is ``"generation"`` (the advancing front) or
+        ``"xprotosphere"``, where `done` counts the particles placed, or
+        ``"inflation"`` (XProtoSphere's last stage), where it counts thousandths of the
+        final size; `total` is an estimate (``total >= done``) that may change. An
+        exception raised by the callable stops the packer at a consistent state:
+        :class:`PackingInterrupted` is raised with the partial packing and the
+        exception as its ``__cause__``. ``True`` draws a tqdm bar (``tqdm.auto``; an
+        ImportError, before anything is packed, when tqdm is not installed:
+        ``pip install grainpack[progress]``). Default: no progress.
+    max_particles : int, optional
+        Refuse (:class:`ScenarioError`) a scenario expected to pack more particles, as
+        ``grainpack run --max-particles`` does; scenarios too large for the memory are
+        always refused.
     **settings
         More overrides as keywords, applied after `overrides`: a double underscore
         stands for the dot, so ``method__variant="AF16"`` sets ``method.variant``.
@@ -147,8 +177,82 @@ def pack(
         ...
     grainpack.ScenarioError: <inline>: radii...
     """
-    strings = _override_strings(overrides, settings)
-    return _pack(scenario, strings, base_dir=base_dir)
+    strings = override_strings(overrides, settings)
+    with _progress.reporter(progress) as callback:
+        packing = _pack(scenario, strings, base_dir=base_dir, progress=callback, max_particles=max_particles)
+        if callback is not None and not packing.partial:
+            callback(len(packing), len(packing), "done")
+    return packing
+
+
+def measure(
+    centers: Any,
+    radii: Any,
+    domain: Mapping[str, Any],
+    *,
+    target: Optional[Mapping[str, Any]] = None,
+    contact_tolerance: Optional[float] = None,
+    base_dir: Union[str, "os.PathLike[str]", None] = None,
+) -> dict:
+    """The metrics of particles that came from elsewhere (a YADE or LIGGGHTS dump).
+
+    The same quantities, under the same keys, as a run's ``metrics.json``: density and
+    porosity in the container, contacts and coordination, fabric, overlaps, how far
+    particles stick out of the container, and with a `target` the size distribution's
+    fidelity. For the writers and pictures too, use :meth:`Packing.from_arrays`, of
+    which this is ``.metrics``.
+
+    Parameters
+    ----------
+    centers : array_like of float, shape (n, 2) or (n, 3)
+        Particle centres: disks in 2D, spheres in 3D.
+    radii : array_like of float, shape (n,)
+        Particle radii, positive.
+    domain : Domain or dict
+        The container (a scenario's ``[domain]`` table), of the dimension of `centers`.
+    target : Distribution or dict, optional
+        The size distribution the radii should follow; ``"psd"`` is None without it.
+    contact_tolerance : float, optional
+        Two particles touch when their gap is below this fraction of ``r_i + r_j``, in
+        (0, 1]; default 0.05 (the scenario key ``method.contact_tolerance``).
+    base_dir : str or os.PathLike, optional
+        Folder that relative file paths of `domain` are read from.
+
+    Returns
+    -------
+    dict
+        ``n``, ``dimension``, ``density``, ``porosity``, ``coordination``,
+        ``contacts``, ``fabric_eigenvalues``, ``overlap``, ``containment_worst_rel``,
+        ``psd``, ``radius``, ``domain``, ... with ``algorithm`` ``"imported"``.
+
+    Raises
+    ------
+    ValueError
+        An array of the wrong shape or with a bad value, named in the message.
+    ScenarioError
+        `domain` or `target` is not a valid scenario table.
+
+    Examples
+    --------
+    Eight unit spheres on a cubic lattice of spacing 2, in the 4 x 4 x 4 box they fill:
+
+    >>> import itertools, math
+    >>> import numpy as np, grainpack
+    >>> centers = np.array(list(itertools.product([1.0, 3.0], repeat=3)))
+    >>> m = grainpack.measure(centers, np.ones(8), grainpack.Domain.box([0, 0, 0], [4, 4, 4]))
+    >>> m["n"], m["contacts"], m["coordination"], m["overlap"]["count"]
+    (8, 12, 3.0, 0)
+    >>> math.isclose(m["density"], math.pi / 6)
+    True
+    >>> grainpack.measure(centers, np.ones(7), {"type": "box", "min": [0, 0, 0], "max": [4, 4, 4]})
+    Traceback (most recent call last):
+        ...
+    ValueError: radii: expected shape (n,) = (8,) as centers has, got (7,)
+    """
+    options: dict = {"target": target, "base_dir": base_dir}
+    if contact_tolerance is not None:
+        options["contact_tolerance"] = contact_tolerance
+    return Packing.from_arrays(centers, radii, domain, **options).metrics
 
 
 def report(run_dir: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathLike[str]", None] = None) -> list:
@@ -188,110 +292,15 @@ def report(run_dir: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathLike
     return _report(run_dir, out)
 
 
-def toml_value(value: Any) -> str:
-    """Write a Python value as a TOML value, as an override needs it.
+def __getattr__(name: str) -> Any:
+    """The public submodules (:mod:`grainpack.cli`), imported on first use."""
+    if name in _SUBMODULES:
+        import importlib
 
-    Parameters
-    ----------
-    value : bool, int, float, str, os.PathLike, list, tuple, dict or numpy value
-        Strings are quoted (so ``"7"`` stays a string), floats keep every digit
-        (``repr``), lists become arrays and dicts inline tables.
-
-    Returns
-    -------
-    str
-        The TOML text.
-
-    Examples
-    --------
-    >>> from grainpack import toml_value
-    >>> toml_value("AF16"), toml_value(True), toml_value(7), toml_value(0.1)
-    ('"AF16"', 'true', '7', '0.1')
-    >>> toml_value(["csv", "vtk"])
-    '["csv", "vtk"]'
-    >>> toml_value({"porosity": 0.3, "sides": 5})
-    '{ porosity = 0.3, sides = 5 }'
-    """
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(int(value))
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "nan"
-        if math.isinf(value):
-            return "inf" if value > 0 else "-inf"
-        return repr(float(value))
-    if isinstance(value, str):
-        return _toml_string(value)
-    if isinstance(value, os.PathLike):
-        path = os.fspath(value)
-        if not isinstance(path, str):
-            raise TypeError(f"a path override must be a str path, not {type(path).__name__}")
-        return _toml_string(path)
-    if isinstance(value, Mapping):
-        items = ", ".join(f"{_toml_key(k)} = {toml_value(v)}" for k, v in value.items())
-        return "{ " + items + " }" if items else "{}"
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(toml_value(v) for v in value) + "]"
-    if value is None:
-        raise TypeError("None has no TOML equivalent; leave the key out to get its default")
-    tolist = getattr(value, "tolist", None)  # numpy arrays and scalars
-    if callable(tolist):
-        plain = tolist()
-        if type(plain) is not type(value):
-            return toml_value(plain)
-    raise TypeError(f"a value of type {type(value).__name__} has no TOML equivalent")
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _toml_string(s: str) -> str:
-    """A TOML basic string: quotes, backslashes and control characters escaped."""
-    out = ['"']
-    for ch in s:
-        if ch == '"':
-            out.append('\\"')
-        elif ch == "\\":
-            out.append("\\\\")
-        elif ch == "\n":
-            out.append("\\n")
-        elif ch == "\t":
-            out.append("\\t")
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\u{ord(ch):04X}")
-        else:
-            out.append(ch)
-    out.append('"')
-    return "".join(out)
-
-
-def _toml_key(key: Any) -> str:
-    if not isinstance(key, str):
-        raise TypeError(f"table keys must be strings, found {key!r}")
-    if key and all(c.isascii() and (c.isalnum() or c in "_-") for c in key):
-        return key
-    return _toml_string(key)
-
-
-def _override_strings(overrides: Any, settings: Mapping[str, Any]) -> list:
-    """``KEY=VALUE`` strings from the `overrides` argument and the keyword settings."""
-    strings = []
-    if overrides is None:
-        pass
-    elif isinstance(overrides, Mapping):
-        for key, value in overrides.items():
-            if not isinstance(key, str):
-                raise TypeError(f"override keys must be strings, found {key!r}")
-            strings.append(f"{key}={toml_value(value)}")
-    elif isinstance(overrides, (str, bytes)):
-        raise TypeError(
-            "overrides must be a dict or a list of 'KEY=VALUE' strings, not a single string; "
-            f"write overrides=[{overrides!r}]"
-        )
-    else:
-        for item in overrides:
-            if not isinstance(item, str):
-                raise TypeError(f"override strings must be str, found {item!r}")
-            strings.append(item)
-    for name, value in settings.items():
-        strings.append(f"{name.replace('__', '.')}={toml_value(value)}")
-    return strings
+def __dir__() -> list:
+    """The public API only."""
+    return sorted([*__all__, *_SUBMODULES])

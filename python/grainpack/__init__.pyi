@@ -2,7 +2,9 @@
 
 import os
 from pathlib import Path
-from typing import Any, Iterable, List, Mapping, Union
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Union
+
+import numpy.typing as npt
 
 from ._grainpack import DEFAULT_SCENARIO as DEFAULT_SCENARIO
 from ._grainpack import GrainpackError as GrainpackError
@@ -11,10 +13,11 @@ from ._grainpack import PackingError as PackingError
 from ._grainpack import PackingInterrupted as PackingInterrupted
 from ._grainpack import ScenarioError as ScenarioError
 from ._grainpack import __version__ as __version__
-from .scenario import Distribution as Distribution
-from .scenario import Domain as Domain
-from .scenario import Method as Method
-from .scenario import Scenario as Scenario
+from ._scenario import Distribution as Distribution
+from ._scenario import Domain as Domain
+from ._scenario import Method as Method
+from ._scenario import Scenario as Scenario
+from . import cli as cli
 
 ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any], None]
 
@@ -24,12 +27,27 @@ def pack(
     *,
     overrides: Union[Mapping[str, Any], Iterable[str], None] = None,
     base_dir: Union[str, "os.PathLike[str]", None] = None,
+    progress: Union[bool, Callable[[int, int, str], Any], None] = None,
+    max_particles: Optional[int] = None,
     **settings: Any,
 ) -> Packing:
     """Pack a scenario (file, dict or None for the default); keyword settings override
-    keys, ``a__b=v`` setting ``a.b``. Returns a :class:`Packing` with ``centers``
+    keys, ``a__b=v`` setting ``a.b``; ``progress(done, total, phase)`` is called while
+    packing (``True``: a tqdm bar). Returns a :class:`Packing` with ``centers``
     (n, d) float64, ``radii`` (n,) float64, ``contacts`` (m, 2) int64 and
     ``coordination`` (n,) int64 arrays."""
+
+def measure(
+    centers: npt.ArrayLike,
+    radii: npt.ArrayLike,
+    domain: Mapping[str, Any],
+    *,
+    target: Optional[Mapping[str, Any]] = None,
+    contact_tolerance: Optional[float] = None,
+    base_dir: Union[str, "os.PathLike[str]", None] = None,
+) -> Dict[str, Any]:
+    """The ``metrics.json`` quantities of particles from elsewhere: ``centers`` (n, 2)
+    or (n, 3), ``radii`` (n,), in the container ``domain``."""
 
 def toml_value(value: Any) -> str:
     """A Python value as TOML text (strings quoted, lists as arrays, dicts inline)."""

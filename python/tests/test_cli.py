@@ -138,3 +138,56 @@ def test_rust_binary_matches_python_bit_for_bit(box_file, tmp_path, variant):
     assert (out / "particles.csv").read_bytes() == (tmp_path / "py" / "particles.csv").read_bytes()
     m = json.loads((out / "metrics.json").read_text())
     assert m["variant"] == variant and m["n"] == len(p)
+
+
+def test_version_and_help(capsys):
+    assert cli.run(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"grainpack {grainpack.__version__}"
+    assert cli.run(["--help"]) == 0
+    out = capsys.readouterr().out
+    assert "run" in out and "report" in out and "default-scenario" in out
+    assert cli.run(["run", "--help"]) == 0
+    assert "--max-particles" in capsys.readouterr().out
+
+
+def test_max_particles_refuses_a_large_scenario(box_file, tmp_path, capfd):
+    assert cli.run(["run", str(box_file), "--out", str(tmp_path / "out"), "-q", "--max-particles", "10"]) == 2
+    assert "10" in capfd.readouterr().err
+    assert not (tmp_path / "out").exists()
+    assert cli.run(["run", str(box_file), "--out", str(tmp_path / "out"), "-q", "--max-particles", "-1"]) == 2
+
+
+def test_summary_and_report_commands(box_file, tmp_path, capfd):
+    out = tmp_path / "out"
+    assert cli.run(["run", str(box_file), "--out", str(out)]) == 0
+    err = capfd.readouterr().err
+    assert err.startswith("pybox: ") and "particles, density 0." in err
+    assert f"wrote {out / 'particles.csv'}" in err and f"wrote {out / 'metrics.json'}" in err
+    assert cli.run(["report", str(out), "--out", str(tmp_path / "pics")]) == 0
+    assert "packing.png" in capfd.readouterr().err
+    assert (tmp_path / "pics" / "psd.png").exists()
+    assert cli.run(["report", str(tmp_path / "nothing-here"), "-q"]) == 2
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_a_signal_writes_the_partial_result_and_exits_130(tmp_path, sig):
+    huge = tmp_path / "huge.toml"
+    huge.write_text(
+        '[domain]\ntype = "box"\nmin = [0.0, 0.0]\nmax = [400.0, 400.0]\n'
+        '[radii]\ntype = "uniform"\nmin = 0.06\nmax = 0.42\n'
+    )
+    out = tmp_path / "out"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "grainpack", "run", str(huge), "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    time.sleep(2.5)  # past the start of the interpreter, well before the ~600k disks are packed
+    proc.send_signal(getattr(signal, sig))
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "(interrupted: partial)" in err
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["partial"] is True and m["n"] > 0
