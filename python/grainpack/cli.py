@@ -217,6 +217,9 @@ def run(argv: Optional[Sequence[str]] = None) -> int:
         if args.command == "report":
             return _report_command(args)
         return _run_command(args)
+    except PackingInterrupted as err:  # stopped before there was anything to write
+        _say(f"grainpack: {err}")
+        return _INTERRUPTED
     except GrainpackError as err:
         _say(f"grainpack: error: {err}")
         return _BAD_INPUT if isinstance(err, ScenarioError) else _FAILED

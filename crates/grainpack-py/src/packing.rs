@@ -18,7 +18,8 @@ use std::io;
 use std::path::{Path, PathBuf};
 use toml::Table;
 
-/// The result of :func:`grainpack.pack`: particles, contacts and metrics of one packing.
+/// The result of :func:`grainpack.pack` (or particles from elsewhere, :meth:`Packing.from_arrays`):
+/// particles, contacts and metrics of one packing.
 ///
 /// The array properties are read-only numpy arrays that share memory with the packing
 /// (the same object on every access); use ``.copy()`` for a writable array.
