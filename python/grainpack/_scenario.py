@@ -2,7 +2,7 @@
 :class:`Scenario`.
 
 Each object is a read-only mapping with exactly the keys of the matching scenario table
-(``SCENARIOS.md``), so it goes wherever a dict does: :func:`grainpack.pack` takes a
+(``docs/scenarios.md``), so it goes wherever a dict does: :func:`grainpack.pack` takes a
 :class:`Scenario` (or a dict holding these objects) as it takes a TOML file.
 The values are checked by the same reader as a file's, when packing: a mistake raises
 :class:`grainpack.ScenarioError` naming the key.
@@ -42,6 +42,8 @@ from __future__ import annotations
 import os
 from collections.abc import Iterator, Mapping, Sequence
 from typing import Any, Optional, Union
+
+from ._toml import toml_value
 
 __all__ = ["Distribution", "Domain", "Method", "Scenario"]
 
@@ -302,8 +304,6 @@ class Scenario(_Table):
 
     def to_toml(self) -> str:
         """The scenario as TOML text (the format of scenario files)."""
-        from . import toml_value
-
         lines = []
         tables = []
         for key, value in self._items.items():
