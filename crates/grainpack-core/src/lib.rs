@@ -23,6 +23,7 @@ pub mod grid;
 pub mod mesh;
 pub mod metrics;
 pub mod pack2d;
+pub mod pack3d;
 pub mod progress;
 pub mod psd;
 pub mod tolerance;
