@@ -88,7 +88,12 @@ fn main() {
         ranking: Ranking3::from_name(&arg(&args, "--ranking", "df".to_string())).expect("df or contacts"),
         wall_candidates: !args.iter().any(|a| a == "--no-wall"),
         reseed: !args.iter().any(|a| a == "--no-reseed"),
+        seed_at_wall: !args.iter().any(|a| a == "--centre"),
         max_rejections: arg(&args, "--max-rejections", Af3dParams::default().max_rejections),
+        seed_position: args
+            .iter()
+            .position(|a| a == "--at")
+            .map(|i| std::array::from_fn(|a| args[i + 1 + a].parse().expect("three coordinates after --at"))),
         ..Af3dParams::default()
     };
     let mut rng = grainpack_core::rng_from_seed(arg(&args, "--seed", 1));

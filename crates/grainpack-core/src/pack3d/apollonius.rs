@@ -71,6 +71,11 @@ impl TangentCircle {
     #[inline]
     pub fn at(&self, t: f64) -> [f64; 3] {
         let (s, c) = t.sin_cos();
+        self.at_cos_sin(c, s)
+    }
+    /// The point at the angle of cosine `c` and sine `s`.
+    #[inline]
+    pub fn at_cos_sin(&self, c: f64, s: f64) -> [f64; 3] {
         axpy(&axpy(&self.center, self.radius * c, &self.u), self.radius * s, &self.v)
     }
 }

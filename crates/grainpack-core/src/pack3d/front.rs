@@ -2,6 +2,7 @@
 
 use super::apollonius::{tangent_circle, tangent_to_three};
 use super::grid::SphereGrid;
+use super::overlap::{clear_of, inside, nb_sort, touching};
 use super::params::{Af3dParams, Ranking3};
 use super::queues::RadiusQueues;
 use super::stats::{Af3dPacking, Af3dStats};
@@ -11,7 +12,7 @@ use super::Field;
 use crate::error::CoreError;
 use crate::progress::Progress;
 use crate::psd::Psd;
-use crate::tolerance::{METRIC_CONTACT_REL, OVERLAP_REL};
+use crate::tolerance::OVERLAP_REL;
 use crate::Rng;
 use std::collections::VecDeque;
 use std::time::Instant;
@@ -23,14 +24,6 @@ const WALL_TANGENCY_REL: f64 = 1e-9;
 const PROGRESS_EVERY: u64 = 4096;
 /// Expected solid fraction, for the progress estimate only.
 const EXPECTED_FRACTION: f64 = 0.58;
-
-/// A candidate centre with its rank key (smaller is better).
-#[derive(Debug, Clone, Copy)]
-struct Candidate {
-    key: f64,
-    p: [f64; 3],
-    wall: bool,
-}
 
 /// What is known about the head front since the last placement: a radius at least
 /// `fail_r` finds no place (fitting is monotone in the radius), and whether the smallest
@@ -63,7 +56,6 @@ pub(super) struct Front<'a, F: Field<3> + ?Sized> {
     epoch: u64,
     head: HeadCache,
     pub nb: Vec<[f64; 4]>,
-    cands: Vec<Candidate>,
 }
 
 impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
@@ -85,7 +77,6 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
             epoch: 0,
             head: HeadCache { front: u32::MAX, epoch: u64::MAX, fail_r: f64::INFINITY, room: None },
             nb: Vec::new(),
-            cands: Vec::new(),
         }
     }
 
@@ -116,20 +107,10 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         self.nb = nb;
     }
 
-    /// Whether `(p, r)` overlaps none of `self.nb` beyond the tolerance.
-    #[inline]
-    fn clear_of_neighbours(&self, p: &[f64; 3], r: f64) -> bool {
-        self.nb.iter().all(|s| {
-            let lim = s[3] + r - self.eps;
-            let d = [s[0] - p[0], s[1] - p[1], s[2] - p[2]];
-            d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= lim * lim
-        })
-    }
-
     /// Whether a sphere `(p, r)` lies inside the container (to the tolerance).
     #[inline]
     pub fn inside(&self, p: &[f64; 3], r: f64) -> bool {
-        self.field.sdf_within(p, r + self.eps).0 >= r - self.eps
+        inside(self.field, p, r, self.eps)
     }
 
     /// Whether `(p, r)` is inside and clear of every placed sphere (gathers around `p`).
@@ -138,87 +119,79 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
             return false;
         }
         self.gather(p, r, 0.0, u32::MAX);
-        self.clear_of_neighbours(p, r)
+        clear_of(&self.nb, p, r, self.eps, &mut 0)
     }
 
-    /// Candidates for radius `r` at front `cur` (tangent to it and two neighbours, or to
-    /// it, a neighbour and the wall), ranked, into `self.cands`; `self.nb` holds every
-    /// sphere a candidate could overlap.
-    fn candidates(&mut self, cur: u32, r: f64) {
+    /// The best valid centre for radius `r` at front `cur` (the first valid one found when
+    /// `any`), and whether it rests on the wall. Candidates tangent to the front, a
+    /// neighbour and the wall come first: a valid one is placed before any tangent to three
+    /// spheres, which builds the layer along the wall.
+    fn place(&mut self, cur: u32, r: f64, any: bool) -> Option<([f64; 3], bool)> {
         let s0 = self.spheres[cur as usize];
         let c0 = [s0[0], s0[1], s0[2]];
         let d0 = s0[3] + r;
         self.gather(&c0, s0[3], 2.0 * r + self.eps, cur);
-        let mut cands = std::mem::take(&mut self.cands);
-        cands.clear();
-        let seed = self.seed;
+        nb_sort(&mut self.nb, &c0);
+        let (field, eps, seed, nb) = (self.field, self.eps, self.seed, &self.nb);
         let key = |p: &[f64; 3]| {
             let d = sub(p, &seed);
             d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
         };
-        let nb = &self.nb;
-        for (j, sj) in nb.iter().enumerate() {
-            let cj = [sj[0], sj[1], sj[2]];
-            for sk in &nb[j + 1..] {
-                let lim = sj[3] + sk[3] + 2.0 * r + self.eps;
-                let d = [sk[0] - cj[0], sk[1] - cj[1], sk[2] - cj[2]];
-                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= lim * lim {
-                    continue;
-                }
-                if let Some(two) = tangent_to_three(c0, d0, cj, sj[3] + r, [sk[0], sk[1], sk[2]], sk[3] + r) {
-                    cands.extend(two.iter().map(|p| Candidate { key: key(p), p: *p, wall: false }));
-                }
-            }
-        }
-        let near_wall = self.params.wall_candidates && self.field.sdf_within(&c0, d0 + r).0 < d0 + r;
-        if near_wall {
+        let (mut tried, mut blocker) = (0u64, 0usize);
+        let mut best: Option<(f64, usize, [f64; 3])> = None;
+        if self.params.wall_candidates && field.sdf_within(&c0, d0 + r).0 < d0 + r {
             let tol = self.r_min * WALL_TANGENCY_REL;
             for sj in nb {
                 if let Some(k) = tangent_circle(c0, d0, [sj[0], sj[1], sj[2]], sj[3] + r) {
-                    wall_points(self.field, &k, r, tol, |p| cands.push(Candidate { key: key(&p), p, wall: true }));
+                    wall_points(field, &k, r, tol, |p| {
+                        tried += 1;
+                        let kp = key(&p);
+                        if best.is_none_or(|b| kp < b.0)
+                            && clear_of(nb, &p, r, eps, &mut blocker)
+                            && inside(field, &p, r, eps)
+                        {
+                            best = Some((kp, 0, p));
+                        }
+                    });
                 }
             }
         }
-        self.stats.candidates += cands.len() as u64;
-        cands.sort_by(|a, b| a.key.total_cmp(&b.key));
-        self.cands = cands;
-    }
-
-    /// The best valid centre for radius `r` at front `cur`, and whether it rests on the wall.
-    fn place(&mut self, cur: u32, r: f64) -> Option<([f64; 3], bool)> {
-        self.candidates(cur, r);
-        let mut best: Option<(usize, usize)> = None;
-        for (i, c) in self.cands.iter().enumerate() {
-            if !(self.clear_of_neighbours(&c.p, r) && self.inside(&c.p, r)) {
-                self.stats.candidates_rejected += 1;
-                continue;
-            }
-            match self.params.ranking {
-                Ranking3::Df => {
-                    best = Some((i, 0));
-                    break;
-                }
-                Ranking3::Contacts => {
-                    let n = self.contacts(&c.p, r);
-                    if best.is_none_or(|(_, m)| n > m) {
-                        best = Some((i, n));
+        let wall = best.is_some();
+        let contacts = self.params.ranking == Ranking3::Contacts;
+        if !wall {
+            'pairs: for (j, sj) in nb.iter().enumerate() {
+                let cj = [sj[0], sj[1], sj[2]];
+                for sk in &nb[j + 1..] {
+                    let lim = sj[3] + sk[3] + 2.0 * r + eps;
+                    let d = [sk[0] - cj[0], sk[1] - cj[1], sk[2] - cj[2]];
+                    if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= lim * lim {
+                        continue;
+                    }
+                    let Some(two) = tangent_to_three(c0, d0, cj, sj[3] + r, [sk[0], sk[1], sk[2]], sk[3] + r) else {
+                        continue;
+                    };
+                    for p in two {
+                        tried += 1;
+                        let kp = key(&p);
+                        if !contacts && best.is_some_and(|b| kp >= b.0) {
+                            continue;
+                        }
+                        if !(clear_of(nb, &p, r, eps, &mut blocker) && inside(field, &p, r, eps)) {
+                            continue;
+                        }
+                        let n = if contacts { touching(nb, &p, r) } else { 0 };
+                        if best.is_none_or(|b| n > b.1 || (n == b.1 && kp < b.0)) {
+                            best = Some((kp, n, p));
+                            if any {
+                                break 'pairs;
+                            }
+                        }
                     }
                 }
             }
         }
-        best.map(|(i, _)| (self.cands[i].p, self.cands[i].wall))
-    }
-
-    /// Spheres of `self.nb` that `(p, r)` touches (gap below the metrics' contact tolerance).
-    fn contacts(&self, p: &[f64; 3], r: f64) -> usize {
-        self.nb
-            .iter()
-            .filter(|s| {
-                let lim = (s[3] + r) * (1.0 + METRIC_CONTACT_REL);
-                let d = [s[0] - p[0], s[1] - p[1], s[2] - p[2]];
-                d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < lim * lim
-            })
-            .count()
+        self.stats.candidates += tried;
+        best.map(|b| (b.2, wall))
     }
 
     /// Whether front `cur` is done with radius `r` failing there: no room for the smallest
@@ -227,7 +200,7 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         let room = match self.head.room {
             Some(room) => room,
             None => {
-                let room = r > self.r_min && self.place(cur, self.r_min).is_some();
+                let room = r > self.r_min && self.place(cur, self.r_min, true).is_some();
                 self.head.room = Some(room);
                 room
             }
@@ -255,7 +228,7 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
                 self.head = HeadCache { front: cur, epoch: self.epoch, fail_r: f64::INFINITY, room: None };
             }
             let r = self.queues.next(psd, rng);
-            let placed = if r >= self.head.fail_r { None } else { self.place(cur, r) };
+            let placed = if r >= self.head.fail_r { None } else { self.place(cur, r, false) };
             match placed {
                 Some((p, wall)) => {
                     self.insert(p, r);

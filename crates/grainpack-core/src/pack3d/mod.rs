@@ -36,6 +36,7 @@ mod apollonius;
 mod components;
 mod front;
 mod grid;
+mod overlap;
 mod params;
 mod queues;
 mod seeds;

@@ -47,9 +47,14 @@ pub struct Af3dParams {
     /// After the front dies, seed it again wherever a sphere of the smallest radius still
     /// fits (pockets it could not reach, parts of the container it never entered).
     pub reseed: bool,
-    /// Where the front starts; `None`: the centre of the container's box when a sphere
-    /// fits there, else the roomiest of random points.
+    /// Where the front starts; `None`: see [`Af3dParams::seed_at_wall`].
     pub seed_position: Option<[f64; 3]>,
+    /// Without a `seed_position`, start at the wall (the first point a largest sphere fits
+    /// at on the way from the low corner of the container's box to its centre), so that
+    /// the front meets the wall across rather than head-on and builds the wall layer as it
+    /// slides along; false: at the centre of the box. Either falls back to the roomiest of
+    /// random points.
+    pub seed_at_wall: bool,
 }
 
 impl Default for Af3dParams {
@@ -61,6 +66,7 @@ impl Default for Af3dParams {
             wall_candidates: true,
             reseed: true,
             seed_position: None,
+            seed_at_wall: true,
         }
     }
 }

@@ -20,6 +20,9 @@ const SEED_DIRECTION_TRIES: usize = 64;
 const SEED_CANDIDATES: usize = 32;
 /// Random seed placement: draws in the bounding box at most.
 const SEED_DRAWS: usize = 100_000;
+/// Step of the walk from the box's corner to its centre for a seed at the wall, relative
+/// to the smallest radius.
+const SEED_WALK_STEP_REL: f64 = 0.25;
 /// Spacing of the lattice searched for free space, relative to the largest radius.
 const RESEED_SPACING_REL: f64 = 2.0;
 
@@ -45,6 +48,17 @@ impl<F: Field<3> + ?Sized> Front<'_, F> {
         }
         let (lo, hi) = self.field.bounds();
         let centre: [f64; 3] = std::array::from_fn(|a| 0.5 * (lo[a] + hi[a]));
+        if self.params.seed_at_wall {
+            let diagonal = (0..3).map(|a| (hi[a] - lo[a]).powi(2)).sum::<f64>().sqrt();
+            let steps = (0.5 * diagonal / (SEED_WALK_STEP_REL * psd.r_min())).ceil().min(1e6) as usize;
+            for s in 1..=steps {
+                let t = 0.5 * s as f64 / steps as f64;
+                let p = std::array::from_fn(|a| lo[a] + t * (hi[a] - lo[a]));
+                if self.field.exact_distance(&p) >= psd.r_max() {
+                    return Ok(p);
+                }
+            }
+        }
         if self.field.exact_distance(&centre) >= psd.r_max() {
             return Ok(centre);
         }

@@ -15,9 +15,8 @@ pub struct Af3dStats {
     pub rejected_radii: u64,
     /// Fronts removed from the queue.
     pub front_removals: u64,
-    /// Candidate centres computed, and those rejected for an overlap or the wall.
+    /// Candidate centres computed.
     pub candidates: u64,
-    pub candidates_rejected: u64,
     /// Times the front was started again in free space after it died (the first seed
     /// included).
     pub seedings: u64,
@@ -40,7 +39,6 @@ impl Af3dStats {
         self.rejected_radii += o.rejected_radii;
         self.front_removals += o.front_removals;
         self.candidates += o.candidates;
-        self.candidates_rejected += o.candidates_rejected;
         self.seedings += o.seedings;
         self.queue_prev += o.queue_prev;
         self.queue_new += o.queue_new;

@@ -9,6 +9,31 @@ use super::Field;
 
 /// Angles at which the circle is sampled to bracket the wall crossings.
 const WALL_SAMPLES: usize = 16;
+const _: () = assert!(WALL_SAMPLES == 16, "SAMPLE_COS_SIN is built for sixteen samples");
+/// `(cos, sin)` of the sample angles `2 π s / WALL_SAMPLES`, by the half- and
+/// double-angle identities from the exact values at the quarter turns.
+const SAMPLE_COS_SIN: [(f64, f64); WALL_SAMPLES] = {
+    // cos and sin of 22.5 degrees and 45 degrees
+    const C1: f64 = 0.923_879_532_511_286_7;
+    const S1: f64 = 0.382_683_432_365_089_8;
+    const H: f64 = std::f64::consts::FRAC_1_SQRT_2;
+    let first: [(f64, f64); 5] = [(1.0, 0.0), (C1, S1), (H, H), (S1, C1), (0.0, 1.0)];
+    let mut out = [(0.0, 0.0); WALL_SAMPLES];
+    let mut s = 0;
+    while s < WALL_SAMPLES {
+        let (q, m) = (s / 4, s % 4);
+        let (c, si) = first[m];
+        // rotate by q quarter turns
+        out[s] = match q {
+            0 => (c, si),
+            1 => (-si, c),
+            2 => (-c, -si),
+            _ => (si, -c),
+        };
+        s += 1;
+    }
+    out
+};
 /// Iterations of one bracketed root search at most.
 const ROOT_ITERATIONS: usize = 64;
 
@@ -35,11 +60,16 @@ pub(crate) fn wall_points<F: Field<3> + ?Sized>(
         return;
     }
     let step = std::f64::consts::TAU / WALL_SAMPLES as f64;
-    let g0 = excess(field, &k.at(0.0), r);
+    let g0 = excess(field, &k.at_cos_sin(1.0, 0.0), r);
     let (mut ta, mut ga) = (0.0, g0);
     for s in 1..=WALL_SAMPLES {
         let tb = s as f64 * step;
-        let gb = if s == WALL_SAMPLES { g0 } else { excess(field, &k.at(tb), r) };
+        let gb = if s == WALL_SAMPLES {
+            g0
+        } else {
+            let (c, si) = SAMPLE_COS_SIN[s];
+            excess(field, &k.at_cos_sin(c, si), r)
+        };
         if (ga >= 0.0) != (gb >= 0.0) {
             if let Some(t) = bracketed_root(field, k, r, tol, (ta, ga), (tb, gb)) {
                 out(k.at(t));
