@@ -20,10 +20,26 @@ use std::time::Instant;
 /// A wall candidate's distance to the wall may exceed its radius by at most this, relative
 /// to the smallest radius (the root search's tolerance; never below the radius).
 const WALL_TANGENCY_REL: f64 = 1e-9;
+/// Reach of the wall distance kept for each sphere, in largest radii: beyond it a front
+/// has no wall candidate and all its candidates are inside (a candidate lies within
+/// `r_front + r` of the front's centre, and `r_front + 2 r` is at most three largest radii).
+const WALL_REACH_PER_RMAX: f64 = 3.0;
+/// A wall candidate is refined only if its plane guess, as a sphere this much smaller
+/// (relative to the radius), overlaps nothing and could still rank first: the guess is off
+/// by the wall's curvature over a radius, far less.
+const WALL_GUESS_SLACK: f64 = 0.25;
 /// Loop iterations between progress reports and cancellation checks.
 const PROGRESS_EVERY: u64 = 4096;
 /// Expected solid fraction, for the progress estimate only.
 const EXPECTED_FRACTION: f64 = 0.58;
+
+/// Where a sphere goes: its centre, a lower bound of the centre's distance to the wall,
+/// and whether it rests on the wall.
+struct Placement {
+    p: [f64; 3],
+    lower: f64,
+    wall: bool,
+}
 
 /// What is known about the head front since the last placement: a radius at least
 /// `fail_r` finds no place (fitting is monotone in the radius), and whether the smallest
@@ -42,6 +58,9 @@ pub(super) struct Front<'a, F: Field<3> + ?Sized> {
     pub params: &'a Af3dParams,
     /// Placed spheres `[x, y, z, r]`.
     pub spheres: Vec<[f64; 4]>,
+    /// A lower bound of each centre's distance to the wall, exact below `wall_reach`.
+    pub wall: Vec<f64>,
+    pub wall_reach: f64,
     pub grid: SphereGrid,
     pub fronts: VecDeque<u32>,
     pub rejections: Vec<u32>,
@@ -55,7 +74,8 @@ pub(super) struct Front<'a, F: Field<3> + ?Sized> {
     pub stats: Af3dStats,
     epoch: u64,
     head: HeadCache,
-    pub nb: Vec<[f64; 4]>,
+    /// Neighbours `[x, y, z, r, wall distance bound]`.
+    pub nb: Vec<[f64; 5]>,
 }
 
 impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
@@ -65,6 +85,8 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
             field,
             params,
             spheres: Vec::new(),
+            wall: Vec::new(),
+            wall_reach: WALL_REACH_PER_RMAX * psd.r_max(),
             grid: SphereGrid::new(lo, hi, 2.0 * psd.r_max()),
             fronts: VecDeque::new(),
             rejections: Vec::new(),
@@ -80,10 +102,13 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         }
     }
 
-    /// Place sphere `(p, r)` and make it a front.
-    pub fn insert(&mut self, p: [f64; 3], r: f64) -> u32 {
+    /// Place sphere `(p, r)` and make it a front; `lower` bounds its centre's distance to
+    /// the wall from below (`f64::NEG_INFINITY` when nothing is known).
+    pub fn insert(&mut self, p: [f64; 3], r: f64, lower: f64) -> u32 {
         let id = self.spheres.len() as u32;
         self.spheres.push([p[0], p[1], p[2], r]);
+        let reach = self.wall_reach;
+        self.wall.push(if lower >= reach { reach } else { self.field.sdf_within(&p, reach).0.min(reach) });
         self.grid.insert(id, &p);
         self.rejections.push(0);
         self.fronts.push_back(id);
@@ -95,13 +120,13 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
     pub fn gather(&mut self, p: &[f64; 3], r: f64, gap: f64, skip: u32) {
         let mut nb = std::mem::take(&mut self.nb);
         nb.clear();
-        let spheres = &self.spheres;
+        let (spheres, wall) = (&self.spheres, &self.wall);
         self.grid.for_each_near(p, r + gap + self.r_max, |id| {
             let s = spheres[id as usize];
             let lim = r + s[3] + gap;
             let d = [s[0] - p[0], s[1] - p[1], s[2] - p[2]];
             if id != skip && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < lim * lim {
-                nb.push(s);
+                nb.push([s[0], s[1], s[2], s[3], wall[id as usize]]);
             }
         });
         self.nb = nb;
@@ -126,7 +151,7 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
     /// `any`), and whether it rests on the wall. Candidates tangent to the front, a
     /// neighbour and the wall come first: a valid one is placed before any tangent to three
     /// spheres, which builds the layer along the wall.
-    fn place(&mut self, cur: u32, r: f64, any: bool) -> Option<([f64; 3], bool)> {
+    fn place(&mut self, cur: u32, r: f64, any: bool) -> Option<Placement> {
         let s0 = self.spheres[cur as usize];
         let c0 = [s0[0], s0[1], s0[2]];
         let d0 = s0[3] + r;
@@ -138,22 +163,27 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
             d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
         };
         let (mut tried, mut blocker) = (0u64, 0usize);
-        let mut best: Option<(f64, usize, [f64; 3])> = None;
-        if self.params.wall_candidates && field.sdf_within(&c0, d0 + r).0 < d0 + r {
-            let tol = self.r_min * WALL_TANGENCY_REL;
+        let mut best: Option<(f64, usize, [f64; 3], f64)> = None;
+        let w0 = self.wall[cur as usize];
+        let tol = self.r_min * WALL_TANGENCY_REL;
+        if self.params.wall_candidates && w0 - d0 < r + tol {
             for sj in nb {
-                if let Some(k) = tangent_circle(c0, d0, [sj[0], sj[1], sj[2]], sj[3] + r) {
-                    wall_points(field, &k, r, tol, |p| {
-                        tried += 1;
-                        let kp = key(&p);
-                        if best.is_none_or(|b| kp < b.0)
-                            && clear_of(nb, &p, r, eps, &mut blocker)
-                            && inside(field, &p, r, eps)
-                        {
-                            best = Some((kp, 0, p));
-                        }
-                    });
+                // the circle lies within d_j of c_j: it cannot reach the wall
+                if sj[4] - (sj[3] + r) > r + tol {
+                    continue;
                 }
+                let Some(k) = tangent_circle(c0, d0, [sj[0], sj[1], sj[2]], sj[3] + r) else { continue };
+                let slack = WALL_GUESS_SLACK * r;
+                let bound = best.map_or(f64::INFINITY, |b| b.0.sqrt() + slack);
+                let worth = |g: &[f64; 3]| key(g).sqrt() < bound && clear_of(nb, g, r - slack, eps, &mut 0);
+                wall_points(field, &k, r, tol, worth, |p| {
+                    tried += 1;
+                    let kp = key(&p);
+                    // the search placed it at distance r to r + tol from the wall
+                    if best.is_none_or(|b| kp < b.0) && clear_of(nb, &p, r, eps, &mut blocker) {
+                        best = Some((kp, 0, p, r));
+                    }
+                });
             }
         }
         let wall = best.is_some();
@@ -176,12 +206,16 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
                         if !contacts && best.is_some_and(|b| kp >= b.0) {
                             continue;
                         }
-                        if !(clear_of(nb, &p, r, eps, &mut blocker) && inside(field, &p, r, eps)) {
+                        // the field is 1-Lipschitz: a lower bound of the wall distance from
+                        // each of the three spheres the candidate touches
+                        let lower = (w0 - d0).max(sj[4] - sj[3] - r).max(sk[4] - sk[3] - r);
+                        if !(clear_of(nb, &p, r, eps, &mut blocker) && (lower >= r + eps || inside(field, &p, r, eps)))
+                        {
                             continue;
                         }
                         let n = if contacts { touching(nb, &p, r) } else { 0 };
                         if best.is_none_or(|b| n > b.1 || (n == b.1 && kp < b.0)) {
-                            best = Some((kp, n, p));
+                            best = Some((kp, n, p, lower));
                             if any {
                                 break 'pairs;
                             }
@@ -191,7 +225,7 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
             }
         }
         self.stats.candidates += tried;
-        best.map(|b| (b.2, wall))
+        best.map(|b| Placement { p: b.2, lower: b.3, wall })
     }
 
     /// Whether front `cur` is done with radius `r` failing there: no room for the smallest
@@ -230,8 +264,8 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
             let r = self.queues.next(psd, rng);
             let placed = if r >= self.head.fail_r { None } else { self.place(cur, r, false) };
             match placed {
-                Some((p, wall)) => {
-                    self.insert(p, r);
+                Some(Placement { p, lower, wall }) => {
+                    self.insert(p, r, lower);
                     self.queues.flush();
                     if wall {
                         self.stats.wall_placements += 1;

@@ -3,12 +3,12 @@
 use super::Field;
 use crate::tolerance::METRIC_CONTACT_REL;
 
-/// Whether `(p, r)` overlaps none of `nb` (`[x, y, z, r]`) beyond `eps`. `blocker` is the
+/// Whether `(p, r)` overlaps none of `nb` (`[x, y, z, r, ..]`) beyond `eps`. `blocker` is the
 /// index of the sphere that refused the previous candidate, tried first (neighbouring
 /// candidates are often refused by the same sphere); it is updated.
 #[inline]
-pub(crate) fn clear_of(nb: &[[f64; 4]], p: &[f64; 3], r: f64, eps: f64, blocker: &mut usize) -> bool {
-    let overlaps = |s: &[f64; 4]| {
+pub(crate) fn clear_of(nb: &[[f64; 5]], p: &[f64; 3], r: f64, eps: f64, blocker: &mut usize) -> bool {
+    let overlaps = |s: &[f64; 5]| {
         let lim = s[3] + r - eps;
         let d = [s[0] - p[0], s[1] - p[1], s[2] - p[2]];
         d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < lim * lim
@@ -32,7 +32,7 @@ pub(crate) fn inside<F: Field<3> + ?Sized>(field: &F, p: &[f64; 3], r: f64, eps:
 }
 
 /// Spheres of `nb` that `(p, r)` touches (gap below the metrics' contact tolerance).
-pub(crate) fn touching(nb: &[[f64; 4]], p: &[f64; 3], r: f64) -> usize {
+pub(crate) fn touching(nb: &[[f64; 5]], p: &[f64; 3], r: f64) -> usize {
     nb.iter()
         .filter(|s| {
             let lim = (s[3] + r) * (1.0 + METRIC_CONTACT_REL);
@@ -43,7 +43,7 @@ pub(crate) fn touching(nb: &[[f64; 4]], p: &[f64; 3], r: f64) -> usize {
 }
 
 /// Order `nb` nearest to `c` first (the likeliest to refuse a candidate tangent to `c`).
-pub(crate) fn nb_sort(nb: &mut [[f64; 4]], c: &[f64; 3]) {
-    let d2 = |s: &[f64; 4]| (s[0] - c[0]).powi(2) + (s[1] - c[1]).powi(2) + (s[2] - c[2]).powi(2) - s[3] * s[3];
+pub(crate) fn nb_sort(nb: &mut [[f64; 5]], c: &[f64; 3]) {
+    let d2 = |s: &[f64; 5]| (s[0] - c[0]).powi(2) + (s[1] - c[1]).powi(2) + (s[2] - c[2]).powi(2) - s[3] * s[3];
     nb.sort_unstable_by(|a, b| d2(a).total_cmp(&d2(b)));
 }

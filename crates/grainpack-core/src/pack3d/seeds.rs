@@ -103,7 +103,7 @@ impl<F: Field<3> + ?Sized> Front<'_, F> {
         let Some(r0) = r0 else { return false };
         self.seed = p;
         self.stats.seedings += 1;
-        let id0 = self.insert(p, r0);
+        let id0 = self.insert(p, r0, f64::NEG_INFINITY);
         self.gather(&p, r0, 2.0 * self.r_max + self.eps, id0);
         let mut partner = match self.nb.len() {
             0 => None,
@@ -120,16 +120,16 @@ impl<F: Field<3> + ?Sized> Front<'_, F> {
     }
 
     /// A sphere tangent to `(p, r0)` in a random direction; the sphere placed.
-    fn rest_on_one(&mut self, p: [f64; 3], r0: f64, psd: &Psd, rng: &mut Rng) -> Option<[f64; 4]> {
+    fn rest_on_one(&mut self, p: [f64; 3], r0: f64, psd: &Psd, rng: &mut Rng) -> Option<[f64; 5]> {
         for _ in 0..SEED_RADIUS_TRIES {
             let r = self.queues.next(psd, rng);
             for _ in 0..SEED_DIRECTION_TRIES {
                 let u = random_direction(rng);
                 let q: [f64; 3] = std::array::from_fn(|a| p[a] + (r0 + r) * u[a]);
                 if self.fits(&q, r) {
-                    self.insert(q, r);
+                    self.insert(q, r, f64::NEG_INFINITY);
                     self.queues.flush();
-                    return Some([q[0], q[1], q[2], r]);
+                    return Some([q[0], q[1], q[2], r, 0.0]);
                 }
             }
             self.queues.reject(r, self.params.max_queue_size);
@@ -145,7 +145,7 @@ impl<F: Field<3> + ?Sized> Front<'_, F> {
                 for _ in 0..SEED_DIRECTION_TRIES {
                     let x = k.at(std::f64::consts::TAU * rng.random::<f64>());
                     if self.fits(&x, r) {
-                        self.insert(x, r);
+                        self.insert(x, r, f64::NEG_INFINITY);
                         self.queues.flush();
                         return;
                     }
