@@ -50,8 +50,11 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+/// A container's exact signed distance, computed here from its definition.
+type Exact = Box<dyn Fn([f64; 3]) -> f64>;
+
 /// The container for the packer and its exact signed distance.
-fn container(shape: &Shape, r_min: f64) -> (Box<dyn Domain3>, Box<dyn Fn([f64; 3]) -> f64>) {
+fn container(shape: &Shape, r_min: f64) -> (Box<dyn Domain3>, Exact) {
     match *shape {
         Shape::Box(s) => (Box::new(Box3::new([0.0; 3], s).unwrap()), {
             Box::new(move |p: [f64; 3]| (0..3).map(|a| p[a].min(s[a] - p[a])).fold(f64::INFINITY, f64::min))

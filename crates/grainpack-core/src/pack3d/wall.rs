@@ -36,7 +36,7 @@ pub(crate) fn wall_points<F: Field<3> + ?Sized>(
     // the crossings, i.e. a cos t + b sin t = c
     let (a, b, c) = (k.radius * dot(&n, &k.u), k.radius * dot(&n, &k.v), r + 0.5 * tol - dc);
     let h = a.hypot(b);
-    if !(h > 0.0) || c.abs() > h {
+    if h.is_nan() || h <= 0.0 || c.abs() > h {
         return;
     }
     let phi = b.atan2(a);
@@ -75,7 +75,7 @@ fn refine<F: Field<3> + ?Sized>(field: &F, k: &TangentCircle, r: f64, tol: f64, 
         // d/dt of the point on the circle
         let dp = sub(&k.at_cos_sin(co - s, s + co), &p);
         let slope = dot(&g, &dp);
-        if !(slope.abs() > 0.0) {
+        if slope.is_nan() || slope == 0.0 {
             return None;
         }
         let step = (excess - 0.5 * tol) / slope;
