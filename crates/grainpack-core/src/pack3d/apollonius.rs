@@ -30,30 +30,56 @@ pub(crate) fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
 /// ```
 #[inline]
 pub fn tangent_to_three(c0: [f64; 3], d0: f64, c1: [f64; 3], d1: f64, c2: [f64; 3], d2: f64) -> Option<[[f64; 3]; 2]> {
-    let a = sub(&c1, &c0);
-    let b = sub(&c2, &c0);
-    let l = norm(&a);
-    if l <= 0.0 {
-        return None;
+    PairFrame::new(c0, d0, c1, d1)?.third(c2, d2)
+}
+
+/// What [`tangent_to_three`] computes from its first two spheres alone, kept while the
+/// third one varies.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PairFrame {
+    c0: [f64; 3],
+    d0: f64,
+    l: f64,
+    ex: [f64; 3],
+    x: f64,
+}
+
+impl PairFrame {
+    /// The frame of spheres `(c0, d0)` and `(c1, d1)`; `None` for coincident centres.
+    #[inline]
+    pub(crate) fn new(c0: [f64; 3], d0: f64, c1: [f64; 3], d1: f64) -> Option<PairFrame> {
+        let a = sub(&c1, &c0);
+        let l = norm(&a);
+        if l <= 0.0 {
+            return None;
+        }
+        let ex = scale(&a, 1.0 / l);
+        let x = (d0 * d0 - d1 * d1 + l * l) / (2.0 * l);
+        Some(PairFrame { c0, d0, l, ex, x })
     }
-    let ex = scale(&a, 1.0 / l);
-    let i = dot(&ex, &b);
-    let by = axpy(&b, -i, &ex);
-    let j = norm(&by);
-    if j <= 1e-12 * l {
-        return None;
+
+    /// The two points also at distance `d2` from `c2`.
+    #[inline]
+    pub(crate) fn third(&self, c2: [f64; 3], d2: f64) -> Option<[[f64; 3]; 2]> {
+        let PairFrame { c0, d0, l, ex, x } = *self;
+        let b = sub(&c2, &c0);
+        let i = dot(&ex, &b);
+        let by = axpy(&b, -i, &ex);
+        let j = norm(&by);
+        if j <= 1e-12 * l {
+            return None;
+        }
+        let ey = scale(&by, 1.0 / j);
+        let ez = cross(&ex, &ey);
+        let y = (d0 * d0 - d2 * d2 + i * i + j * j - 2.0 * i * x) / (2.0 * j);
+        let z2 = d0 * d0 - x * x - y * y;
+        if z2.is_nan() || z2 < 0.0 {
+            return None;
+        }
+        let z = z2.sqrt();
+        let base = axpy(&axpy(&c0, x, &ex), y, &ey);
+        Some([axpy(&base, z, &ez), axpy(&base, -z, &ez)])
     }
-    let ey = scale(&by, 1.0 / j);
-    let ez = cross(&ex, &ey);
-    let x = (d0 * d0 - d1 * d1 + l * l) / (2.0 * l);
-    let y = (d0 * d0 - d2 * d2 + i * i + j * j - 2.0 * i * x) / (2.0 * j);
-    let z2 = d0 * d0 - x * x - y * y;
-    if z2.is_nan() || z2 < 0.0 {
-        return None;
-    }
-    let z = z2.sqrt();
-    let base = axpy(&axpy(&c0, x, &ex), y, &ey);
-    Some([axpy(&base, z, &ez), axpy(&base, -z, &ez)])
 }
 
 /// The circle of points at distances `d0` from `c0` and `d1` from `c1`: centre, radius

@@ -1,6 +1,6 @@
 //! The front loop: the state of a run and the placement of one radius at one front.
 
-use super::apollonius::{tangent_circle, tangent_to_three};
+use super::apollonius::{tangent_circle, PairFrame};
 use super::grid::SphereGrid;
 use super::overlap::{clear_of, inside, nb_sort, touching};
 use super::params::{Af3dParams, Ranking3};
@@ -191,13 +191,14 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         if !wall {
             'pairs: for (j, sj) in nb.iter().enumerate() {
                 let cj = [sj[0], sj[1], sj[2]];
+                let Some(frame) = PairFrame::new(c0, d0, cj, sj[3] + r) else { continue };
                 for sk in &nb[j + 1..] {
                     let lim = sj[3] + sk[3] + 2.0 * r + eps;
                     let d = [sk[0] - cj[0], sk[1] - cj[1], sk[2] - cj[2]];
                     if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= lim * lim {
                         continue;
                     }
-                    let Some(two) = tangent_to_three(c0, d0, cj, sj[3] + r, [sk[0], sk[1], sk[2]], sk[3] + r) else {
+                    let Some(two) = frame.third([sk[0], sk[1], sk[2]], sk[3] + r) else {
                         continue;
                     };
                     for p in two {
