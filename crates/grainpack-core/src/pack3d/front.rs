@@ -1,0 +1,330 @@
+//! The front loop: the state of a run and the placement of one radius at one front.
+
+use super::apollonius::{tangent_circle, PairFrame};
+use super::grid::SphereGrid;
+use super::overlap::{clear_of, inside, nb_sort, touching};
+use super::params::{Af3dParams, Ranking3};
+use super::queues::RadiusQueues;
+use super::stats::{Af3dPacking, Af3dStats};
+use super::vec3::sub;
+use super::wall::wall_points;
+use super::Field;
+use crate::error::CoreError;
+use crate::progress::Progress;
+use crate::psd::Psd;
+use crate::tolerance::OVERLAP_REL;
+use crate::Rng;
+use std::collections::VecDeque;
+use std::time::Instant;
+
+/// A wall candidate's distance to the wall may exceed its radius by at most this, relative
+/// to the smallest radius (the root search's tolerance; never below the radius).
+const WALL_TANGENCY_REL: f64 = 1e-9;
+/// Reach of the wall distance kept for each sphere, in largest radii: beyond it a front
+/// has no wall candidate and all its candidates are inside (a candidate lies within
+/// `r_front + r` of the front's centre, and `r_front + 2 r` is at most three largest radii).
+const WALL_REACH_PER_RMAX: f64 = 3.0;
+/// A wall candidate is refined only if its plane guess, as a sphere this much smaller
+/// (relative to the radius), overlaps nothing and could still rank first: the guess is off
+/// by the wall's curvature over a radius, far less.
+const WALL_GUESS_SLACK: f64 = 0.25;
+/// Loop iterations between progress reports and cancellation checks.
+const PROGRESS_EVERY: u64 = 4096;
+/// Expected solid fraction, for the progress estimate only.
+const EXPECTED_FRACTION: f64 = 0.58;
+
+/// Where a sphere goes: its centre, a lower bound of the centre's distance to the wall,
+/// and whether it rests on the wall.
+struct Placement {
+    p: [f64; 3],
+    lower: f64,
+    wall: bool,
+}
+
+/// What is known about the head front since the last placement: a radius at least
+/// `fail_r` finds no place (fitting is monotone in the radius), and whether the smallest
+/// radius still does.
+#[derive(Debug, Clone, Copy)]
+struct HeadCache {
+    front: u32,
+    epoch: u64,
+    fail_r: f64,
+    room: Option<bool>,
+}
+
+/// Mutable state of a run.
+pub(super) struct Front<'a, F: Field<3> + ?Sized> {
+    pub field: &'a F,
+    pub params: &'a Af3dParams,
+    /// Placed spheres `[x, y, z, r]`.
+    pub spheres: Vec<[f64; 4]>,
+    /// A lower bound of each centre's distance to the wall, exact below `wall_reach`.
+    pub wall: Vec<f64>,
+    pub wall_reach: f64,
+    pub grid: SphereGrid,
+    pub fronts: VecDeque<u32>,
+    pub rejections: Vec<u32>,
+    pub queues: RadiusQueues,
+    /// The point the candidates are ranked around (the current seed).
+    pub seed: [f64; 3],
+    pub r_min: f64,
+    pub r_max: f64,
+    /// Overlap tolerance `r_min * 1e-10`.
+    pub eps: f64,
+    pub stats: Af3dStats,
+    epoch: u64,
+    head: HeadCache,
+    /// Neighbours `[x, y, z, r, wall distance bound]`.
+    pub nb: Vec<[f64; 5]>,
+}
+
+impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
+    pub fn new(field: &'a F, psd: &Psd, params: &'a Af3dParams) -> Self {
+        let (lo, hi) = field.bounds();
+        Front {
+            field,
+            params,
+            spheres: Vec::new(),
+            wall: Vec::new(),
+            wall_reach: WALL_REACH_PER_RMAX * psd.r_max(),
+            grid: SphereGrid::new(lo, hi, 2.0 * psd.r_max()),
+            fronts: VecDeque::new(),
+            rejections: Vec::new(),
+            queues: RadiusQueues::default(),
+            seed: [0.0; 3],
+            r_min: psd.r_min(),
+            r_max: psd.r_max(),
+            eps: psd.r_min() * OVERLAP_REL,
+            stats: Af3dStats::default(),
+            epoch: 0,
+            head: HeadCache { front: u32::MAX, epoch: u64::MAX, fail_r: f64::INFINITY, room: None },
+            nb: Vec::new(),
+        }
+    }
+
+    /// Place sphere `(p, r)` and make it a front; `lower` bounds its centre's distance to
+    /// the wall from below (`f64::NEG_INFINITY` when nothing is known).
+    pub fn insert(&mut self, p: [f64; 3], r: f64, lower: f64) -> u32 {
+        let id = self.spheres.len() as u32;
+        self.spheres.push([p[0], p[1], p[2], r]);
+        let reach = self.wall_reach;
+        self.wall.push(if lower >= reach { reach } else { self.field.sdf_within(&p, reach).0.min(reach) });
+        self.grid.insert(id, &p);
+        self.rejections.push(0);
+        self.fronts.push_back(id);
+        self.epoch += 1;
+        id
+    }
+
+    /// The placed spheres within `gap` of the sphere `(p, r)`'s surface into `self.nb`.
+    pub fn gather(&mut self, p: &[f64; 3], r: f64, gap: f64, skip: u32) {
+        let mut nb = std::mem::take(&mut self.nb);
+        nb.clear();
+        let (spheres, wall) = (&self.spheres, &self.wall);
+        self.grid.for_each_near(p, r + gap + self.r_max, |id| {
+            let s = spheres[id as usize];
+            let lim = r + s[3] + gap;
+            let d = [s[0] - p[0], s[1] - p[1], s[2] - p[2]];
+            if id != skip && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < lim * lim {
+                nb.push([s[0], s[1], s[2], s[3], wall[id as usize]]);
+            }
+        });
+        self.nb = nb;
+    }
+
+    /// Whether a sphere `(p, r)` lies inside the container (to the tolerance).
+    #[inline]
+    pub fn inside(&self, p: &[f64; 3], r: f64) -> bool {
+        inside(self.field, p, r, self.eps)
+    }
+
+    /// Whether `(p, r)` is inside and clear of every placed sphere (gathers around `p`).
+    pub fn fits(&mut self, p: &[f64; 3], r: f64) -> bool {
+        if !self.inside(p, r) {
+            return false;
+        }
+        self.gather(p, r, 0.0, u32::MAX);
+        clear_of(&self.nb, p, r, self.eps, &mut 0)
+    }
+
+    /// The best valid centre for radius `r` at front `cur` (the first valid one found when
+    /// `any`), and whether it rests on the wall. Candidates tangent to the front, a
+    /// neighbour and the wall come first: a valid one is placed before any tangent to three
+    /// spheres, which builds the layer along the wall.
+    fn place(&mut self, cur: u32, r: f64, any: bool) -> Option<Placement> {
+        let s0 = self.spheres[cur as usize];
+        let c0 = [s0[0], s0[1], s0[2]];
+        let d0 = s0[3] + r;
+        self.gather(&c0, s0[3], 2.0 * r + self.eps, cur);
+        nb_sort(&mut self.nb, &c0);
+        let (field, eps, seed, nb) = (self.field, self.eps, self.seed, &self.nb);
+        let key = |p: &[f64; 3]| {
+            let d = sub(p, &seed);
+            d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
+        };
+        let (mut tried, mut blocker) = (0u64, 0usize);
+        let mut best: Option<(f64, usize, [f64; 3], f64)> = None;
+        let w0 = self.wall[cur as usize];
+        let tol = self.r_min * WALL_TANGENCY_REL;
+        if self.params.wall_candidates && w0 - d0 < r + tol {
+            for sj in nb {
+                // the circle lies within d_j of c_j: it cannot reach the wall
+                if sj[4] - (sj[3] + r) > r + tol {
+                    continue;
+                }
+                let Some(k) = tangent_circle(c0, d0, [sj[0], sj[1], sj[2]], sj[3] + r) else { continue };
+                let slack = WALL_GUESS_SLACK * r;
+                let bound = best.map_or(f64::INFINITY, |b| b.0.sqrt() + slack);
+                let worth = |g: &[f64; 3]| key(g).sqrt() < bound && clear_of(nb, g, r - slack, eps, &mut 0);
+                wall_points(field, &k, r, tol, worth, |p| {
+                    tried += 1;
+                    let kp = key(&p);
+                    // the search placed it at distance r to r + tol from the wall
+                    if best.is_none_or(|b| kp < b.0) && clear_of(nb, &p, r, eps, &mut blocker) {
+                        best = Some((kp, 0, p, r));
+                    }
+                });
+            }
+        }
+        let wall = best.is_some();
+        let contacts = self.params.ranking == Ranking3::Contacts;
+        if !wall {
+            'pairs: for (j, sj) in nb.iter().enumerate() {
+                let cj = [sj[0], sj[1], sj[2]];
+                let Some(frame) = PairFrame::new(c0, d0, cj, sj[3] + r) else { continue };
+                for sk in &nb[j + 1..] {
+                    let lim = sj[3] + sk[3] + 2.0 * r + eps;
+                    let d = [sk[0] - cj[0], sk[1] - cj[1], sk[2] - cj[2]];
+                    if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= lim * lim {
+                        continue;
+                    }
+                    let Some(two) = frame.third([sk[0], sk[1], sk[2]], sk[3] + r) else {
+                        continue;
+                    };
+                    for p in two {
+                        tried += 1;
+                        let kp = key(&p);
+                        if !contacts && best.is_some_and(|b| kp >= b.0) {
+                            continue;
+                        }
+                        // the field is 1-Lipschitz: a lower bound of the wall distance from
+                        // each of the three spheres the candidate touches
+                        let lower = (w0 - d0).max(sj[4] - sj[3] - r).max(sk[4] - sk[3] - r);
+                        if !(clear_of(nb, &p, r, eps, &mut blocker) && (lower >= r + eps || inside(field, &p, r, eps)))
+                        {
+                            continue;
+                        }
+                        let n = if contacts { touching(nb, &p, r) } else { 0 };
+                        if best.is_none_or(|b| n > b.1 || (n == b.1 && kp < b.0)) {
+                            best = Some((kp, n, p, lower));
+                            if any {
+                                break 'pairs;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        self.stats.candidates += tried;
+        best.map(|b| Placement { p: b.2, lower: b.3, wall })
+    }
+
+    /// Whether front `cur` is done with radius `r` failing there: no room for the smallest
+    /// radius, or rejected too often.
+    fn exhausted(&mut self, cur: u32, r: f64) -> bool {
+        let room = match self.head.room {
+            Some(room) => room,
+            None => {
+                let room = r > self.r_min && self.place(cur, self.r_min, true).is_some();
+                self.head.room = Some(room);
+                room
+            }
+        };
+        self.rejections[cur as usize] += 1;
+        !room || self.rejections[cur as usize] >= self.params.max_rejections
+    }
+
+    /// Run the front until every front is removed (Algorithm 2 with the removal rule of
+    /// Algorithm 3). Returns true when cancelled.
+    pub fn run(&mut self, psd: &Psd, rng: &mut Rng, progress: &dyn Progress) -> bool {
+        let t0 = Instant::now();
+        let expected = (self.field.measure() * EXPECTED_FRACTION / psd.mean_measure()).ceil() as u64;
+        let mut cancelled = false;
+        while let Some(&cur) = self.fronts.front() {
+            self.stats.iterations += 1;
+            if self.stats.iterations % PROGRESS_EVERY == 0 {
+                progress.update("generation", self.spheres.len() as u64, expected);
+                if progress.cancelled() {
+                    cancelled = true;
+                    break;
+                }
+            }
+            if !(self.head.front == cur && self.head.epoch == self.epoch) {
+                self.head = HeadCache { front: cur, epoch: self.epoch, fail_r: f64::INFINITY, room: None };
+            }
+            let r = self.queues.next(psd, rng);
+            let placed = if r >= self.head.fail_r { None } else { self.place(cur, r, false) };
+            match placed {
+                Some(Placement { p, lower, wall }) => {
+                    self.insert(p, r, lower);
+                    self.queues.flush();
+                    if wall {
+                        self.stats.wall_placements += 1;
+                    } else {
+                        self.stats.triple_placements += 1;
+                    }
+                }
+                None => {
+                    self.head.fail_r = self.head.fail_r.min(r);
+                    self.stats.rejected_radii += 1;
+                    self.queues.reject(r, self.params.max_queue_size);
+                    if self.exhausted(cur, r) {
+                        self.fronts.pop_front();
+                        self.stats.front_removals += 1;
+                    }
+                }
+            }
+        }
+        self.stats.generation_s += t0.elapsed().as_secs_f64();
+        cancelled
+    }
+
+    /// The packing, with the queues' final sizes in the counters.
+    pub fn finish(mut self, partial: bool) -> Af3dPacking {
+        self.stats.queue_prev = self.queues.prev.len();
+        self.stats.queue_new = self.queues.newly.len();
+        self.stats.queue_prev_max = self.queues.prev_max;
+        Af3dPacking {
+            centers: self.spheres.iter().map(|s| [s[0], s[1], s[2]]).collect(),
+            radii: self.spheres.iter().map(|s| s[3]).collect(),
+            stats: self.stats,
+            partial,
+        }
+    }
+}
+
+/// Pack spheres into `field` following `psd` with the 3D advancing front.
+///
+/// Deterministic for a given generator state. On cancellation through `progress`, the
+/// packing so far comes back with `partial = true`.
+pub fn pack<F: Field<3> + ?Sized>(
+    field: &F,
+    psd: &Psd,
+    params: &Af3dParams,
+    rng: &mut Rng,
+    progress: &dyn Progress,
+) -> Result<Af3dPacking, CoreError> {
+    if psd.dimension() != 3 {
+        return Err(CoreError::param("dimension", "the 3D advancing front packs spheres: dimension must be 3"));
+    }
+    params.validate()?;
+    let mut st = Front::new(field, psd, params);
+    let start = st.first_seed(psd, rng)?;
+    st.start_at(start, psd, rng);
+    let mut cancelled = st.run(psd, rng, progress);
+    if params.reseed && !cancelled {
+        cancelled = st.reseed(psd, rng, progress);
+    }
+    progress.update("generation", st.spheres.len() as u64, st.spheres.len() as u64);
+    Ok(st.finish(cancelled))
+}
