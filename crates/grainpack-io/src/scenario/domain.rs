@@ -345,49 +345,13 @@ fn parse_rings(s: &mut Section<'_>, p: &mut Problems) -> Option<Vec<Vec<[f64; 2]
 }
 
 fn parse_image(s: &mut Section<'_>, cx: &DomainContext<'_>, p: &mut Problems) -> Option<DomainSpec> {
-    const SOLID: [&str; 2] = ["black", "white"];
     let pixel_size = positive(s, p, "pixel_size", false);
     let file_str = s.req_str(p, "file", "\"slice.png\" (.png, .tif, .tiff or .raw)");
     let file = file_str
         .and_then(|f| check_file(p, &s.key("file"), cx.base_dir, f, "an image", &["png", "tif", "tiff", "raw"]));
     let is_raw = file_str.is_some_and(|f| extension(f).as_deref() == Some("raw"));
 
-    let solid_key = s.key("solid");
-    let solid_value = s.value("solid");
-    let threshold = s.f64(p, "threshold");
-    let solid = match (solid_value, s.has("threshold")) {
-        (Some(_), true) => {
-            p.push(&solid_key, "give either solid or threshold, not both");
-            None
-        }
-        (None, false) => {
-            p.push(
-                &solid_key,
-                "missing: say which pixels are solid: solid = \"black\" | \"white\", or threshold = 128",
-            );
-            None
-        }
-        (None, true) => threshold.map(Solid::Threshold),
-        (Some(Value::String(v)), false) => match v.as_str() {
-            "black" => Some(Solid::Black),
-            "white" => Some(Solid::White),
-            other => {
-                p.push(&solid_key, unknown_name("solid phase", other, &SOLID));
-                None
-            }
-        },
-        (Some(v @ (Value::Integer(_) | Value::Float(_))), false) => {
-            p.push(
-                &solid_key,
-                format!("expected \"black\" or \"white\", found {}; for a grey level write threshold = N", describe(v)),
-            );
-            None
-        }
-        (Some(v), false) => {
-            p.push(&solid_key, format!("expected \"black\" or \"white\", found {}", describe(v)));
-            None
-        }
-    };
+    let solid = parse_solid(s, p);
 
     let width = s.int(p, "width", 1, u32::MAX as i64);
     let height = s.int(p, "height", 1, u32::MAX as i64);
@@ -443,6 +407,47 @@ fn parse_image(s: &mut Section<'_>, cx: &DomainContext<'_>, p: &mut Problems) ->
             Some(DomainSpec::Image { file, solid, pixel_size: pixel_size.unwrap_or(1.0), raw })
         }
         _ => None,
+    }
+}
+
+/// An image's solid phase: `solid = "black" | "white"` or `threshold = N`, one of them.
+fn parse_solid(s: &mut Section<'_>, p: &mut Problems) -> Option<Solid> {
+    const SOLID: [&str; 2] = ["black", "white"];
+    let solid_key = s.key("solid");
+    let solid_value = s.value("solid");
+    let threshold = s.f64(p, "threshold");
+    match (solid_value, s.has("threshold")) {
+        (Some(_), true) => {
+            p.push(&solid_key, "give either solid or threshold, not both");
+            None
+        }
+        (None, false) => {
+            p.push(
+                &solid_key,
+                "missing: say which pixels are solid: solid = \"black\" | \"white\", or threshold = 128",
+            );
+            None
+        }
+        (None, true) => threshold.map(Solid::Threshold),
+        (Some(Value::String(v)), false) => match v.as_str() {
+            "black" => Some(Solid::Black),
+            "white" => Some(Solid::White),
+            other => {
+                p.push(&solid_key, unknown_name("solid phase", other, &SOLID));
+                None
+            }
+        },
+        (Some(v @ (Value::Integer(_) | Value::Float(_))), false) => {
+            p.push(
+                &solid_key,
+                format!("expected \"black\" or \"white\", found {}; for a grey level write threshold = N", describe(v)),
+            );
+            None
+        }
+        (Some(v), false) => {
+            p.push(&solid_key, format!("expected \"black\" or \"white\", found {}", describe(v)));
+            None
+        }
     }
 }
 

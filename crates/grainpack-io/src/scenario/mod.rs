@@ -1,6 +1,6 @@
 //! Scenario files: reading, overriding and validating a packing job.
 //!
-//! A scenario (see `SCENARIOS.md`) is checked completely before any work starts: every
+//! A scenario (see `docs/scenarios.md`) is checked completely before any work starts: every
 //! problem found is collected into one [`ScenarioError`] whose lines read
 //! `FILE: KEY: MESSAGE`. Unknown keys are reported with the nearest valid name, unknown
 //! names (types, variants, formats) with the list of what is allowed, and files are
@@ -184,28 +184,8 @@ fn validate(table: &Table, origin: Option<&Path>, base_dir: &Path, p: &mut Probl
         ),
     };
 
-    let (dimension, dimension_defaulted) = match top.int(p, "dimension", i64::MIN, i64::MAX) {
-        Some(d @ (2 | 3)) => (Some(d as u8), false),
-        Some(d) => {
-            p.push("dimension", format!("must be 2 (disks) or 3 (spheres), found {d}"));
-            (None, false)
-        }
-        None if top.table_has("dimension") => (None, false),
-        None => (Some(2), true),
-    };
-
-    let seed = match top.value("seed") {
-        None => Some(1),
-        Some(Value::Integer(i)) if *i >= 0 => Some(*i as u64),
-        Some(Value::Integer(i)) => {
-            p.push("seed", format!("must be a non-negative integer, found {i}"));
-            None
-        }
-        Some(other) => {
-            p.push("seed", format!("expected a non-negative integer, found {}", reader::describe(other)));
-            None
-        }
-    };
+    let (dimension, dimension_defaulted) = read_dimension(&mut top, p);
+    let seed = read_seed(&mut top, p);
 
     // Without a usable dimension the domain is still read (for its own problems), but
     // not compared with the dimension.
@@ -255,14 +235,7 @@ fn validate(table: &Table, origin: Option<&Path>, base_dir: &Path, p: &mut Probl
         None => Some(OutputSpec::default()),
     };
 
-    let reference = match top.value("reference") {
-        None => Some(None),
-        Some(Value::Table(t)) => Some(Some(t.clone())),
-        Some(other) => {
-            p.push("reference", format!("expected a table, found {}", reader::describe(other)));
-            None
-        }
-    };
+    let reference = read_reference(&mut top, p);
 
     top.finish(p);
 
@@ -279,6 +252,47 @@ fn validate(table: &Table, origin: Option<&Path>, base_dir: &Path, p: &mut Probl
         reference: reference?,
         effective: table.clone(),
     })
+}
+
+/// `dimension`: 2 or 3 (2 when absent), and whether it was defaulted.
+fn read_dimension(top: &mut Section<'_>, p: &mut Problems) -> (Option<u8>, bool) {
+    match top.int(p, "dimension", i64::MIN, i64::MAX) {
+        Some(d @ (2 | 3)) => (Some(d as u8), false),
+        Some(d) => {
+            p.push("dimension", format!("must be 2 (disks) or 3 (spheres), found {d}"));
+            (None, false)
+        }
+        None if top.table_has("dimension") => (None, false),
+        None => (Some(2), true),
+    }
+}
+
+/// `seed`: a non-negative integer, 1 when absent.
+fn read_seed(top: &mut Section<'_>, p: &mut Problems) -> Option<u64> {
+    match top.value("seed") {
+        None => Some(1),
+        Some(Value::Integer(i)) if *i >= 0 => Some(*i as u64),
+        Some(Value::Integer(i)) => {
+            p.push("seed", format!("must be a non-negative integer, found {i}"));
+            None
+        }
+        Some(other) => {
+            p.push("seed", format!("expected a non-negative integer, found {}", reader::describe(other)));
+            None
+        }
+    }
+}
+
+/// `[reference]`: a free-form table, or none.
+fn read_reference(top: &mut Section<'_>, p: &mut Problems) -> Option<Option<Table>> {
+    match top.value("reference") {
+        None => Some(None),
+        Some(Value::Table(t)) => Some(Some(t.clone())),
+        Some(other) => {
+            p.push("reference", format!("expected a table, found {}", reader::describe(other)));
+            None
+        }
+    }
 }
 
 /// A name usable as a file name part.
