@@ -12,7 +12,7 @@
 use clap::{Parser, Subcommand};
 use grainpack_core::progress::{CancelFlag, Progress};
 use grainpack_io::report::write_report;
-use grainpack_io::runner::{run_scenario, write_outputs, DEFAULT_SCENARIO};
+use grainpack_io::run::{run_to_dir, DEFAULT_SCENARIO};
 use grainpack_io::scenario::{load_scenario, parse_scenario};
 use grainpack_io::GrainpackError;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -128,24 +128,24 @@ fn run(
         None
     };
     let progress = Bar { bar, cancel };
-    let result = run_scenario(&scen, &progress);
+    let result = run_to_dir(&scen, out, &progress);
     if let Some(b) = &progress.bar {
         b.finish_and_clear();
     }
-    let output = result?;
-    let written = write_outputs(&scen, &output, out)?;
+    let finished = result?;
+    let output = &finished.output;
     if !quiet {
         let m = &output.metrics;
         eprintln!(
             "{}: {} particles, density {:.4}, coordination {:.3}, {:.2} s{}",
             scen.name,
-            m["n"],
-            m["density"].as_f64().unwrap_or(f64::NAN),
-            m["coordination"].as_f64().unwrap_or(f64::NAN),
-            m["time_s"]["total"].as_f64().unwrap_or(f64::NAN),
+            m.n,
+            m.density,
+            m.coordination,
+            m.time_s.total,
             if output.partial { " (interrupted: partial)" } else { "" }
         );
-        for w in &written {
+        for w in &finished.written {
             eprintln!("  wrote {}", w.display());
         }
     }
@@ -153,7 +153,8 @@ fn run(
 }
 
 /// Run the command line `args` (the first item is the program name) and return the exit
-/// code. The `grainpack` binary and the Python package's `grainpack` command both call this.
+/// code. The `grainpack` binary calls this; libraries run scenarios through
+/// [`grainpack_io::run`] instead (no command-line dependencies).
 pub fn main_with_args<I, T>(args: I) -> ExitCode
 where
     I: IntoIterator<Item = T>,

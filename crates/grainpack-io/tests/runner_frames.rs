@@ -3,7 +3,7 @@
 
 use grainpack_core::progress::NoProgress;
 use grainpack_io::parse_scenario;
-use grainpack_io::runner::run_scenario;
+use grainpack_io::run::run_scenario;
 
 fn worst_overlap(c: &[[f64; 3]], r: &[f64]) -> f64 {
     let mut order: Vec<usize> = (0..r.len()).collect();
@@ -22,7 +22,7 @@ fn worst_overlap(c: &[[f64; 3]], r: &[f64]) -> f64 {
     worst
 }
 
-fn run(domain: &str) -> grainpack_io::runner::RunOutput {
+fn run(domain: &str) -> grainpack_io::run::RunOutput {
     let text = format!(
         "name = \"far\"\ndimension = 2\nseed = 2\n[domain]\n{domain}\n[radii]\ntype = \"uniform\"\nmin = 0.1\nmax = 0.3\n\
          [method]\nalgorithm = \"advancing-front\"\nvariant = \"AFMeshOLSISBS\"\n"
@@ -45,7 +45,7 @@ fn far_from_the_origin_box_circle_and_polygon() {
         assert!(out.radii.len() > 500, "{dom}: {} disks", out.radii.len());
         let w = worst_overlap(&out.centers, &out.radii);
         assert!(w <= 0.1 * 1e-10 + rounding, "{dom}: overlap {w}");
-        let d = out.metrics["density"].as_f64().unwrap();
+        let d = out.metrics.density;
         assert!(d > 0.8, "{dom}: density {d}");
         // the particles are where the container is
         let (lo, hi) = out.bounds;

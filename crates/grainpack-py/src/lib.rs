@@ -10,7 +10,7 @@ mod errors;
 mod packing;
 mod signals;
 
-use grainpack_io::runner::{run_scenario, DEFAULT_SCENARIO as DEFAULT_TEXT};
+use grainpack_io::run::{run_scenario, DEFAULT_SCENARIO as DEFAULT_TEXT};
 use grainpack_io::scenario::{load_scenario, parse_scenario, scenario_from_table};
 use grainpack_io::GrainpackError as RustError;
 use pyo3::exceptions::PyTypeError;

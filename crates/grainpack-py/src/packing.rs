@@ -2,7 +2,7 @@
 
 use crate::convert::{json_to_py, table_to_py};
 use crate::errors::{catch_panic, internal, to_pyerr};
-use grainpack_io::runner::{write_outputs, RunOutput};
+use grainpack_io::run::{write_outputs, RunOutput};
 use grainpack_io::scenario::Scenario;
 use grainpack_io::writers::{self, PackingView};
 use grainpack_io::GrainpackError as RustError;

@@ -21,19 +21,18 @@ use crate::geometry::{angle_of, DVec2};
 ///
 /// ```
 /// use grainpack_core::metrics::contact_angle_histogram_2d;
-/// use grainpack_core::DVec2;
-/// let c = [DVec2::new(0.0, 0.0), DVec2::new(0.0, 2.0)];
+/// let c = [[0.0, 0.0], [0.0, 2.0]];
 /// // one vertical contact: 90° and 270°
 /// assert_eq!(contact_angle_histogram_2d(&c, &[(0, 1)], 4), vec![0, 1, 0, 1]);
 /// ```
-pub fn contact_angle_histogram_2d(centers: &[DVec2], contacts: &[(u32, u32)], bins: usize) -> Vec<u64> {
+pub fn contact_angle_histogram_2d(centers: &[[f64; 2]], contacts: &[(u32, u32)], bins: usize) -> Vec<u64> {
     let mut h = vec![0u64; bins];
     if bins == 0 {
         return h;
     }
     let bin = |deg: f64| ((deg / 360.0 * bins as f64).floor() as usize).min(bins - 1);
     for &(i, j) in contacts {
-        let v = centers[j as usize] - centers[i as usize];
+        let v = DVec2::from(centers[j as usize]) - DVec2::from(centers[i as usize]);
         if v == DVec2::ZERO {
             continue;
         }
@@ -52,7 +51,7 @@ mod tests {
 
     #[test]
     fn horizontal_chain_fills_0_and_180() {
-        let c: Vec<DVec2> = (0..5).map(|i| DVec2::new(2.0 * i as f64, 0.0)).collect();
+        let c: Vec<[f64; 2]> = (0..5).map(|i| [2.0 * i as f64, 0.0]).collect();
         let contacts = [(0, 1), (1, 2), (2, 3), (3, 4)];
         assert_eq!(contact_angle_histogram_2d(&c, &contacts, 4), vec![4, 0, 4, 0]);
         assert_eq!(contact_angle_histogram_2d(&c, &contacts, 0), Vec::<u64>::new());
@@ -60,7 +59,7 @@ mod tests {
 
     #[test]
     fn direction_order_does_not_matter() {
-        let c = [DVec2::ZERO, DVec2::new(1.0, 1.0)]; // 45° and 225°
+        let c = [[0.0, 0.0], [1.0, 1.0]]; // 45° and 225°
         let a = contact_angle_histogram_2d(&c, &[(0, 1)], 12);
         let b = contact_angle_histogram_2d(&c, &[(1, 0)], 12);
         assert_eq!(a, b);
@@ -70,7 +69,7 @@ mod tests {
     proptest! {
         #[test]
         fn symmetric_and_complete(pts in prop::collection::vec((-5.0f64..5.0, -5.0f64..5.0), 2..30), half in 1usize..20) {
-            let c: Vec<DVec2> = pts.iter().map(|p| DVec2::new(p.0, p.1)).collect();
+            let c: Vec<[f64; 2]> = pts.iter().map(|p| [p.0, p.1]).collect();
             let contacts: Vec<(u32, u32)> = (1..c.len() as u32).map(|j| (0, j)).filter(|&(_, j)| c[j as usize] != c[0]).collect();
             let bins = 2 * half + 1;
             let h = contact_angle_histogram_2d(&c, &contacts, bins);
@@ -78,7 +77,7 @@ mod tests {
             // independently: the two directions as atan2 of v and of -v, in degrees
             let mut want = vec![0u64; bins];
             for &(i, j) in &contacts {
-                let v = c[j as usize] - c[i as usize];
+                let v = DVec2::from(c[j as usize]) - DVec2::from(c[i as usize]);
                 for w in [v, -v] {
                     let deg = w.y.atan2(w.x).to_degrees().rem_euclid(360.0);
                     want[((deg * bins as f64 / 360.0).floor() as usize).min(bins - 1)] += 1;

@@ -1,29 +1,31 @@
-//! Packing metrics (seed thesis section 6.1; XProtoSphere Table 1).
+//! Packing metrics (seed thesis section 6.1; XProtoSphere Table 1), one copy for every
+//! dimension.
 //!
-//! Plain functions over arrays of centres and radii, with the definitions of the
-//! independent checker `tools/verify.py`:
+//! Plain functions over arrays of centres (`[f64; D]`, `D = 2` for disks, `3` for spheres)
+//! and radii, with the definitions of the independent checker `tools/verify.py`:
 //!
-//! * [`contacts_2d`]: pairs closer than a relative gap, the contact graph every other
-//!   metric reads; [`coordination`]: contacts per particle;
-//! * [`fabric_tensor_2d`], [`fabric_eigenvalues_2d`]: the fabric tensor
-//!   `phi_ij = <n_i n_j>` over contacts;
-//! * [`contact_angle_histogram_2d`]: contact normal directions over `[0, 360)` degrees;
-//! * [`overlap_stats_2d`]: overlapping pairs and relative overlaps;
-//! * [`density_2d`]: solid fraction.
+//! * [`contacts`]: pairs closer than a relative gap, the contact graph every other metric
+//!   reads; [`coordination`]: contacts per particle;
+//! * [`fabric_tensor`], [`fabric_eigenvalues`]: the fabric tensor `phi_ab = <n_a n_b>` over
+//!   contacts ([`symmetric_eigenvalues`] for its spectrum);
+//! * [`contact_angle_histogram_2d`]: contact normal directions over `[0, 360)` degrees
+//!   (2D only);
+//! * [`overlap_stats`]: overlapping pairs and relative overlaps;
+//! * [`solid_fraction`]: the share of the container the particles fill.
 //!
-//! Functions with the `_2d` suffix take `DVec2` centres; 3D versions (`_3d`, `DVec3`)
-//! follow the same signatures. Particle ids are indices into the input arrays, as `u32`.
+//! Particle ids are indices into the input arrays, as `u32`. The `metrics.json` record a
+//! run writes from these is `grainpack_io::metrics::Metrics`.
 
 mod angles;
-mod contacts;
-mod contacts_nd;
 mod density;
+mod eigen;
 mod fabric;
 mod overlap;
+mod pairs;
 
 pub use angles::contact_angle_histogram_2d;
-pub use contacts::{contacts_2d, coordination};
-pub use contacts_nd::{contacts_nd, fabric_eigenvalues_3d, overlap_stats_nd, symmetric_eigenvalues_3};
-pub use density::density_2d;
-pub use fabric::{fabric_eigenvalues_2d, fabric_tensor_2d};
-pub use overlap::{overlap_stats_2d, OverlapStats};
+pub use density::solid_fraction;
+pub use eigen::symmetric_eigenvalues;
+pub use fabric::{fabric_eigenvalues, fabric_tensor};
+pub use overlap::{overlap_stats, OverlapStats};
+pub use pairs::{contacts, coordination};

@@ -1,9 +1,8 @@
-//! Overlaps between disks.
+//! Overlaps between particles.
 
 use serde::Serialize;
 
-use super::contacts::for_each_close_pair_2d;
-use crate::geometry::DVec2;
+use super::pairs::for_each_close_pair;
 
 /// Overlap statistics of a packing, as `verify.py` reports them.
 ///
@@ -24,25 +23,27 @@ pub struct OverlapStats {
     pub mean_rel_over_overlapping: f64,
 }
 
-/// Overlap statistics of a disk packing.
+/// Overlap statistics of a disk (`D = 2`) or sphere (`D = 3`) packing.
 ///
 /// # Parameters
-/// * `centers`: disk centres, length `n`;
-/// * `radii`: disk radii (same length unit), length `n`, all `>= 0` with a positive
+/// * `centers`: particle centres, length `n`;
+/// * `radii`: particle radii (same length unit), length `n`, all `>= 0` with a positive
 ///   largest one when `n >= 2`.
 ///
 /// # Panics
-/// If the lengths differ or the radii are invalid (see [`super::contacts_2d`]).
+/// If the lengths differ or the radii are invalid (see [`super::contacts`]).
 ///
 /// ```
-/// use grainpack_core::metrics::overlap_stats_2d;
-/// use grainpack_core::DVec2;
+/// use grainpack_core::metrics::overlap_stats;
 /// // two unit disks 1.8 apart: overlap 0.2, relative 0.1
-/// let s = overlap_stats_2d(&[DVec2::ZERO, DVec2::new(1.8, 0.0)], &[1.0, 1.0]);
+/// let s = overlap_stats(&[[0.0, 0.0], [1.8, 0.0]], &[1.0, 1.0]);
 /// assert_eq!(s.count, 1);
 /// assert!((s.max_rel - 0.1).abs() < 1e-15 && (s.mean_rel - 0.05).abs() < 1e-15);
+/// // the same pair of spheres, and a third one apart
+/// let s = overlap_stats(&[[0.0, 0.0, 0.0], [1.8, 0.0, 0.0], [5.0, 0.0, 0.0]], &[1.0; 3]);
+/// assert!((s.mean_rel - 0.1 / 3.0).abs() < 1e-15 && s.mean_rel_over_overlapping == s.max_rel);
 /// ```
-pub fn overlap_stats_2d(centers: &[DVec2], radii: &[f64]) -> OverlapStats {
+pub fn overlap_stats<const D: usize>(centers: &[[f64; D]], radii: &[f64]) -> OverlapStats {
     let n = centers.len();
     if n == 0 {
         return OverlapStats::default();
@@ -52,7 +53,7 @@ pub fn overlap_stats_2d(centers: &[DVec2], radii: &[f64]) -> OverlapStats {
     let mut sum_all = 0.0;
     let mut sum_counted = 0.0;
     // rel = 0: exactly the pairs with gap < 0, the only ones with a positive overlap
-    for_each_close_pair_2d(centers, radii, 0.0, |_, _, d, sum_r| {
+    for_each_close_pair(centers, radii, 0.0, |_, _, d, sum_r| {
         let gap = d - sum_r;
         let rel = (-gap / sum_r).max(0.0);
         sum_all += rel;
@@ -76,15 +77,15 @@ mod tests {
     #[test]
     fn counts_only_overlaps_beyond_round_off() {
         let c = [
-            DVec2::ZERO,
-            DVec2::new(1.8, 0.0), // overlaps disk 0 by 0.2 (rel 0.1)
-            DVec2::new(10.0, 0.0),
-            DVec2::new(12.0 - 1e-9, 0.0), // gap -1e-9 > -(1e-9 · 1 + 1e-9 · 2): round-off
-            DVec2::new(20.0, 0.0),
-            DVec2::new(22.0 - 4e-9, 0.0), // gap -4e-9: counted
+            [0.0, 0.0],
+            [1.8, 0.0], // overlaps disk 0 by 0.2 (rel 0.1)
+            [10.0, 0.0],
+            [12.0 - 1e-9, 0.0], // gap -1e-9 > -(1e-9 · 1 + 1e-9 · 2): round-off
+            [20.0, 0.0],
+            [22.0 - 4e-9, 0.0], // gap -4e-9: counted
         ];
         let r = [1.0; 6];
-        let s = overlap_stats_2d(&c, &r);
+        let s = overlap_stats(&c, &r);
         assert_eq!(s.count, 2);
         assert!((s.max_rel - 0.1).abs() < 1e-15);
         let tiny = 1e-9 / 2.0;
@@ -95,15 +96,15 @@ mod tests {
 
     #[test]
     fn touching_and_apart_disks_do_not_overlap() {
-        let c = [DVec2::ZERO, DVec2::new(2.0, 0.0), DVec2::new(4.5, 0.0)];
-        assert_eq!(overlap_stats_2d(&c, &[1.0, 1.0, 1.0]), OverlapStats::default());
-        assert_eq!(overlap_stats_2d(&[], &[]), OverlapStats::default());
+        let c = [[0.0, 0.0], [2.0, 0.0], [4.5, 0.0]];
+        assert_eq!(overlap_stats(&c, &[1.0, 1.0, 1.0]), OverlapStats::default());
+        assert_eq!(overlap_stats::<3>(&[], &[]), OverlapStats::default());
     }
 
     #[test]
     fn unequal_radii_and_nesting() {
-        // a small disk inside a large one: gap = 0.5 - 3 = -2.5, rel = 2.5 / 3
-        let s = overlap_stats_2d(&[DVec2::ZERO, DVec2::new(0.5, 0.0)], &[2.0, 1.0]);
+        // a small sphere inside a large one: gap = 0.5 - 3 = -2.5, rel = 2.5 / 3
+        let s = overlap_stats(&[[0.0, 0.0, 0.0], [0.5, 0.0, 0.0]], &[2.0, 1.0]);
         assert_eq!(s.count, 1);
         assert!((s.max_rel - 2.5 / 3.0).abs() < 1e-15);
     }

@@ -147,7 +147,7 @@ fn insertion_filter_sorts_and_rejects() {
 
 fn assert_valid<const D: usize, F: Field<D>>(p: &XpsPacking<D>, field: &F, max_rel_overlap: f64) {
     assert!(!p.radii.is_empty());
-    let s = crate::metrics::overlap_stats_nd(&p.centers, &p.radii);
+    let s = crate::metrics::overlap_stats(&p.centers, &p.radii);
     assert!(s.max_rel <= max_rel_overlap, "overlap {}", s.max_rel);
     for (c, &r) in p.centers.iter().zip(&p.radii) {
         assert!(field.exact_distance(c) >= r * (1.0 - 1e-3), "sphere outside: d {} r {r}", field.exact_distance(c));

@@ -474,7 +474,7 @@ relax = {{ stall_steps = 100 }}"
     )
     .unwrap();
     assert_eq!((xps(&fast).relax.stall_steps, xps(&fast).relax.local_reach), (100, 2.0));
-    let p = crate::run_xps::xps_params(xps(&fast));
+    let p = crate::run::xps_params(xps(&fast));
     assert_eq!((p.relax.unwrap().stall_steps, p.local_reach), (100, 2.0));
 }
 

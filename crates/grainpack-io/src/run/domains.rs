@@ -1,0 +1,217 @@
+//! Containers from a scenario's `[domain]`: the 2D domains of both packers (split into
+//! connected components for the advancing front, in a local frame far from the origin) and
+//! the 3D containers of XProtoSphere (a mesh read, checked, repaired and given its field).
+
+use crate::error::GrainpackError;
+use crate::metrics::SdfMetrics;
+use crate::readers::mesh::{apply_fit_scale, read_mesh};
+use crate::scenario::{DomainSpec, MethodSpec, Scenario, XpsSpec};
+use grainpack_core::domain::{Box2, Circle, Domain2, Outline, PolygonDomain};
+use grainpack_core::domain3::{Box3, Cylinder3, Domain3, MeshDefect, MeshReport, MeshSdf, Sphere3};
+use grainpack_core::psd::Psd;
+use grainpack_core::{Aabb2, DVec2};
+use std::path::Path;
+
+/// A container whose centre is farther from the origin than this many smallest radii is
+/// packed in a frame centred on it: beyond about 2.8e4 radii the spacing of doubles
+/// exceeds the collision tolerance `r_min * 1e-10`.
+pub const LOCAL_FRAME_RADII: f64 = 1.0e4;
+
+/// Default resolution of the discrete fields: cells along the longest side such that a
+/// cell is `SDF_CELL_PER_RMIN_*` times the smallest radius, clamped to these bounds.
+const SDF_CELLS_3D: (f64, f64) = (32.0, 256.0);
+const SDF_CELLS_2D: (f64, f64) = (64.0, 2048.0);
+/// 3D: cell = the smallest radius; 2D: half of it.
+const SDF_CELL_PER_RMIN_3D: f64 = 1.0;
+const SDF_CELL_PER_RMIN_2D: f64 = 0.5;
+/// Exact band of the mesh field: up to this multiple of the largest radius (plus a cell).
+const SDF_BAND_PER_RMAX: f64 = 2.0;
+
+/// Build a 2D domain from its specification. Polygons and images come back whole (all
+/// their components in one distance field); the advancing front splits them with
+/// [`af_components`].
+pub fn build_domain_2d(scenario: &Scenario) -> Result<Box<dyn Domain2>, GrainpackError> {
+    let file = scenario.display_file();
+    let core = |e| GrainpackError::core(&file, e);
+    match &scenario.domain.spec {
+        DomainSpec::Box { min, max } => {
+            Ok(Box::new(Box2::new(DVec2::new(min[0], min[1]), DVec2::new(max[0], max[1])).map_err(core)?))
+        }
+        DomainSpec::Circle { center, radius } => {
+            Ok(Box::new(Circle::new(DVec2::new(center[0], center[1]), *radius).map_err(core)?))
+        }
+        DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => Ok(Box::new(build_polygon_domain(scenario)?)),
+        other => Err(GrainpackError::unsupported(
+            &file,
+            "domain.type",
+            format!(
+                "domain type '{}' is a 3D container; 2D packings take box, circle, polygon or image",
+                other.type_name()
+            ),
+        )),
+    }
+}
+
+/// The smallest radius any 2D packer of the scenario may place (BS and densification
+/// may go below the distribution's minimum).
+pub(crate) fn smallest_radius(scenario: &Scenario, psd: &Psd) -> f64 {
+    match &scenario.method {
+        MethodSpec::AdvancingFront(a) => a.smallest_radius(psd),
+        _ => psd.r_min(),
+    }
+}
+
+/// The normalised, validated outline of a polygon or image scenario and the radius range
+/// its distance field must serve.
+fn polygon_outline(scenario: &Scenario, psd: &Psd) -> Result<(Outline, f64, f64), GrainpackError> {
+    let file = scenario.display_file();
+    let outline = crate::readers::load_outline(&scenario.domain.spec, Path::new(&file))?;
+    Ok((outline, smallest_radius(scenario, psd), psd.r_max()))
+}
+
+/// The polygon or image container of a scenario, with distances exact everywhere (not
+/// only near the boundary, as the advancing front needs): packers that follow the field
+/// deep inside the container (XProtoSphere) need the true distance.
+pub fn build_polygon_domain(scenario: &Scenario) -> Result<PolygonDomain, GrainpackError> {
+    let file = scenario.display_file();
+    let psd = Psd::new(scenario.radii.clone(), 2).map_err(|e| GrainpackError::core(&file, e))?;
+    let (outline, r_lo, r_hi) = polygon_outline(scenario, &psd)?;
+    Ok(PolygonDomain::new(outline, r_lo, r_hi).map_err(|e| GrainpackError::core(&file, e))?.exact_everywhere())
+}
+
+/// The advancing front's container: one domain per connected component, in a frame
+/// shifted by `offset` when the container is far from the origin.
+pub struct Components {
+    pub domains: Vec<Box<dyn Domain2>>,
+    /// Packing frame to scenario frame: add `offset` to a packed centre.
+    pub offset: DVec2,
+    /// Polygons and images: the outline's area and bounding box (scenario frame) and the
+    /// holes of all components.
+    pub outline: Option<(f64, Option<Aabb2>, usize)>,
+}
+
+impl Components {
+    /// Area and bounding box (scenario frame) of the whole container.
+    pub fn extent(&self) -> (f64, Aabb2) {
+        match self.outline {
+            Some((a, Some(bb), _)) => (a, bb),
+            _ => {
+                let bb = self.domains[0].bounding_box();
+                (self.domains[0].area(), Aabb2::new(bb.min + self.offset, bb.max + self.offset))
+            }
+        }
+    }
+}
+
+/// Split a 2D scenario's container into the advancing front's components (see
+/// [`Components`]; far from the origin, see [`LOCAL_FRAME_RADII`]).
+pub fn af_components(scenario: &Scenario, psd: &Psd) -> Result<Components, GrainpackError> {
+    let file = scenario.display_file();
+    let core = |e| GrainpackError::core(&file, e);
+    // Far from the origin the spacing of doubles exceeds the collision tolerance
+    // (r_min * 1e-10): pack in a frame centred on the container, shift back after.
+    let r_lo = smallest_radius(scenario, psd);
+    let far = |c: DVec2| c.abs().max_element() > LOCAL_FRAME_RADII * r_lo;
+    let mut offset = DVec2::ZERO;
+    let mut outline_info = None;
+    let domains: Vec<Box<dyn Domain2>> = match &scenario.domain.spec {
+        DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => {
+            let (mut outline, r_lo, r_hi) = polygon_outline(scenario, psd)?;
+            let (area, bb) = (outline.area(), outline.bounding_box());
+            if let Some(bb) = bb.filter(|bb| far(bb.center())) {
+                offset = bb.center();
+                outline.translate(-offset);
+            }
+            let parts = PolygonDomain::split(&outline, r_lo, r_hi).map_err(core)?;
+            outline_info = Some((area, bb, parts.iter().map(|d| d.hole_count()).sum::<usize>()));
+            parts.into_iter().map(|c| Box::new(c) as Box<dyn Domain2>).collect()
+        }
+        DomainSpec::Box { min, max } if far(0.5 * DVec2::new(min[0] + max[0], min[1] + max[1])) => {
+            offset = 0.5 * DVec2::new(min[0] + max[0], min[1] + max[1]);
+            let (lo, hi) = (DVec2::new(min[0], min[1]) - offset, DVec2::new(max[0], max[1]) - offset);
+            vec![Box::new(Box2::new(lo, hi).map_err(core)?)]
+        }
+        DomainSpec::Circle { center, radius } if far(DVec2::new(center[0], center[1])) => {
+            offset = DVec2::new(center[0], center[1]);
+            vec![Box::new(Circle::new(DVec2::ZERO, *radius).map_err(core)?)]
+        }
+        _ => vec![build_domain_2d(scenario)?],
+    };
+    Ok(Components { domains, offset, outline: outline_info })
+}
+
+fn resolution(spec: &XpsSpec, extent: f64, r_min: f64, per_rmin: f64, bounds: (f64, f64)) -> usize {
+    match spec.sdf_resolution {
+        Some(n) => n.max(4) as usize,
+        None => (extent / (per_rmin * r_min)).ceil().clamp(bounds.0, bounds.1) as usize,
+    }
+}
+
+/// Cells along the longest side of XProtoSphere's discrete field over a 2D container.
+pub fn resolution_2d(spec: &XpsSpec, bb: &Aabb2, psd: &Psd) -> usize {
+    let ext = (bb.max.x - bb.min.x).max(bb.max.y - bb.min.y);
+    resolution(spec, ext, psd.r_min(), SDF_CELL_PER_RMIN_2D, SDF_CELLS_2D)
+}
+
+/// A 3D container and what building it reported.
+pub struct Built3 {
+    pub domain: Box<dyn Domain3>,
+    pub mesh_report: Option<MeshReport>,
+    pub sdf_stats: Option<SdfMetrics>,
+}
+
+/// Build the 3D container of a scenario (mesh: read, check, repair, field).
+pub fn build_domain_3d(scenario: &Scenario, spec: &XpsSpec, psd: &Psd) -> Result<Built3, GrainpackError> {
+    let file = scenario.display_file();
+    let core = |e| GrainpackError::core(&file, e);
+    let plain = |d: Box<dyn Domain3>| Built3 { domain: d, mesh_report: None, sdf_stats: None };
+    match &scenario.domain.spec {
+        DomainSpec::Box { min, max } if min.len() == 3 && max.len() == 3 => {
+            Ok(plain(Box::new(Box3::new([min[0], min[1], min[2]], [max[0], max[1], max[2]]).map_err(core)?)))
+        }
+        DomainSpec::Sphere { center, radius } => Ok(plain(Box::new(Sphere3::new(*center, *radius).map_err(core)?))),
+        DomainSpec::Cylinder { center, radius, height } => {
+            Ok(plain(Box::new(Cylinder3::new(*center, *radius, *height).map_err(core)?)))
+        }
+        DomainSpec::Mesh { .. } => build_mesh(scenario, spec, psd),
+        other => Err(GrainpackError::unsupported(
+            &file,
+            "domain.type",
+            format!("domain type '{}' is not a 3D container (3D: box, sphere, cylinder, mesh)", other.type_name()),
+        )),
+    }
+}
+
+/// A mesh container: read, fitted, checked and repaired, with its signed distance field.
+fn build_mesh(scenario: &Scenario, spec: &XpsSpec, psd: &Psd) -> Result<Built3, GrainpackError> {
+    let file = scenario.display_file();
+    let DomainSpec::Mesh { file: path, fit, scale, allow_open, allow_self_intersection } = &scenario.domain.spec else {
+        unreachable!("build_mesh is called for mesh domains")
+    };
+    let bad = |m: String| GrainpackError::unsupported(&file, "domain.file", format!("{}: {m}", path.display()));
+    let loaded = read_mesh(path).map_err(bad)?;
+    let mut mesh = loaded.mesh;
+    apply_fit_scale(&mut mesh, *fit, *scale).map_err(bad)?;
+    let mut report = mesh.check_and_repair(*allow_open).map_err(|e| bad(e.to_string()))?;
+    report.welded_vertices = loaded.welded;
+    let crossing = mesh.self_intersections();
+    report.self_intersecting_pairs = crossing.pairs;
+    if let (Some(at), false) = (crossing.at, *allow_self_intersection) {
+        return Err(bad(MeshDefect::SelfIntersecting { pairs: crossing.pairs, at }.to_string()));
+    }
+    let (lo, hi) = mesh.bounds();
+    let ext = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
+    let cells = resolution(spec, ext, psd.r_min(), SDF_CELL_PER_RMIN_3D, SDF_CELLS_3D);
+    let band = SDF_BAND_PER_RMAX * psd.r_max() + ext / cells as f64;
+    let mut sdf = MeshSdf::build(mesh, cells, band, report.closed);
+    sdf.set_wall_lists(report.self_intersecting_pairs == 0);
+    if sdf.max_distance() < psd.r_min() {
+        return Err(bad(format!(
+            "the mesh is too thin for the smallest radius {} (its deepest point is {:.3e} from the surface)",
+            psd.r_min(),
+            sdf.max_distance()
+        )));
+    }
+    let stats = SdfMetrics::Mesh(sdf.stats.clone());
+    Ok(Built3 { domain: Box::new(sdf), mesh_report: Some(report), sdf_stats: Some(stats) })
+}

@@ -1,0 +1,75 @@
+//! Writing a finished run: `particles.csv`, `metrics.json` and every format the scenario
+//! names, each file atomically.
+
+use super::RunOutput;
+use crate::error::GrainpackError;
+use crate::scenario::{DomainSpec, Format, Scenario};
+use crate::writers;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// The PNG picture's title and container outline (box and circle domains).
+fn picture_options(scenario: &Scenario, out: &RunOutput) -> crate::pictures::PictureOptions {
+    use crate::pictures::Outline;
+    let outline = match &scenario.domain.spec {
+        DomainSpec::Box { min, max } if min.len() == 2 => {
+            Some(Outline::Rect { min: [min[0], min[1]], max: [max[0], max[1]] })
+        }
+        DomainSpec::Circle { center, radius } => Some(Outline::Circle { center: *center, radius: *radius }),
+        _ => None,
+    };
+    let things = if out.dimension == 2 { "disks" } else { "spheres" };
+    let title = format!(
+        "{}: {} {things}, density {:.4}{}",
+        scenario.name,
+        out.radii.len(),
+        out.metrics.density,
+        if out.partial { " (partial)" } else { "" }
+    );
+    crate::pictures::PictureOptions { title: Some(title), outline, ..Default::default() }
+}
+
+/// Write `particles.csv`, `metrics.json` and every format the scenario names into `dir`
+/// (created if needed). Each file is written atomically. Returns the paths written.
+pub fn write_outputs(scenario: &Scenario, out: &RunOutput, dir: &Path) -> Result<Vec<PathBuf>, GrainpackError> {
+    std::fs::create_dir_all(dir).map_err(|e| GrainpackError::io(dir, e))?;
+    let view = out.view();
+    let mut written = Vec::new();
+    let mut formats = scenario.output.formats.clone();
+    for f in [Format::Csv, Format::Json] {
+        if !formats.contains(&f) {
+            formats.push(f);
+        }
+    }
+    // metrics.json last, so that a reader seeing it knows the rest is there
+    formats.sort_by_key(|f| matches!(f, Format::Json));
+    for f in formats {
+        let path = match f {
+            Format::Csv => dir.join("particles.csv"),
+            Format::Json => dir.join("metrics.json"),
+            Format::Vtk => dir.join(format!("{}.vtk", scenario.name)),
+            Format::Contacts => dir.join("contacts.csv"),
+            Format::Liggghts => dir.join(format!("{}.data", scenario.name)),
+            Format::Yade => dir.join(format!("{}.yade.txt", scenario.name)),
+            Format::Svg => dir.join(format!("{}.svg", scenario.name)),
+            Format::Png => dir.join(format!("{}.png", scenario.name)),
+        };
+        let res = match f {
+            Format::Csv => writers::write_particles_csv(&path, &view),
+            Format::Json => {
+                let mut m = out.metrics.to_json();
+                m["scenario"] = serde_json::to_value(&scenario.effective).unwrap_or(Value::Null);
+                writers::write_json(&path, &m)
+            }
+            Format::Vtk => writers::write_vtk(&path, &view),
+            Format::Contacts => writers::write_contacts_csv(&path, &view),
+            Format::Liggghts => writers::write_liggghts(&path, &view),
+            Format::Yade => writers::write_yade(&path, &view),
+            Format::Svg => writers::write_svg(&path, &view),
+            Format::Png => writers::write_png_with(&path, &view, &picture_options(scenario, out)),
+        };
+        res.map_err(|e| GrainpackError::io(&path, e))?;
+        written.push(path);
+    }
+    Ok(written)
+}
