@@ -132,11 +132,21 @@ pub fn measure(
     target: Option<&Psd>,
     contact_tolerance: f64,
 ) -> Result<Metrics, GrainpackError> {
-    Ok(measure_with_contacts(dimension, centers, radii, container, target, contact_tolerance)?.0)
+    Ok(measure_with_contacts(dimension, centers, radii, container, target, contact_tolerance)?.metrics)
 }
 
-/// [`measure`], also returning the contacts (`i < j`, sorted) and the contacts per
-/// particle, for writers and pictures.
+/// What [`measure_with_contacts`] finds.
+#[derive(Debug, Clone)]
+pub struct Measured {
+    pub metrics: Metrics,
+    /// Contacts `(i, j)`, `i < j`, sorted.
+    pub contacts: Vec<(u32, u32)>,
+    /// Contacts per particle.
+    pub coordination: Vec<u32>,
+}
+
+/// [`measure`], also returning the contacts and the contacts per particle, for writers and
+/// pictures.
 pub fn measure_with_contacts(
     dimension: u8,
     centers: &[[f64; 3]],
@@ -144,7 +154,7 @@ pub fn measure_with_contacts(
     container: Container<'_>,
     target: Option<&Psd>,
     contact_tolerance: f64,
-) -> Result<(Metrics, Vec<(u32, u32)>, Vec<u32>), GrainpackError> {
+) -> Result<Measured, GrainpackError> {
     let t = Instant::now();
     let bad = |m: String| GrainpackError::input_data("<measure>", "particles", m);
     if centers.len() != radii.len() {
@@ -176,5 +186,5 @@ pub fn measure_with_contacts(
     };
     let s = t.elapsed().as_secs_f64();
     m.time_s = Times { total: s, metrics: s, ..Times::default() };
-    Ok((m, contacts, per))
+    Ok(Measured { metrics: m, contacts, coordination: per })
 }

@@ -10,7 +10,7 @@ pub mod measure;
 pub mod methods;
 pub mod record;
 
-pub use measure::{measure, measure_with_contacts, Container};
+pub use measure::{measure, measure_with_contacts, Container, Measured};
 pub use methods::{AdvancingFrontMetrics, DistanceFieldMetrics, SdfMetrics};
 pub use record::{
     AdvancingFrontTimes, ComponentMetrics, ContactAngles, DomainMetrics, Metrics, RadiusSummary, Times, XpsTimes,

@@ -128,8 +128,7 @@ impl RunOutput {
         target: Option<&Psd>,
         contact_tolerance: f64,
     ) -> Result<RunOutput, GrainpackError> {
-        let (metrics, contacts, coordination) =
-            measure_with_contacts(dimension, &centers, &radii, container, target, contact_tolerance)?;
+        let m = measure_with_contacts(dimension, &centers, &radii, container, target, contact_tolerance)?;
         let bounds = match container {
             Container::Domain { spec: DomainSpec::Box { min, max }, .. } => {
                 let at = |v: &[f64], k: usize| v.get(k).copied().unwrap_or(0.0);
@@ -141,12 +140,12 @@ impl RunOutput {
             dimension,
             centers,
             radii,
-            contacts,
-            coordination,
+            contacts: m.contacts,
+            coordination: m.coordination,
             polygons: None,
             component: None,
             bounds,
-            metrics,
+            metrics: m.metrics,
             partial: false,
         })
     }
