@@ -15,7 +15,7 @@ mod packing;
 mod watch;
 
 use grainpack_io::estimate::check_resources;
-use grainpack_io::runner::{run_scenario, DEFAULT_SCENARIO as DEFAULT_TEXT};
+use grainpack_io::run::{run_scenario, DEFAULT_SCENARIO as DEFAULT_TEXT};
 use grainpack_io::scenario::{load_scenario, parse_scenario, scenario_from_table};
 use grainpack_io::GrainpackError as RustError;
 use pyo3::exceptions::PyTypeError;

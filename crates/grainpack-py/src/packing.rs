@@ -5,7 +5,7 @@ use crate::convert::{json_to_py, mapping_to_table, table_to_py};
 use crate::errors::{catch_panic, input_problem, internal, to_pyerr};
 use crate::imported::{imported_scenario, measure_imported, Imported};
 use grainpack_core::tolerance::METRIC_CONTACT_REL;
-use grainpack_io::runner::{write_outputs, RunOutput};
+use grainpack_io::run::{write_outputs, RunOutput};
 use grainpack_io::scenario::Scenario;
 use grainpack_io::writers::{self, PackingView};
 use grainpack_io::GrainpackError as RustError;
@@ -241,7 +241,7 @@ impl Packing {
     /// ``coordination``, ``variant``, ``psd``, ``time_s``, ...), as a new dict.
     #[getter]
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &self.out.metrics)
+        json_to_py(py, &self.out.metrics.to_json())
     }
 
     /// The scenario that was run, after overrides, as a dict (keys as written; defaults
@@ -324,7 +324,7 @@ impl Packing {
 
     /// Write ``metrics.json``-style JSON: the metrics with the run's ``scenario``.
     fn to_json(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
-        let mut m = self.out.metrics.clone();
+        let mut m = self.out.metrics.to_json();
         m["scenario"] = serde_json::to_value(&self.scenario.effective).unwrap_or(serde_json::Value::Null);
         self.write_one(py, "to_json", path, move |p, _| writers::write_json(p, &m))
     }
@@ -348,7 +348,7 @@ impl Packing {
     }
 
     fn __repr__(&self) -> String {
-        let density = self.out.metrics["density"].as_f64().unwrap_or(f64::NAN);
+        let density = self.out.metrics.density;
         format!(
             "<grainpack.Packing {:?}: {} {} in {}D, density {:.4}{}>",
             self.scenario.name,
