@@ -12,7 +12,7 @@
 //! packing of xps-bunny-A grown by 0.3%.
 
 use grainpack_core::dem::{fire, DemParams, Integrator, NeighborList, Relaxation, SKIN_REL};
-use grainpack_core::xps::field::Field;
+use grainpack_core::field::Field;
 use std::time::Instant;
 
 /// A container whose wall is everywhere far away (the bench times the spheres only).

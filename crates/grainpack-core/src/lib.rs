@@ -1,16 +1,23 @@
 //! grainpack-core: the pure computational core of grainpack.
 //!
-//! * [`geometry`]: vectors, boxes, the halo (circle-circle) intersection kernel;
+//! * [`geometry`]: 2D and 3D vectors, boxes, the halo (circle-circle) intersection kernel;
+//! * [`vector`]: helpers over `[f64; D]`, so that the D-generic algorithms are written once;
+//! * [`spatial`]: spatial indexes (the 2D hash grid, the multi-level sphere grid);
+//! * [`field`]: distance fields, the container as the packers and the relaxation see it
+//!   (the [`field::Field`] trait over any dimension, the 2D discrete field, the offset field);
 //! * [`psd`]: particle size distributions (specification, inverse-CDF sampling, fidelity);
 //! * [`domain`]: containers as exact signed-distance functions;
-//! * [`grid`]: the spatial hash grid used for neighbour search and collision tests;
 //! * [`mesh`]: the polygonal contact mesh built during generation;
 //! * [`pack2d`]: 2D packers (advancing front: AF16, AFMesh and its improvements);
 //! * [`metrics`]: density, coordination, fabric, contact angles, overlaps;
 //! * [`domain3`]: 3D containers (primitives, triangle meshes with a discrete signed
 //!   distance field);
+//! * [`dem`]: the discrete-element relaxation of overlapping spheres (disks);
 //! * [`xps`]: XProtoSphere, size-distribution-driven sphere (disk) packing in 3D (2D), with
-//!   the discrete-element relaxation of [`dem`].
+//!   the relaxation of [`dem`].
+//!
+//! Dependencies run one way: `vector`, `spatial` and `field` know nothing of the
+//! packers; `dem` builds on them; `xps` on `dem`; `metrics` on the shared modules only.
 //!
 //! Every random choice draws from a generator passed in explicitly; nothing is global.
 
@@ -18,14 +25,16 @@ pub mod dem;
 pub mod domain;
 pub mod domain3;
 pub mod error;
+pub mod field;
 pub mod geometry;
-pub mod grid;
 pub mod mesh;
 pub mod metrics;
 pub mod pack2d;
 pub mod progress;
 pub mod psd;
+pub mod spatial;
 pub mod tolerance;
+pub mod vector;
 pub mod xps;
 
 pub use error::CoreError;

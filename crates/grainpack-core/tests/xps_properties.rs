@@ -23,9 +23,9 @@
 use grainpack_core::dem::{DemParams, Integrator};
 use grainpack_core::domain::{Box2, Circle};
 use grainpack_core::domain3::{Box3, Cylinder3, Domain3, MeshSdf, Sphere3, TriMesh};
+use grainpack_core::field::{DiscreteField2, Field3};
 use grainpack_core::progress::NoProgress;
 use grainpack_core::psd::{Basis, Psd, PsdSpec, RadiusDistribution};
-use grainpack_core::xps::field::{DiscreteField2, Field3};
 use grainpack_core::xps::{self, XpsPacking, XpsParams, FINAL_OVERLAP_MAX, RELAX_STOP_OVERLAP};
 use grainpack_core::{rng_from_seed, DVec2};
 use proptest::prelude::*;

@@ -29,9 +29,9 @@ mod tests;
 
 pub use neighbors::NeighborList;
 
+use crate::field::Field;
 use crate::progress::Progress;
-use crate::xps::field::Field;
-use crate::xps::vector::{axpy, dot, norm, sub};
+use crate::vector::{axpy, dot, norm, sub};
 use rayon::prelude::*;
 use serde::Serialize;
 

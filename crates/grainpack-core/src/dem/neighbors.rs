@@ -1,8 +1,8 @@
 //! Verlet neighbour lists in compressed rows: particle `i`'s neighbours are every `j != i`
 //! with `|x_i - x_j| < r_i + r_j + skin`, sorted, found through the multi-level sphere grid.
 
-use crate::xps::sphere_index::SphereIndex;
-use crate::xps::vector::{dot, norm, sub};
+use crate::spatial::sphere_index::SphereIndex;
+use crate::vector::{dot, norm, sub};
 use rayon::prelude::*;
 
 /// Particles per task of a build (fixed: the list does not depend on the thread count).

@@ -3,8 +3,8 @@
 
 use super::*;
 use crate::domain3::{Box3, Domain3, MeshSdf, Sphere3};
+use crate::field::Field3;
 use crate::progress::NoProgress;
-use crate::xps::field::Field3;
 
 fn params(steps: u32) -> DemParams {
     DemParams {
@@ -89,7 +89,7 @@ fn energy_never_grows_much_step_to_step() {
 #[test]
 fn two_dimensional_relaxation_works_too() {
     use crate::domain::Box2;
-    use crate::xps::field::DiscreteField2;
+    use crate::field::DiscreteField2;
     use crate::DVec2;
     let b = Box2::new(DVec2::new(0.0, 0.0), DVec2::new(10.0, 10.0)).unwrap();
     let f = DiscreteField2::new(&b, 64);

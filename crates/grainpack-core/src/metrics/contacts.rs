@@ -1,7 +1,7 @@
 //! The contact graph: pairs whose gap is below a fraction of their summed radii.
 
 use crate::geometry::{Aabb2, DVec2};
-use crate::grid::HashGrid2;
+use crate::spatial::HashGrid2;
 
 /// Call `f(i, j, distance, r_i + r_j)` for every pair `i < j` with
 /// `|c_i - c_j| - (r_i + r_j) < rel · (r_i + r_j)`, in ascending `(i, j)` order.

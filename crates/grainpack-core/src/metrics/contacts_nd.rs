@@ -5,7 +5,7 @@
 
 use super::OverlapStats;
 use crate::dem::NeighborList;
-use crate::xps::vector::{norm, sub};
+use crate::vector::{norm, sub};
 
 /// Contacts `(i, j)`, `i < j`, sorted, with gap below `rel (r_i + r_j)`.
 pub fn contacts_nd<const D: usize>(centers: &[[f64; D]], radii: &[f64], rel: f64) -> Vec<(u32, u32)> {

@@ -15,8 +15,8 @@ use super::ranking::{self, Candidate};
 use crate::domain::Domain2;
 use crate::error::CoreError;
 use crate::geometry::{halo_intersection, DVec2};
-use crate::grid::HashGrid2;
 use crate::mesh::{ContactMesh, InsertPreview, OUTER};
+use crate::spatial::HashGrid2;
 
 use crate::progress::Progress;
 use crate::psd::Psd;

@@ -2,7 +2,7 @@
 //! the many candidate tests run over cache-friendly data.
 
 use crate::geometry::DVec2;
-use crate::grid::HashGrid2;
+use crate::spatial::HashGrid2;
 use smallvec::SmallVec;
 
 /// Local copy of the particles near a point.

@@ -9,9 +9,9 @@
 //! and equal to the target whenever the walk overshot it, so the sizes follow the
 //! distribution as closely as the tolerance allows.
 
-use super::field::Field;
-use super::sphere_index::GrowingGrid;
-use super::vector::{norm, sub};
+use crate::field::Field;
+use crate::spatial::sphere_index::GrowingGrid;
+use crate::vector::{norm, sub};
 
 /// A converged prototype.
 #[derive(Debug, Clone, Copy)]

@@ -13,7 +13,7 @@
 //!    `radius_tolerance` of its target ([`prototype`]), on the first round in the randomly
 //!    offset distance field of Eq. 6; in parallel (rayon), each prototype on its own;
 //! 3. the converged prototypes are filtered and inserted ([`insertion`]): the union
-//!    `Ω ∪ Ω_p` grows incrementally in a multi-level sphere grid ([`sphere_index`]);
+//!    `Ω ∪ Ω_p` grows incrementally in a multi-level sphere grid ([`crate::spatial::sphere_index`]);
 //! 4. with relaxation on, the discrete-element relaxation of [`crate::dem`] runs over all
 //!    spheres (Algorithm 2), and the sphere grid is refreshed with the moved positions.
 //!
@@ -40,29 +40,26 @@
 //! generator of their own (one draw from the caller's, only when they are on) and are made
 //! in a fixed order, so a seed gives the same spheres whatever the number of threads.
 
-pub mod field;
 pub mod insertion;
 pub mod prototype;
-pub mod sphere_index;
 pub mod swap;
 pub mod targets;
 #[cfg(test)]
 mod tests;
-pub mod vector;
 
 use crate::dem::{DemParams, Relaxation};
+use crate::field::Field;
 use crate::progress::Progress;
 use crate::psd::Psd;
+use crate::spatial::SphereIndex;
+use crate::vector::{ball_measure, dot, norm, sub};
 use crate::{CoreError, Rng};
-use field::Field;
 use insertion::{Candidate, InsertionRule};
 use prototype::{Prototype, WalkContext};
 use rand::Rng as _;
 use rayon::prelude::*;
 use serde::Serialize;
-use sphere_index::SphereIndex;
 use std::time::Instant;
-use vector::{ball_measure, dot, norm, sub};
 
 /// Rounds in a row that add (almost) nothing after which the packing stops.
 pub const STALL_ROUNDS: u32 = 3;

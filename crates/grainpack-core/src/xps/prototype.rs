@@ -16,9 +16,10 @@
 //! `s = ρ d_max`, `ρ` drawn per prototype: the distance to the nearest offset level set,
 //! so that first prototypes settle at random depths rather than along the wall.
 
-use super::field::Field;
-use super::sphere_index::SphereIndex;
-use super::vector::{axpy, scale};
+use crate::field::offset_distance;
+use crate::field::Field;
+use crate::spatial::sphere_index::SphereIndex;
+use crate::vector::axpy;
 
 /// Iterations of one walk before it is given up (the reference code uses 200).
 pub const MAX_ITERATIONS: u32 = 200;
@@ -63,24 +64,6 @@ pub struct Prototype<const D: usize> {
     pub target: f64,
     /// Level spacing `s = ρ d_max` of the offset field (Eq. 6), first insertion only.
     pub offset_spacing: Option<f64>,
-}
-
-/// Eq. 6: the randomly offset distance and its gradient from the container's.
-#[inline]
-pub fn offset_distance<const D: usize>(d: f64, g: [f64; D], s: f64) -> (f64, [f64; D]) {
-    if d <= 0.0 || s <= 0.0 {
-        return (d, g);
-    }
-    let upper = (d / s).ceil() * s - d;
-    let lower = d - (d / s).floor() * s;
-    if d <= upper && d <= lower {
-        (d, g)
-    } else if lower <= upper {
-        // distance grows inward from the lower level set
-        (lower, g)
-    } else {
-        (upper, scale(&g, -1.0))
-    }
 }
 
 impl<const D: usize, F: Field<D>> WalkContext<'_, D, F> {

@@ -14,9 +14,9 @@
 //! overlap depends on `r_i + r_j` only, which a swap keeps, so the change of a swap is the
 //! change of the two spheres' energies against everything else.
 
-use super::field::Field;
-use super::sphere_index::{GrowingGrid, SphereIndex};
-use super::vector::{norm, sub};
+use crate::field::Field;
+use crate::spatial::sphere_index::{GrowingGrid, SphereIndex};
+use crate::vector::{norm, sub};
 use crate::Rng;
 use rand::{Rng as _, SeedableRng};
 use rayon::prelude::*;

@@ -1,16 +1,17 @@
 //! Tests of the XProtoSphere algorithm: the update rule (Eqs. 4-6), the insertion filter,
 //! whole packings in 2D and 3D (no overlap, containment, determinism).
 
-use super::field::{DiscreteField2, Field, Field3};
 use super::insertion::{admissible, select, Candidate, InsertionRule};
-use super::prototype::{offset_distance, step_budget, Prototype, WalkContext};
-use super::sphere_index::SphereIndex;
+use super::prototype::{step_budget, Prototype, WalkContext};
 use super::*;
 use crate::dem::DemParams;
 use crate::domain::{Box2, Circle};
 use crate::domain3::{Box3, Domain3, Sphere3};
+use crate::field::offset_distance;
+use crate::field::{DiscreteField2, Field, Field3};
 use crate::progress::NoProgress;
 use crate::psd::{Basis, Psd, PsdSpec, RadiusDistribution};
+use crate::spatial::sphere_index::SphereIndex;
 use crate::{rng_from_seed, DVec2};
 
 fn uniform(lo: f64, hi: f64, dim: u8) -> Psd {
@@ -106,12 +107,12 @@ fn a_prototype_keeps_its_distance_to_inserted_spheres() {
         budget: step_budget(0.01),
     };
     let (p, r) = ctx.walk(&Prototype { p: [0.5, 0.72, 0.5], target: 0.08, offset_spacing: None }).expect("converges");
-    let gap = vector::norm(&vector::sub(&p, &centers[0])) - radii[0];
+    let gap = crate::vector::norm(&crate::vector::sub(&p, &centers[0])) - radii[0];
     assert!(gap >= r - 1e-12 && b.signed_distance(p) >= r - 1e-12);
     // with overlap ξ the sphere may end up to ξ r' inside the inserted one, never more
     let ctx = WalkContext { overlap: 0.5, ..ctx };
     let (p, r) = ctx.walk(&Prototype { p: [0.5, 0.72, 0.5], target: 0.08, offset_spacing: None }).expect("converges");
-    let gap = vector::norm(&vector::sub(&p, &centers[0])) - radii[0];
+    let gap = crate::vector::norm(&crate::vector::sub(&p, &centers[0])) - radii[0];
     assert!(gap >= r - 0.5 * 0.08 - 1e-9, "gap {gap} r {r}");
 }
 

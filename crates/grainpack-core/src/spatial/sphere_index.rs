@@ -8,7 +8,7 @@
 //! The index is built once per insertion round (O(n)); the union `Ω ∪ spheres` the walk
 //! sees is `min(D_Ω, nearest sphere surface)`, so adding spheres never touches `D_Ω`.
 
-use super::vector::{norm, scale, sub};
+use crate::vector::{norm, scale, sub};
 use rayon::prelude::*;
 
 /// Most cells one class grid may have; coarser cells beyond.
