@@ -1,18 +1,17 @@
 //! Runner glue for XProtoSphere: build the container (3D primitives, a triangle mesh with
 //! its discrete signed distance field, or any 2D domain sampled onto a discrete field),
-//! map the scenario's `[method]` keys onto [`XpsParams`], pack, and measure (Table 1 of the
+//! pack with the scenario's [`grainpack_core::xps::XpsParams`], and measure (Table 1 of the
 //! paper: count, porosity, overlaps, BHD / JSD / KLD, plus coordination and fabric).
 
 use crate::error::GrainpackError;
 use crate::readers::mesh::{apply_fit_scale, read_mesh};
 use crate::runner::{build_domain_2d, RunOutput};
 use crate::scenario::{DomainSpec, Scenario, XpsSpec};
-use grainpack_core::dem::DemParams;
 use grainpack_core::domain3::{Box3, Cylinder3, Domain3, MeshDefect, MeshReport, MeshSdf, Sphere3};
 use grainpack_core::field::{DiscreteField2, Field, Field3};
 use grainpack_core::progress::Progress;
 use grainpack_core::psd::{fidelity, Psd};
-use grainpack_core::xps::{self, XpsPacking, XpsParams, RELAX_STOP_OVERLAP};
+use grainpack_core::xps::{self, XpsPacking};
 use grainpack_core::{metrics, rng_from_seed};
 use serde_json::{json, Value};
 use std::time::Instant;
@@ -26,32 +25,6 @@ const SDF_CELL_PER_RMIN_3D: f64 = 1.0;
 const SDF_CELL_PER_RMIN_2D: f64 = 0.5;
 /// Exact band of the mesh field: up to this multiple of the largest radius (plus a cell).
 const SDF_BAND_PER_RMAX: f64 = 2.0;
-
-/// The scenario's parameters as the core takes them.
-pub fn xps_params(spec: &XpsSpec) -> XpsParams {
-    XpsParams {
-        insertions: spec.insertions,
-        grid: spec.grid.unwrap_or(0),
-        cooling_k: spec.cooling_k,
-        radius_tolerance: spec.radius_tolerance,
-        overlap_tolerance: spec.overlap_tolerance,
-        oddf: (spec.oddf.min, spec.oddf.max),
-        relax: (spec.relax.steps > 0).then(|| DemParams {
-            steps: spec.relax.steps,
-            stiffness: spec.relax.stiffness.unwrap_or(1.0),
-            damping: spec.relax.damping,
-            restitution: spec.relax.restitution,
-            stop_overlap: RELAX_STOP_OVERLAP,
-            stop_free: true,
-            integrator: spec.relax.integrator,
-            fire_dt_max: spec.relax.dt_max,
-            stall_steps: spec.relax.stall_steps,
-        }),
-        inflate: spec.inflate,
-        swap_tries: spec.swap_tries,
-        local_reach: spec.relax.local_reach,
-    }
-}
 
 fn resolution(spec: &XpsSpec, extent: f64, r_min: f64, per_rmin: f64, bounds: (f64, f64)) -> usize {
     match spec.sdf_resolution {
@@ -125,8 +98,8 @@ pub fn run_xps(
 ) -> Result<RunOutput, GrainpackError> {
     let t_total = Instant::now();
     let file = scenario.display_file();
-    let params = xps_params(spec);
-    xps::validate(&params).map_err(|e| GrainpackError::core(&file, e))?;
+    // (checked by the reader, and again by the packer)
+    let params = spec.params;
     let mut rng = rng_from_seed(scenario.seed);
     match scenario.dimension {
         3 => {

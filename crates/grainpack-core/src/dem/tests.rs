@@ -1,10 +1,13 @@
 //! Tests of the relaxation: energy decreases, overlaps are resolved where room allows, and
 //! no sphere leaves the container.
 
+use super::relaxation::top_two;
 use super::*;
 use crate::domain3::{Box3, Domain3, MeshSdf, Sphere3};
+use crate::field::Field;
 use crate::field::Field3;
 use crate::progress::NoProgress;
+use crate::vector::{norm, sub};
 
 fn params(steps: u32) -> DemParams {
     DemParams {

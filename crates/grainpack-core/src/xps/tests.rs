@@ -1,8 +1,12 @@
 //! Tests of the XProtoSphere algorithm: the update rule (Eqs. 4-6), the insertion filter,
 //! whole packings in 2D and 3D (no overlap, containment, determinism).
 
+use super::cleanup::{regrow, relieve_worst};
+use super::inflation::InflateLimits;
 use super::insertion::{admissible, select, Candidate, InsertionRule};
+use super::local::relax_round;
 use super::prototype::{step_budget, Prototype, WalkContext};
+use super::rounds::{pack_with, ROUND_STOP_OVERLAP};
 use super::*;
 use crate::dem::DemParams;
 use crate::domain::{Box2, Circle};
@@ -12,7 +16,9 @@ use crate::field::{DiscreteField2, Field, Field3};
 use crate::progress::NoProgress;
 use crate::psd::{Basis, Psd, PsdSpec, RadiusDistribution};
 use crate::spatial::sphere_index::SphereIndex;
+use crate::vector::{norm, sub};
 use crate::{rng_from_seed, DVec2};
+use rand::Rng as _;
 
 fn uniform(lo: f64, hi: f64, dim: u8) -> Psd {
     Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: lo, max: hi }, basis: Basis::Number }, dim)
@@ -308,8 +314,8 @@ fn a_jammed_inflation_stops_growing_until_it_has_room() {
     p.inflate = 1.25;
     p.relax.as_mut().unwrap().steps = 80;
     // (limits of its own: 80-step final relaxations clear what a 1e-3 hold leaves)
-    let lim = super::InflateLimits { jammed: 1e-3, hold: 1e-3, retries: 0, holds_max: 1000, remove_share: 0.005 };
-    let k = super::pack_with::<3, _>(&field, &psd, &p, lim, &mut rng_from_seed(2), &NoProgress).unwrap();
+    let lim = InflateLimits { jammed: 1e-3, hold: 1e-3, retries: 0, holds_max: 1000, remove_share: 0.005 };
+    let k = pack_with::<3, _>(&field, &psd, &p, lim, &mut rng_from_seed(2), &NoProgress).unwrap();
     assert_valid(&k, &field, FINAL_OVERLAP_MAX);
     let s = &k.stats;
     assert_eq!(s.inflate_reached, 1.0);

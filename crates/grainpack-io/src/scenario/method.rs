@@ -2,8 +2,12 @@
 
 use super::error::Problems;
 use super::reader::{describe, unknown_name, Section};
-use grainpack_core::dem::Integrator;
+use grainpack_core::dem::params::STALL_STEPS_MAX;
+use grainpack_core::dem::{DemParams, Integrator, CHECK_EVERY};
 use grainpack_core::pack2d::{AfParams, Densify, Ranking, Variant};
+use grainpack_core::xps::params::{GRID_MIN, INSERTIONS_MIN, SWAP_TRIES_MAX};
+use grainpack_core::xps::XpsParams;
+use grainpack_core::CoreError;
 use serde::Serialize;
 use toml::Value;
 
@@ -64,97 +68,26 @@ const XPS_KEYS: [&str; 10] = [
     "swap_tries",
 ];
 
-/// XProtoSphere parameters (seed paper, Algorithms 2 and 3); every field has the paper's
-/// default, see [`XpsSpec::default`].
+/// XProtoSphere's settings: the core's parameters as the packer takes them (parsed
+/// straight into [`XpsParams`] and checked by [`XpsParams::problems`]), and the two the
+/// runner uses around the packer.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct XpsSpec {
-    /// Most insertion rounds, Algorithm 3's "maximum insertion number" (default 200).
-    pub insertions: u32,
-    /// Prototype grid cells along the domain's longest side; `None` (default): the finer of
-    /// 64 cells and cells of two mean radii (see `grainpack_core::xps::PROTOTYPE_CELL_AUTO_REL`).
-    pub grid: Option<u32>,
-    /// Cooling constant of the radius schedule (default 0.01).
-    pub cooling_k: f64,
-    /// Relative tolerance on a prototype's radius against its target (default 0.01).
-    pub radius_tolerance: f64,
-    /// `ξ` of the paper's section 4.3: overlap a new sphere may have with the others when
-    /// relaxation is on, relative to its own (the smaller) radius (default 0.5).
-    pub overlap_tolerance: f64,
-    /// Range of `ρ` of the randomly offset distance field (ODDF, Eq. 6) of the first round.
-    pub oddf: Oddf,
+    /// The packer's parameters (defaults: [`XpsParams::default`]; `relax.steps = 0` in a
+    /// scenario turns the relaxation off, `None`).
+    pub params: XpsParams,
     /// Cells of the signed-distance field along the longest side; `None` = the packer chooses.
     pub sdf_resolution: Option<u32>,
-    /// The final relaxation.
-    pub relax: RelaxSpec,
-    /// Compression by inflation (grainpack's addition): the rounds insert radii divided
-    /// by this factor and the relaxation grows them back once the rounds stall; 1 = the
-    /// paper's protocol (default `grainpack_core::xps::INFLATE_DEFAULT`, 1; used only
-    /// with relaxation).
-    pub inflate: f64,
-    /// Radius swaps while inflating (grainpack's addition): random smaller partners each
-    /// compressed sphere tries (`grainpack_core::xps::swap`); 0 = off (default).
-    pub swap_tries: u32,
     /// Metric contact threshold relative to `r_i + r_j` (default 0.05), as for the
     /// advancing front.
     pub contact_tolerance: f64,
 }
 
-/// Range of the random offset `ρ` of the offset distance field, Eq. 6 (defaults 0.04 and 0.2).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Oddf {
-    pub min: f64,
-    pub max: f64,
-}
-
-/// The discrete-element relaxation after each round (Algorithm 2, Eqs. 7-9).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct RelaxSpec {
-    /// Most steps per relaxation (default 1000; 0 = no relaxation).
-    pub steps: u32,
-    /// `Y` of the contact stiffness `k_i = Y r_i^(D-2)`; `None` = 1 (with masses `r^D` only
-    /// the time scale depends on it).
-    pub stiffness: Option<f64>,
-    /// `λ` of the sign-based damping of Eq. 8, in [0, 1) (default 0.2).
-    pub damping: f64,
-    /// Restitution `e` of the wall correction of Eq. 9, in [0, 1] (default 0.5).
-    pub restitution: f64,
-    /// `"fire"` (default: FIRE minimisation with the same forces and walls) or `"paper"`
-    /// (Eq. 8's sign-based damping at a fixed step).
-    pub integrator: Integrator,
-    /// FIRE's largest time step relative to the stable step of the plain integrator
-    /// (default `grainpack_core::dem::fire::DT_MAX_REL`, 2.5).
-    pub dt_max: f64,
-    /// The rounds' relaxations (and the inflation stages', with `inflate` above 1) stop once
-    /// their largest overlap has not fallen by 2% over this many steps (default `grainpack_core::dem::STALL_STEPS`, 200): fewer save time
-    /// for a little density (BENCHMARKS.md).
-    pub stall_steps: u32,
-    /// Relax the rounds near jamming locally: the spheres within this many largest radii
-    /// of a round's new ones move, the others are held (default 0: off; faster, less dense).
-    pub local_reach: f64,
-}
-
 impl Default for XpsSpec {
     fn default() -> Self {
         XpsSpec {
-            insertions: 200,
-            grid: None,
-            cooling_k: 0.01,
-            radius_tolerance: 0.01,
-            overlap_tolerance: 0.5,
-            oddf: Oddf { min: 0.04, max: 0.2 },
+            params: XpsParams::default(),
             sdf_resolution: None,
-            relax: RelaxSpec {
-                steps: 1000,
-                stiffness: None,
-                damping: 0.2,
-                restitution: 0.5,
-                integrator: Integrator::Fire,
-                dt_max: grainpack_core::dem::fire::DT_MAX_REL,
-                stall_steps: grainpack_core::dem::STALL_STEPS,
-                local_reach: 0.0,
-            },
-            inflate: grainpack_core::xps::INFLATE_DEFAULT,
-            swap_tries: grainpack_core::xps::swap::SWAP_TRIES,
             contact_tolerance: grainpack_core::tolerance::METRIC_CONTACT_REL,
         }
     }
@@ -223,6 +156,55 @@ fn parse_af(s: &mut Section<'_>, cx: &MethodContext<'_>, p: &mut Problems) -> Op
     };
     let mut af = AfParams::for_variant(variant);
 
+    parse_ols_trigger(s, p, &mut af);
+
+    if let Some(n) = s.int(p, "max_rejections", 0, u32::MAX as i64) {
+        af.max_rejections = n as u32;
+    }
+    let room = s.int(p, "room_rejections", 0, u32::MAX as i64);
+    if let Some(name) = s.str(p, "ranking") {
+        match Ranking::from_name(name) {
+            Some(r) => af.ranking = r,
+            None => p.push(s.key("ranking"), unknown_name("ranking", name, &Ranking::NAMES)),
+        }
+    }
+    if let Some(n) = s.int(p, "max_queue_size", 1, u32::MAX as i64) {
+        af.max_queue_size = n as usize;
+    }
+    if let Some(r) = positive(s, p, "boundary_min_radius") {
+        af.boundary_min_radius = Some(r);
+    }
+    parse_densify(s, p, &mut af);
+    // the thesis densifies a plain pack (section 6.9.0.3): without an explicit
+    // room_rejections, densification starts from Algorithm 3's front removal
+    match room {
+        Some(n) => af.room_rejections = n as u32,
+        None if af.densify.is_some() => af.room_rejections = 0,
+        None => {}
+    }
+    if let Some(x) = fraction(s, p, "contact_tolerance", false) {
+        af.contact_tolerance = x;
+    }
+    for (key, field) in [
+        ("internal_strategy", &mut af.internal_strategy),
+        ("outer_loop_strategy", &mut af.outer_loop_strategy),
+        ("boundary_strategy", &mut af.boundary_strategy),
+        ("wall_candidates", &mut af.wall_candidates),
+    ] {
+        if let Some(b) = s.bool(p, key) {
+            *field = b;
+        }
+    }
+    if let Some(sp) = cx.seed_position {
+        if sp.len() == 2 {
+            af.seed_position = Some(glam::DVec2::new(sp[0], sp[1]));
+        }
+    }
+    (p.len() == before).then_some(af)
+}
+
+/// `ols_trigger = { porosity = x | false, sides = n | false }` into `af`.
+fn parse_ols_trigger(s: &mut Section<'_>, p: &mut Problems, af: &mut AfParams) {
     if let Some(mut t) = s.table(p, "ols_trigger") {
         let porosity = trigger_value(&mut t, p, "porosity", |p, key, v| {
             let x = super::reader::as_f64(p, key, v)?;
@@ -253,23 +235,10 @@ fn parse_af(s: &mut Section<'_>, cx: &MethodContext<'_>, p: &mut Problems) -> Op
             }
         }
     }
+}
 
-    if let Some(n) = s.int(p, "max_rejections", 0, u32::MAX as i64) {
-        af.max_rejections = n as u32;
-    }
-    let room = s.int(p, "room_rejections", 0, u32::MAX as i64);
-    if let Some(name) = s.str(p, "ranking") {
-        match Ranking::from_name(name) {
-            Some(r) => af.ranking = r,
-            None => p.push(s.key("ranking"), unknown_name("ranking", name, &Ranking::NAMES)),
-        }
-    }
-    if let Some(n) = s.int(p, "max_queue_size", 1, u32::MAX as i64) {
-        af.max_queue_size = n as usize;
-    }
-    if let Some(r) = positive(s, p, "boundary_min_radius") {
-        af.boundary_min_radius = Some(r);
-    }
+/// `densify = true | false | { holes = true, boundary_min_radius = r }` into `af`.
+fn parse_densify(s: &mut Section<'_>, p: &mut Problems, af: &mut AfParams) {
     match s.value("densify") {
         None => {}
         Some(Value::Boolean(true)) => af.densify = Some(Densify { holes: true, boundary_min_radius: None }),
@@ -291,32 +260,6 @@ fn parse_af(s: &mut Section<'_>, cx: &MethodContext<'_>, p: &mut Problems) -> Op
             );
         }
     }
-    // the thesis densifies a plain pack (section 6.9.0.3): without an explicit
-    // room_rejections, densification starts from Algorithm 3's front removal
-    match room {
-        Some(n) => af.room_rejections = n as u32,
-        None if af.densify.is_some() => af.room_rejections = 0,
-        None => {}
-    }
-    if let Some(x) = fraction(s, p, "contact_tolerance", false) {
-        af.contact_tolerance = x;
-    }
-    for (key, field) in [
-        ("internal_strategy", &mut af.internal_strategy),
-        ("outer_loop_strategy", &mut af.outer_loop_strategy),
-        ("boundary_strategy", &mut af.boundary_strategy),
-        ("wall_candidates", &mut af.wall_candidates),
-    ] {
-        if let Some(b) = s.bool(p, key) {
-            *field = b;
-        }
-    }
-    if let Some(sp) = cx.seed_position {
-        if sp.len() == 2 {
-            af.seed_position = Some(glam::DVec2::new(sp[0], sp[1]));
-        }
-    }
-    (p.len() == before).then_some(af)
 }
 
 /// One condition of `ols_trigger`: `Ok(None)` when absent (keep the default),
@@ -342,15 +285,6 @@ fn trigger_value<T>(
     }
 }
 
-/// Largest `relax.dt_max` a scenario may ask for (FIRE restarts whenever the step
-/// overshoots, so a larger one only wastes steps).
-const DT_MAX_LIMIT: f64 = 20.0;
-/// Largest `relax.stall_steps` (past the default `steps` budget of 1000 by far: the stall
-/// stop is then off in all but name).
-const STALL_STEPS_LIMIT: i64 = 1_000_000;
-/// Largest `relax.local_reach` (in largest radii: past it the region is the whole packing).
-const LOCAL_REACH_LIMIT: f64 = 1000.0;
-
 fn positive(s: &mut Section<'_>, p: &mut Problems, key: &'static str) -> Option<f64> {
     let x = s.f64(p, key)?;
     if x <= 0.0 {
@@ -372,27 +306,28 @@ fn fraction(s: &mut Section<'_>, p: &mut Problems, key: &'static str, zero_ok: b
     Some(x)
 }
 
+/// Reads the XProtoSphere keys into core's parameters: the reader checks each value's
+/// type, [`XpsParams::problems`] its range (one message per key).
 fn parse_xps(s: &mut Section<'_>, p: &mut Problems) -> Option<XpsSpec> {
     let mut x = XpsSpec::default();
     let before = p.len();
-    if let Some(n) = s.int(p, "insertions", 1, u32::MAX as i64) {
-        x.insertions = n as u32;
+    let m = &mut x.params;
+    let mut dem = m.relax.unwrap_or_default();
+    read_u32(s, p, "insertions", (INSERTIONS_MIN, u32::MAX), &mut m.insertions);
+    read_u32(s, p, "grid", (GRID_MIN, u32::MAX), &mut m.grid);
+    read_f64(s, p, "cooling_k", &mut m.cooling_k);
+    read_f64(s, p, "radius_tolerance", &mut m.radius_tolerance);
+    read_f64(s, p, "overlap_tolerance", &mut m.overlap_tolerance);
+    read_f64(s, p, "inflate", &mut m.inflate);
+    read_u32(s, p, "swap_tries", (0, SWAP_TRIES_MAX), &mut m.swap_tries);
+    if let Some(mut o) = s.table(p, "oddf") {
+        read_f64(&mut o, p, "min", &mut m.oddf.0);
+        read_f64(&mut o, p, "max", &mut m.oddf.1);
+        o.finish(p);
     }
-    if let Some(n) = s.int(p, "grid", 2, u32::MAX as i64) {
-        x.grid = Some(n as u32);
-    }
-    if let Some(v) = positive(s, p, "cooling_k") {
-        x.cooling_k = v;
-    }
-    if let Some(v) = s.f64(p, "radius_tolerance") {
-        if v > 0.0 && v < 1.0 {
-            x.radius_tolerance = v;
-        } else {
-            p.push(s.key("radius_tolerance"), format!("must lie in (0, 1), found {v}"));
-        }
-    }
-    if let Some(v) = fraction(s, p, "overlap_tolerance", false) {
-        x.overlap_tolerance = v;
+    if let Some(mut r) = s.table(p, "relax") {
+        parse_relax(&mut r, p, &mut dem, &mut m.local_reach);
+        r.finish(p);
     }
     if let Some(v) = fraction(s, p, "contact_tolerance", false) {
         x.contact_tolerance = v;
@@ -400,74 +335,48 @@ fn parse_xps(s: &mut Section<'_>, p: &mut Problems) -> Option<XpsSpec> {
     if let Some(n) = s.int(p, "sdf_resolution", 2, u32::MAX as i64) {
         x.sdf_resolution = Some(n as u32);
     }
-    if let Some(v) = s.f64(p, "inflate") {
-        let max = grainpack_core::xps::INFLATE_MAX;
-        if (1.0..=max).contains(&v) {
-            x.inflate = v;
-        } else {
-            p.push(s.key("inflate"), format!("must lie in [1, {max}] (a radius factor; 1 = off), found {v}"));
+    // the relaxation's keys are checked even where `steps = 0` turns it off
+    x.params.relax = Some(dem);
+    for e in x.params.problems() {
+        match e {
+            CoreError::InvalidParameter { key, message } => p.push(key, message),
+            other => p.push(s.key("algorithm"), other.to_string()),
         }
     }
-    if let Some(n) = s.int(p, "swap_tries", 0, 1024) {
-        x.swap_tries = n as u32;
-    }
-    if let Some(mut o) = s.table(p, "oddf") {
-        if let Some(v) = fraction(&mut o, p, "min", true) {
-            x.oddf.min = v;
-        }
-        if let Some(v) = fraction(&mut o, p, "max", true) {
-            x.oddf.max = v;
-        }
-        if x.oddf.min >= x.oddf.max {
-            p.push(o.key("min"), format!("min must be below max, found min = {} >= max = {}", x.oddf.min, x.oddf.max));
-        }
-        o.finish(p);
-    }
-    if let Some(mut r) = s.table(p, "relax") {
-        if let Some(n) = r.int(p, "steps", 0, u32::MAX as i64) {
-            x.relax.steps = n as u32;
-        }
-        if let Some(v) = positive(&mut r, p, "stiffness") {
-            x.relax.stiffness = Some(v);
-        }
-        if let Some(v) = fraction(&mut r, p, "damping", true) {
-            x.relax.damping = v;
-        }
-        if let Some(v) = fraction(&mut r, p, "restitution", true) {
-            x.relax.restitution = v;
-        }
-        if let Some(name) = r.str(p, "integrator") {
-            match name {
-                "fire" => x.relax.integrator = Integrator::Fire,
-                "paper" => x.relax.integrator = Integrator::Paper,
-                other => p.push(r.key("integrator"), unknown_name("relaxation integrator", other, &["fire", "paper"])),
-            }
-        }
-        if let Some(v) = r.f64(p, "dt_max") {
-            let (lo, hi) = (grainpack_core::dem::fire::DT_MIN_REL, DT_MAX_LIMIT);
-            if (lo..=hi).contains(&v) {
-                x.relax.dt_max = v;
-            } else {
-                p.push(
-                    r.key("dt_max"),
-                    format!("must lie in [{lo}, {hi}] (FIRE's largest step over the stable step), found {v}"),
-                );
-            }
-        }
-        if let Some(n) = r.int(p, "stall_steps", grainpack_core::dem::CHECK_EVERY as i64, STALL_STEPS_LIMIT) {
-            x.relax.stall_steps = n as u32;
-        }
-        if let Some(v) = r.f64(p, "local_reach") {
-            if (0.0..=LOCAL_REACH_LIMIT).contains(&v) {
-                x.relax.local_reach = v;
-            } else {
-                p.push(
-                    r.key("local_reach"),
-                    format!("must lie in [0, {LOCAL_REACH_LIMIT}] (largest radii; 0 = off), found {v}"),
-                );
-            }
-        }
-        r.finish(p);
+    if dem.steps == 0 {
+        x.params.relax = None;
     }
     (p.len() == before).then_some(x)
+}
+
+/// The `[method.relax]` table into `dem` (and `local_reach`, which the rounds use).
+fn parse_relax(r: &mut Section<'_>, p: &mut Problems, dem: &mut DemParams, local_reach: &mut f64) {
+    read_u32(r, p, "steps", (0, u32::MAX), &mut dem.steps);
+    read_f64(r, p, "stiffness", &mut dem.stiffness);
+    read_f64(r, p, "damping", &mut dem.damping);
+    read_f64(r, p, "restitution", &mut dem.restitution);
+    if let Some(name) = r.str(p, "integrator") {
+        match name {
+            "fire" => dem.integrator = Integrator::Fire,
+            "paper" => dem.integrator = Integrator::Paper,
+            other => p.push(r.key("integrator"), unknown_name("relaxation integrator", other, &["fire", "paper"])),
+        }
+    }
+    read_f64(r, p, "dt_max", &mut dem.fire_dt_max);
+    read_u32(r, p, "stall_steps", (CHECK_EVERY, STALL_STEPS_MAX), &mut dem.stall_steps);
+    read_f64(r, p, "local_reach", local_reach);
+}
+
+/// A number into `to` when `key` holds one (its range is the core's to check).
+fn read_f64(s: &mut Section<'_>, p: &mut Problems, key: &'static str, to: &mut f64) {
+    if let Some(v) = s.f64(p, key) {
+        *to = v;
+    }
+}
+
+/// An integer within `(min, max)` (the core's bounds) into `to` when `key` holds one.
+fn read_u32(s: &mut Section<'_>, p: &mut Problems, key: &'static str, (min, max): (u32, u32), to: &mut u32) {
+    if let Some(n) = s.int(p, key, min as i64, max as i64) {
+        *to = n as u32;
+    }
 }

@@ -39,7 +39,7 @@ mod reader;
 
 pub use domain::{DomainSpec, PolygonSource, RawDtype, RawLayout, Solid, DOMAIN_TYPES};
 pub use error::{Problem, ScenarioError};
-pub use method::{MethodSpec, Oddf, RelaxSpec, XpsSpec, ALGORITHMS};
+pub use method::{MethodSpec, XpsSpec, ALGORITHMS};
 pub use output::{Format, OutputSpec};
 pub use radii::RADII_TYPES;
 

@@ -121,9 +121,9 @@ fn shared_scenarios_carry_their_values() {
         other => panic!("{other:?}"),
     }
     let x = xps(&bunny);
-    assert_eq!(x.overlap_tolerance, 0.6);
-    assert_eq!(x.relax.steps, 1000);
-    assert_eq!((x.insertions, x.grid, x.oddf), (200, None, Oddf { min: 0.04, max: 0.2 }));
+    assert_eq!(x.params.overlap_tolerance, 0.6);
+    assert_eq!(x.params.relax.map(|r| r.steps), Some(1000));
+    assert_eq!((x.params.insertions, x.params.grid, x.params.oddf), (200, 0, (0.04, 0.2)));
 
     let bunny2d = load("xps-bunny-2d.toml");
     assert_eq!(bunny2d.dimension, 2);
@@ -305,8 +305,8 @@ fn malformed_scenarios_name_file_key_and_problem() {
         ),
         (m2("[method]\nalgorithm = \"advancing-front\"\ndensify = 3"), none, "method.densify", "expected a table"),
         (m2("[method]\ninternal_strategy = \"yes\""), none, "method.internal_strategy", "expected true or false, found a string"),
-        (m3("oddf = { min = 0.3, max = 0.2 }"), none, "method.oddf.min", "min must be below max"),
-        (m3("relax = { damping = 1.5 }"), none, "method.relax.damping", "must lie in [0, 1], found 1.5"),
+        (m3("oddf = { min = 0.3, max = 0.2 }"), none, "method.oddf.min", "min must not exceed max"),
+        (m3("relax = { damping = 1.5 }"), none, "method.relax.damping", "must lie in [0, 1), found 1.5"),
         (
             m3("relax = { integrator = \"verlet\" }"),
             none,
@@ -460,7 +460,8 @@ fn defaults_fill_what_is_not_written() {
     let sc3 = parse_scenario(&text3, None, Path::new("."), &[]).unwrap();
     assert_eq!(xps(&sc3), &XpsSpec::default(), "3D without [method]: XProtoSphere with the paper's defaults");
     assert_eq!(sc3.domain.spec, DomainSpec::Cylinder { center: [0.0, 0.0, 0.0], radius: 1.0, height: 2.0 });
-    assert_eq!((xps(&sc3).relax.stall_steps, xps(&sc3).relax.local_reach), (grainpack_core::dem::STALL_STEPS, 0.0));
+    let relax = |sc: &Scenario| (xps(sc).params.relax.unwrap().stall_steps, xps(sc).params.local_reach);
+    assert_eq!(relax(&sc3), (grainpack_core::dem::STALL_STEPS, 0.0));
     // the faster settings, written and from the command line
     let fast = parse_scenario(
         &format!(
@@ -473,9 +474,48 @@ relax = {{ stall_steps = 100 }}"
         &["method.relax.local_reach=2".to_string()],
     )
     .unwrap();
-    assert_eq!((xps(&fast).relax.stall_steps, xps(&fast).relax.local_reach), (100, 2.0));
-    let p = crate::run_xps::xps_params(xps(&fast));
-    assert_eq!((p.relax.unwrap().stall_steps, p.local_reach), (100, 2.0));
+    assert_eq!(relax(&fast), (100, 2.0));
+}
+
+/// Parses `[method]` lines of a 3D XProtoSphere scenario; the problems as `key: message`.
+fn xps_problems(method: &str) -> Vec<String> {
+    let text = format!(
+        "dimension = 3\n[domain]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\n{RADII}\n\
+         [method]\nalgorithm = \"xprotosphere\"\n{method}"
+    );
+    match parse_scenario(&text, None, Path::new("."), &[]) {
+        Ok(_) => Vec::new(),
+        Err(e) => e.problems().iter().map(|p| format!("{}: {}", p.key, p.message)).collect(),
+    }
+}
+
+#[test]
+fn xps_ranges_are_the_cores_one_message_each() {
+    // the reader and the core once disagreed on these: each is now one message naming the key
+    let cases = [
+        ("relax = { damping = 1 }", "method.relax.damping: must lie in [0, 1), found 1"),
+        ("overlap_tolerance = 1.5", "method.overlap_tolerance: must lie in [0, 1], found 1.5"),
+        ("overlap_tolerance = -0.1", "method.overlap_tolerance: must lie in [0, 1], found -0.1"),
+        ("cooling_k = 0", "method.cooling_k: must be a positive number, found 0"),
+        ("cooling_k = -1", "method.cooling_k: must be a positive number, found -1"),
+        ("relax = { restitution = 1.2 }", "method.relax.restitution: must lie in [0, 1], found 1.2"),
+        ("relax = { stiffness = 0 }", "method.relax.stiffness: must be a positive number, found 0"),
+    ];
+    for (method, want) in cases {
+        assert_eq!(xps_problems(method), [want], "{method}");
+    }
+    // values the reader refused and the core accepted, or the other way, that are now usable
+    for ok in ["overlap_tolerance = 0", "oddf = { min = 0.1, max = 0.1 }", "relax = { steps = 0, damping = 0.9 }"] {
+        assert_eq!(xps_problems(ok), Vec::<String>::new(), "{ok}");
+    }
+    // the relaxation's keys are checked even when it is off, and every problem is reported
+    let both = xps_problems("cooling_k = 0\nrelax = { steps = 0, damping = 2 }");
+    assert_eq!(
+        both,
+        ["method.cooling_k: must be a positive number, found 0", "method.relax.damping: must lie in [0, 1), found 2"]
+    );
+    // the reader's defaults are the core's
+    assert_eq!(XpsSpec::default().params, grainpack_core::xps::XpsParams::default());
 }
 
 #[test]

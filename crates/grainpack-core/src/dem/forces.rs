@@ -1,0 +1,80 @@
+//! Eq. 7, the normal elastic forces, gathered per particle with the sums FIRE needs.
+
+use super::relaxation::{Relaxation, SUM_CHUNK};
+use crate::field::Field;
+use crate::vector::{axpy, dot, sub};
+use rayon::prelude::*;
+
+impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
+    /// Eq. 7: the elastic force on particle `i` and whether it touches another.
+    ///
+    /// Without a branch per list entry: every entry's force is computed and masked to zero
+    /// where the pair does not touch (an entry touches or not nearly at random, about two
+    /// in three of a jammed packing's entries do, and the mispredicted branches threw away
+    /// the square roots and divisions in flight: a probe of the loop alone took 112 ns a
+    /// sphere with the branch against 64 ns without on a full-size bunny packing, one
+    /// thread; BENCHMARKS.md). One division per entry:
+    /// `k_n (s - d) / d` with `k_n = 2 k_i k_j / (k_i + k_j)` over one denominator.
+    #[inline]
+    pub(super) fn force_on(&self, i: usize) -> ([f64; D], bool) {
+        let xi = self.x[i];
+        let ri = self.radii[i];
+        let ki = self.stiff[i];
+        let mut f = [0.0; D];
+        let mut touching = false;
+        for &j in self.list.neighbors(i) {
+            let j = j as usize;
+            let dij = sub(&self.x[j], &xi);
+            let s = ri + self.radii[j];
+            let kj = self.stiff[j];
+            let d2 = dot(&dij, &dij);
+            let hit = (d2 < s * s) & (d2 > 0.0);
+            // (the floor keeps the quotient finite for coincident centres, which do not
+            // count as touching; above it, the exact distance)
+            let d = d2.sqrt().max(s * f64::EPSILON);
+            // masked by a product, not a select or a mask of bits: the compiler turns those
+            // back into a branch around the division
+            let c = -2.0 * ki * kj * (s - d) / ((ki + kj) * d) * (hit as u8 as f64);
+            touching |= hit;
+            f = axpy(&f, c, &dij);
+        }
+        (f, touching)
+    }
+
+    /// Forces on every particle into `self.forces`, with the sums FIRE needs:
+    /// `[Σ F·v, Σ |v₀|², Σ v₀·a, Σ |a|²]`, `v₀` the velocity of a particle that keeps it.
+    /// Summed per fixed chunk, then the chunks in order: the same figures whatever the
+    /// number of threads.
+    pub(super) fn gather(&mut self) -> [f64; 4] {
+        let mut buf = std::mem::take(&mut self.forces);
+        buf.resize(self.x.len(), ([0.0; D], false));
+        let this = &*self;
+        let parts: Vec<[f64; 4]> = buf
+            .par_chunks_mut(SUM_CHUNK)
+            .enumerate()
+            .map(|(c, chunk)| {
+                let mut sums = [0.0; 4];
+                for (k, slot) in chunk.iter_mut().enumerate() {
+                    let i = c * SUM_CHUNK + k;
+                    if this.held[i] {
+                        *slot = ([0.0; D], false);
+                        continue;
+                    }
+                    let (f, touching) = this.force_on(i);
+                    *slot = (f, touching);
+                    let v = &this.v[i];
+                    let a: [f64; D] = std::array::from_fn(|q| f[q] / this.mass[i]);
+                    sums[0] += dot(&f, v);
+                    if touching || !this.params.stop_free {
+                        sums[1] += dot(v, v);
+                        sums[2] += dot(v, &a);
+                    }
+                    sums[3] += dot(&a, &a);
+                }
+                sums
+            })
+            .collect();
+        self.forces = buf;
+        parts.iter().fold([0.0; 4], |s, p| std::array::from_fn(|q| s[q] + p[q]))
+    }
+}
