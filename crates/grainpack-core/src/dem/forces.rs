@@ -11,9 +11,7 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
     /// Without a branch per list entry: every entry's force is computed and masked to zero
     /// where the pair does not touch (an entry touches or not nearly at random, about two
     /// in three of a jammed packing's entries do, and the mispredicted branches threw away
-    /// the square roots and divisions in flight: a probe of the loop alone took 112 ns a
-    /// sphere with the branch against 64 ns without on a full-size bunny packing, one
-    /// thread; BENCHMARKS.md). One division per entry:
+    /// the square roots and divisions in flight; docs/xps-tuning.md). One division per entry:
     /// `k_n (s - d) / d` with `k_n = 2 k_i k_j / (k_i + k_j)` over one denominator.
     #[inline]
     pub(super) fn force_on(&self, i: usize) -> ([f64; D], bool) {

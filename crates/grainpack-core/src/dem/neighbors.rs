@@ -22,8 +22,7 @@ impl NeighborList {
         }
         let index = SphereIndex::<D>::around(x, radii);
         // rows gathered per fixed chunk into one buffer each (a list is rebuilt every few
-        // dozen steps; allocator calls, one per particle before, were about 4% of a bunny's
-        // relaxation)
+        // dozen steps, and one allocation per particle showed in the relaxation's time)
         let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..x.len().div_ceil(BUILD_CHUNK))
             .into_par_iter()
             .map(|c| {

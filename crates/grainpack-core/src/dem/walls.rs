@@ -24,7 +24,7 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
     /// `wall_margin` covers its approximation error, so a particle measured at `clear_at`
     /// with clearance `c` (less the margin) keeps at least `c - m` after moving `m`: only
     /// those that bound no longer clears are measured again. (Measuring every particle at
-    /// every neighbour list, most of them deep inside, was a fifth of a bunny's relaxation.)
+    /// every neighbour list, most of them deep inside, was a large share of a relaxation.)
     /// A particle that keeps its wall list ([`WALL_KEEP_REL`]) is not measured either: the
     /// list answers for its wall.
     pub(super) fn refresh_walls(&mut self) {
@@ -100,8 +100,7 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
             let pushed = axpy(x, ri - sd, &g);
             // a correction below the rounding of the position leaves it where it was, and so
             // would every one after it (the same position, the same distance): on a mesh's
-            // wall most spheres end a step there, and repeated all sixteen corrections
-            // (57.5 of the 83.3 million wall-list queries of the bunny with A x3)
+            // wall most spheres end a step there, and would repeat all sixteen corrections
             let stuck = pushed == *x;
             *x = pushed;
             let vn = dot(v, &g);

@@ -37,6 +37,7 @@
 use super::segments::{SegmentIndex, Segments};
 use crate::geometry::{Aabb2, DVec2};
 use rustc_hash::FxHashMap;
+use std::collections::VecDeque;
 use std::time::Instant;
 
 /// Refinement stops once a near-boundary cell has at most this many candidate segments.
@@ -142,6 +143,36 @@ struct Builder<'a> {
 }
 
 impl Builder<'_> {
+    /// Largest error of the bilinear interpolation of the cell's `corners` against the
+    /// exact distance, at the cell's centre (`ed0`) and its edge midpoints.
+    fn interpolation_error(&mut self, cell: &Cell, corners: &[f64; 4], ed0: f64) -> f64 {
+        let (i0, j0, s, h2) = (cell.i, cell.j, cell.size, cell.size / 2);
+        let mids = [(i0 + h2, j0), (i0, j0 + h2), (i0 + s, j0 + h2), (i0 + h2, j0 + s)];
+        let bil = |u: f64, v: f64| {
+            corners[0] * (1.0 - u) * (1.0 - v)
+                + corners[1] * u * (1.0 - v)
+                + corners[2] * (1.0 - u) * v
+                + corners[3] * u * v
+        };
+        let mut worst = (ed0 - bil(0.5, 0.5)).abs();
+        for (k, &(mi, mj)) in mids.iter().enumerate() {
+            let (u, v) = [(0.5, 0.0), (0.0, 0.5), (1.0, 0.5), (0.5, 1.0)][k];
+            worst = worst.max((self.ed(mi, mj) - bil(u, v)).abs());
+        }
+        worst
+    }
+
+    /// Whether the cell's one candidate segment is the closest everywhere in it: it
+    /// projects inside itself from every corner.
+    fn is_affine(&self, cell: &Cell, cand: &[u32]) -> bool {
+        let (i0, j0, s) = (cell.i, cell.j, cell.size);
+        cand.len() == 1
+            && [(i0, j0), (i0 + s, j0), (i0, j0 + s), (i0 + s, j0 + s)].iter().all(|&(ci, cj)| {
+                let (t, _) = self.segs.project(cand[0], self.point(ci, cj));
+                t > 0.0 && t < 1.0
+            })
+    }
+
     fn point(&self, i: u64, j: u64) -> DVec2 {
         self.root.min + DVec2::new(i as f64, j as f64) * self.fine
     }
@@ -191,7 +222,7 @@ impl Adf {
         };
         adf.stats.max_level = max_level;
         adf.nodes.push(Node { center: c, half: 0.5 * side, ed0: 0.0, first_child: NO_CHILD, leaf: Leaf::Inner });
-        let mut queue = std::collections::VecDeque::new();
+        let mut queue = VecDeque::new();
         queue.push_back(Cell { node: 0, level: 0, i: 0, j: 0, size: n_fine });
         let mut scratch = Vec::new();
         while let Some(cell) = queue.pop_front() {
@@ -223,55 +254,17 @@ impl Adf {
             let last = cell.level >= max_level || s < 2;
             let mut refine = !last && scratch.len() > MAX_LEAF_CANDIDATES;
             if !last && !refine && scratch.len() > 1 {
-                // rule 3: interpolation error at the centre and the edge midpoints
-                let mids = [(i0 + h2, j0), (i0, j0 + h2), (i0 + s, j0 + h2), (i0 + h2, j0 + s)];
-                let bil = |u: f64, v: f64| {
-                    corners[0] * (1.0 - u) * (1.0 - v)
-                        + corners[1] * u * (1.0 - v)
-                        + corners[2] * (1.0 - u) * v
-                        + corners[3] * u * v
-                };
-                let mut worst = (ed0 - bil(0.5, 0.5)).abs();
-                for (k, &(mi, mj)) in mids.iter().enumerate() {
-                    let (u, v) = [(0.5, 0.0), (0.0, 0.5), (1.0, 0.5), (0.5, 1.0)][k];
-                    worst = worst.max((b.ed(mi, mj) - bil(u, v)).abs());
-                }
-                // a short candidate list is evaluated exactly: refine only while it helps
-                refine = worst > eps && scratch.len() > 2;
+                // rule 3: interpolation error at the centre and the edge midpoints; a short
+                // candidate list is evaluated exactly: refine only while it helps
+                refine = b.interpolation_error(&cell, &corners, ed0) > eps && scratch.len() > 2;
             }
             if refine {
-                let first = adf.nodes.len() as u32;
-                adf.nodes[node].first_child = first;
-                adf.nodes[node].leaf = Leaf::Inner;
-                for q in 0..4u64 {
-                    adf.nodes.push(Node {
-                        center,
-                        half: 0.25 * size,
-                        ed0: 0.0,
-                        first_child: NO_CHILD,
-                        leaf: Leaf::Inner,
-                    });
-                    let (di, dj) = (q & 1, q >> 1);
-                    queue.push_back(Cell {
-                        node: first + q as u32,
-                        level: cell.level + 1,
-                        i: i0 + di * h2,
-                        j: j0 + dj * h2,
-                        size: h2,
-                    });
-                }
+                adf.split(node, center, size, &cell, &mut queue);
                 continue;
             }
             // a leaf near the boundary: affine when one segment is closest everywhere and
             // projects inside itself from every corner
-            let affine = scratch.len() == 1 && {
-                let k = scratch[0];
-                [(i0, j0), (i0 + s, j0), (i0, j0 + s), (i0 + s, j0 + s)].iter().all(|&(ci, cj)| {
-                    let (t, _) = b.segs.project(k, b.point(ci, cj));
-                    t > 0.0 && t < 1.0
-                })
-            };
-            if affine {
+            if b.is_affine(&cell, &scratch) {
                 adf.nodes[node].leaf = Leaf::Affine(adf.corners.len() as u32);
                 adf.corners.push(corners);
                 adf.stats.leaves_affine += 1;
@@ -293,6 +286,26 @@ impl Adf {
             + adf.jump.len() * 4;
         adf.stats.build_s = t0.elapsed().as_secs_f64();
         adf
+    }
+
+    /// Make `node` (the cell `cell`, of side `size` centred at `center`) an inner node with
+    /// four children, queued for the build.
+    fn split(&mut self, node: usize, center: DVec2, size: f64, cell: &Cell, queue: &mut VecDeque<Cell>) {
+        let first = self.nodes.len() as u32;
+        self.nodes[node].first_child = first;
+        self.nodes[node].leaf = Leaf::Inner;
+        let h2 = cell.size / 2;
+        for q in 0..4u64 {
+            self.nodes.push(Node { center, half: 0.25 * size, ed0: 0.0, first_child: NO_CHILD, leaf: Leaf::Inner });
+            let (di, dj) = (q & 1, q >> 1);
+            queue.push_back(Cell {
+                node: first + q as u32,
+                level: cell.level + 1,
+                i: cell.i + di * h2,
+                j: cell.j + dj * h2,
+                size: h2,
+            });
+        }
     }
 
     /// Fill the jump table: a level deep enough to skip most of the descent, capped so

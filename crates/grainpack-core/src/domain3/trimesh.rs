@@ -187,37 +187,7 @@ impl TriMesh {
         }
         // 4. orientation: propagate the winding of a seed triangle over manifold edges
         let nt = self.triangles.len();
-        let mut state = vec![0u8; nt]; // 0 unvisited, 1 kept, 2 flipped
-        let mut disagree = 0usize;
-        let mut queue = std::collections::VecDeque::new();
-        for seed in 0..nt {
-            if state[seed] != 0 {
-                continue;
-            }
-            state[seed] = 1;
-            queue.push_back(seed);
-            while let Some(i) = queue.pop_front() {
-                let t = self.oriented(i, state[i]);
-                for k in 0..3 {
-                    let (a, b) = (t[k], t[(k + 1) % 3]);
-                    let Some(nb) = edges.get(&(a.min(b), a.max(b))) else { continue };
-                    if nb.len() != 2 {
-                        continue;
-                    }
-                    let j = if nb[0] as usize == i { nb[1] as usize } else { nb[0] as usize };
-                    let tj = self.triangles[j];
-                    // j agrees when it runs the shared edge b -> a
-                    let same_dir = (0..3).any(|m| tj[m] == a && tj[(m + 1) % 3] == b);
-                    let want = if same_dir { 2 } else { 1 };
-                    if state[j] == 0 {
-                        state[j] = want;
-                        queue.push_back(j);
-                    } else if state[j] != want {
-                        disagree += 1;
-                    }
-                }
-            }
-        }
+        let (state, disagree) = self.propagate_winding(&edges);
         if disagree > 0 {
             return Err(MeshDefect::NotOrientable { edges: disagree / 2 });
         }
@@ -252,6 +222,45 @@ impl TriMesh {
         rep.vertices = self.vertices.len();
         rep.triangles = self.triangles.len();
         Ok(rep)
+    }
+
+    /// Orientation by propagation: from a seed triangle per component, over manifold
+    /// `edges`, each neighbour kept (1) or flipped (2) to run its shared edge the other
+    /// way; returns the states and the count of edge sides that disagree.
+    fn propagate_winding(&self, edges: &FxHashMap<(u32, u32), Vec<u32>>) -> (Vec<u8>, usize) {
+        let nt = self.triangles.len();
+        let mut state = vec![0u8; nt]; // 0 unvisited, 1 kept, 2 flipped
+        let mut disagree = 0usize;
+        let mut queue = std::collections::VecDeque::new();
+        for seed in 0..nt {
+            if state[seed] != 0 {
+                continue;
+            }
+            state[seed] = 1;
+            queue.push_back(seed);
+            while let Some(i) = queue.pop_front() {
+                let t = self.oriented(i, state[i]);
+                for k in 0..3 {
+                    let (a, b) = (t[k], t[(k + 1) % 3]);
+                    let Some(nb) = edges.get(&(a.min(b), a.max(b))) else { continue };
+                    if nb.len() != 2 {
+                        continue;
+                    }
+                    let j = if nb[0] as usize == i { nb[1] as usize } else { nb[0] as usize };
+                    let tj = self.triangles[j];
+                    // j agrees when it runs the shared edge b -> a
+                    let same_dir = (0..3).any(|m| tj[m] == a && tj[(m + 1) % 3] == b);
+                    let want = if same_dir { 2 } else { 1 };
+                    if state[j] == 0 {
+                        state[j] = want;
+                        queue.push_back(j);
+                    } else if state[j] != want {
+                        disagree += 1;
+                    }
+                }
+            }
+        }
+        (state, disagree)
     }
 
     fn oriented(&self, i: usize, state: u8) -> [u32; 3] {

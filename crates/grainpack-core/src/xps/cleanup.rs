@@ -314,8 +314,8 @@ pub fn remove_worst<const D: usize>(
 /// kept spheres, how many were across and how many went.
 ///
 /// The relaxation's walls use the fast field and end with exact steps, which leaves every
-/// sphere inside almost everywhere; on cow.obj (whose parts overlap) one sphere stayed 5%
-/// of its radius across. This makes containment an invariant of the result.
+/// sphere inside almost everywhere, but not on meshes whose parts overlap. This makes
+/// containment an invariant of the result.
 pub fn push_inside<const D: usize, F: Field<D>>(
     centers: Vec<[f64; D]>,
     radii: Vec<f64>,

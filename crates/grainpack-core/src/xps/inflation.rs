@@ -64,8 +64,8 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
     /// most `share` of the spheres (at least one). Returns how many went.
     ///
     /// Always the smaller: it frees the least volume that unjams the pair. Taking instead
-    /// the sphere whose fine size bin was fullest (to keep the distribution) cost the box
-    /// with distribution A 0.009 of porosity (0.364 against 0.355): a large sphere's hole is
+    /// the sphere whose fine size bin was fullest (to keep the distribution) cost porosity
+    /// (docs/xps-tuning.md): a large sphere's hole is
     /// more room than the jam needed, and the refill does not put that much volume back.
     /// The distribution is restored by the fine-bin quotas of the rounds and the refill.
     fn drop_worst(&mut self, max_rel: f64, share: f64) -> u32 {
@@ -114,8 +114,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
         let mut done = true;
         // a stage still jammed after its retries does not grow the next one: it only
         // removes and relaxes, until the packing has room again (growing a jammed packing
-        // only compresses it: bunny C with radii x3 ended its inflation with pairs 2.8%
-        // overlapping and lost a third of its spheres in the clean-up)
+        // only compresses it, and the clean-up then loses many spheres)
         let mut held = false;
         // (also at the drawn radii: the last stage must not leave the packing jammed)
         while self.scale < 1.0 || (held && self.stats.inflate_held < lim.holds_max) {

@@ -21,9 +21,7 @@ use crate::Rng;
 use rand::{Rng as _, SeedableRng};
 use rayon::prelude::*;
 
-/// Random partners tried for each compressed sphere, the default of `method.swap_tries`
-/// (measured on a box of side 0.25 with distribution A, seed 1: porosity 0.3464 with 4,
-/// 0.3455 with 16, 0.3464 with 64 for 1.5 times the time; 0.3473 without swaps).
+/// Random partners tried for each compressed sphere, the default of `method.swap_tries`.
 pub const SWAP_TRIES: u32 = 16;
 
 /// What one sweep did.
@@ -116,8 +114,8 @@ impl<const D: usize> Neighbourhood<'_, D> {
 /// depend on the thread count). They are then taken in order, the most compressed sphere
 /// first, each re-evaluated against the radii as the swaps before it left them and made
 /// only if it still lowers the energy. A partner already swapped is no longer smaller, so
-/// it is skipped. Measured on bunny A's inflation, the sequential sweep that tried every
-/// partner against the current radii spent 46% of the run in its energy sums on one core.
+/// it is skipped. (A sequential sweep that tried every partner against the current radii
+/// spent much of an inflation in its energy sums.)
 pub fn swap_sweep<const D: usize, F: Field<D>>(
     centers: &[[f64; D]],
     radii: &mut [f64],

@@ -12,10 +12,9 @@
 //!
 //! The bins are finer than the scenario's: each of its bins is split into slices of equal
 //! number probability, [`FINE_BINS`] in all at least. With only the scenario's bins the
-//! drift happens inside them: distribution A (three bins) in a box came out with 57% of the
-//! smallest bin in its top sixth, no sphere in the lower two thirds of the middle bin, and a
-//! mean sphere volume 1.4 times the target's, so a container held 30% fewer spheres than
-//! the distribution implies while the three-bin BHD stayed at 2e-4. The fine bins hold the
+//! drift happens inside them: the spheres crowd one end of each bin, the mean sphere volume
+//! drifts from the target's and a container holds fewer spheres than the distribution
+//! implies while the coarse BHD stays small (docs/xps-tuning.md). The fine bins hold the
 //! whole curve (their counts are what the removals at jamming balance too), for number and
 //! volume bases alike: the bins count spheres by number, as [`Psd::quantile`] draws them.
 
