@@ -458,10 +458,10 @@ fn clear_marks_are_conservative() {
     let mut seen = relax.rebuilds;
     let check = |relax: &Relaxation<3, Field3>| {
         let mut kept = 0;
-        for i in 0..r.len() {
+        for (i, &ri) in r.iter().enumerate() {
             if relax.wall_clear[i] {
                 let d = b.signed_distance(relax.x_at_build[i]);
-                assert!(d - r[i] > 0.5 * relax.skin, "sphere {i} marked clear at {d} from the wall (radius {})", r[i]);
+                assert!(d - ri > 0.5 * relax.skin, "sphere {i} marked clear at {d} from the wall (radius {ri})");
             }
             kept += (relax.clear_at[i] != relax.x_at_build[i]) as usize;
         }

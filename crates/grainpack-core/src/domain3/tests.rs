@@ -399,7 +399,7 @@ fn field_orders_triangles_along_a_z_curve() {
         .iter()
         .map(|t| {
             let v = t.map(|i| got.vertices[i as usize]);
-            crate::geometry::morton::<3>(
+            crate::spatial::morton::<3>(
                 std::array::from_fn(|a| ((v[0][a] + v[1][a] + v[2][a]) / 3.0 - lo[a]) * q).map(|c| c.max(0.0) as u64),
             )
         })

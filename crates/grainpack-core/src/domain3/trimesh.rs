@@ -7,6 +7,9 @@ use rustc_hash::FxHashMap;
 use serde::Serialize;
 use thiserror::Error;
 
+/// A repaired mesh must enclose at least this share of its bounding box's volume.
+const MIN_VOLUME_REL: f64 = 1e-12;
+
 /// A triangle soup with shared vertices.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TriMesh {
@@ -215,7 +218,8 @@ impl TriMesh {
         }
         let (lo, hi) = self.bounds();
         let box_vol: f64 = (0..3).map(|a| (hi[a] - lo[a]).max(0.0)).product();
-        if !(vol > 1e-12 * box_vol) {
+        let min_vol = MIN_VOLUME_REL * box_vol;
+        if vol.is_nan() || min_vol.is_nan() || vol <= min_vol {
             return Err(MeshDefect::NoVolume { volume: vol });
         }
         rep.volume = vol;

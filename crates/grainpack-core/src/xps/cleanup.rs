@@ -185,7 +185,7 @@ pub(crate) fn regrow<const D: usize, F: Field<D>>(
 ) -> (u32, f64, f64) {
     let before: f64 = radii.iter().map(|&r| ball_measure::<D>(r)).sum();
     let room = radii.iter().zip(caps).map(|(r, c)| c - r).fold(0.0, f64::max);
-    if centers.is_empty() || !(room > 0.0) {
+    if centers.is_empty() || room.is_nan() || room <= 0.0 {
         return (0, before, before);
     }
     let list = NeighborList::build(centers, radii, 2.0 * room);

@@ -39,7 +39,7 @@ impl<const D: usize> PrototypeGrid<D> {
     pub fn new<F: Field<D>>(field: &F, psd: &Psd, params: &XpsParams) -> Result<Self, CoreError> {
         let (lo, hi) = field.bounds();
         let ext = (0..D).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
-        if !(ext > 0.0) {
+        if ext.is_nan() || ext <= 0.0 {
             return Err(CoreError::Domain("the container has no extent".into()));
         }
         // a prototype cell is never smaller than the mean radius: more prototypes than

@@ -43,7 +43,12 @@ pub(crate) fn relax_round<const D: usize, F: Field<D>>(
         st
     };
     let fresh = n - fresh_from.min(n);
-    if !(reach_rel > 0.0) || fresh_from == 0 || fresh == 0 || fresh as f64 > LOCAL_FRESH_MAX * n as f64 {
+    if reach_rel.is_nan()
+        || reach_rel <= 0.0
+        || fresh_from == 0
+        || fresh == 0
+        || fresh as f64 > LOCAL_FRESH_MAX * n as f64
+    {
         return whole(centers, stats);
     }
     let r_max = radii.iter().copied().fold(0.0, f64::max);

@@ -320,7 +320,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             withdrawn += w as usize;
             // (with local relaxations the last one stays: without it the faster settings
             // lost density)
-            let last = pass + 1 == WITHDRAW_PASSES && !(reach > 0.0);
+            let last = pass + 1 == WITHDRAW_PASSES && (reach.is_nan() || reach <= 0.0);
             if w == 0 || last {
                 break;
             }
@@ -369,7 +369,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             .zip(&self.radii)
             .map(|(c, &r)| {
                 let k: [u64; D] = std::array::from_fn(|a| ((c[a] - lo[a]) / cell).max(0.0) as u64);
-                (crate::geometry::morton(k), *c, r)
+                (crate::spatial::morton(k), *c, r)
             })
             .collect();
         keyed.sort_by_key(|e| e.0);

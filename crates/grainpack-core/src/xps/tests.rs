@@ -331,14 +331,14 @@ fn a_jammed_inflation_stops_growing_until_it_has_room() {
 
 #[test]
 fn morton_keys_interleave_the_cell_coordinates() {
-    assert_eq!(crate::geometry::morton([1u64, 0, 0]), 1);
-    assert_eq!(crate::geometry::morton([0u64, 1, 0]), 2);
-    assert_eq!(crate::geometry::morton([0u64, 0, 1]), 4);
-    assert_eq!(crate::geometry::morton([3u64, 0, 0]), 0b1001);
-    assert_eq!(crate::geometry::morton([1u64, 1]), 0b11);
-    assert_eq!(crate::geometry::morton([2u64, 1]), 0b110);
+    assert_eq!(crate::spatial::morton([1u64, 0, 0]), 1);
+    assert_eq!(crate::spatial::morton([0u64, 1, 0]), 2);
+    assert_eq!(crate::spatial::morton([0u64, 0, 1]), 4);
+    assert_eq!(crate::spatial::morton([3u64, 0, 0]), 0b1001);
+    assert_eq!(crate::spatial::morton([1u64, 1]), 0b11);
+    assert_eq!(crate::spatial::morton([2u64, 1]), 0b110);
     // neighbouring cells of a 2x2x2 block come before the next block
-    assert!(crate::geometry::morton([1u64, 1, 1]) < crate::geometry::morton([2u64, 0, 0]));
+    assert!(crate::spatial::morton([1u64, 1, 1]) < crate::spatial::morton([2u64, 0, 0]));
 }
 
 #[test]

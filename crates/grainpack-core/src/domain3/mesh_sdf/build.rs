@@ -142,7 +142,7 @@ pub(super) fn z_ordered(mut mesh: TriMesh) -> TriMesh {
             let v = t.map(|i| mesh.vertices[i as usize]);
             let c: [u64; 3] =
                 std::array::from_fn(|a| (((v[0][a] + v[1][a] + v[2][a]) / 3.0 - lo[a]) * q).max(0.0) as u64);
-            (crate::geometry::morton(c), *t)
+            (crate::spatial::morton(c), *t)
         })
         .collect();
     keyed.sort_by_key(|k| k.0);
@@ -166,7 +166,12 @@ pub(super) fn ray_x_crossing(y: f64, z: f64, a: [f64; 3], b: [f64; 3], c: [f64; 
     Some((w0 * a[0] + w1 * b[0] + w2 * c[0]) / s)
 }
 
-pub(super) fn pseudo_normals(mesh: &TriMesh) -> (Vec<[f64; 3]>, Vec<[[f64; 3]; 3]>, Vec<[f64; 3]>) {
+/// The angle-weighted pseudo-normals of a mesh: per face, per face its three edges', and
+/// per vertex.
+pub(super) type PseudoNormals = (Vec<[f64; 3]>, Vec<[[f64; 3]; 3]>, Vec<[f64; 3]>);
+
+/// The pseudo-normals that sign the distance by the closest feature.
+pub(super) fn pseudo_normals(mesh: &TriMesh) -> PseudoNormals {
     let v = &mesh.vertices;
     let face_n: Vec<[f64; 3]> = mesh
         .triangles
