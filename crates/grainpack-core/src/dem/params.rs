@@ -41,7 +41,7 @@ pub struct DemParams {
     /// How velocities are damped.
     pub integrator: Integrator,
     /// FIRE's largest time step, relative to the stable step of the plain integrator
-    /// (default [`fire::DT_MAX_REL`]; at least [`fire::DT_MIN_REL`]).
+    /// (default [`super::fire::DT_MAX_REL`]; at least [`super::fire::DT_MIN_REL`]).
     pub fire_dt_max: f64,
     /// A relaxation run with the stall stop ends once its largest overlap has not fallen by
     /// [`STALL_GAIN`] over this many steps (default [`STALL_STEPS`]; checked every

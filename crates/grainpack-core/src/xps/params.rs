@@ -31,7 +31,7 @@ pub struct XpsParams {
     /// Most insertion rounds (Algorithm 3's "maximum insertion number").
     pub insertions: u32,
     /// Prototype cells along the longest side of the container's box; 0: automatic (see
-    /// [`PROTOTYPE_CELL_AUTO_REL`]; at most [`MAX_PROTOTYPE_CELLS`] cells).
+    /// `PROTOTYPE_CELL_AUTO_REL`, docs/xps-tuning.md; at most `MAX_PROTOTYPE_CELLS` cells).
     pub grid: u32,
     /// `k` of Eq. 5.
     pub cooling_k: f64,
@@ -46,15 +46,15 @@ pub struct XpsParams {
     pub relax: Option<DemParams>,
     /// Compression by inflation (grainpack's addition, used only with relaxation): the
     /// rounds insert radii divided by this factor, and once they stall the relaxation grows
-    /// every sphere back to its drawn radius ([`INFLATE_STEP`] at a time), rearranging the
+    /// every sphere back to its drawn radius (`INFLATE_STEP` at a time), rearranging the
     /// packing towards jamming the way Lubachevsky-Stillinger compression does. 1 = off
     /// (the paper's protocol).
     pub inflate: f64,
-    /// Radius swaps while inflating ([`swap`]): partners each compressed sphere tries after
+    /// Radius swaps while inflating ([`super::swap`]): partners each compressed sphere tries after
     /// every growth and before every removal; 0 = off. Scenarios default to
-    /// [`swap::SWAP_TRIES`].
+    /// [`super::swap::SWAP_TRIES`].
     pub swap_tries: u32,
-    /// Local relaxation of the rounds near jamming ([`relax_round`]): the spheres within
+    /// Local relaxation of the rounds near jamming ([`super::local`]): the spheres within
     /// this many largest radii of the ones a round inserted move, the rest is held; 0 = off
     /// (the default: the whole packing relaxes every round, which packs denser).
     pub local_reach: f64,

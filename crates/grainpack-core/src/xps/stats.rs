@@ -1,9 +1,7 @@
 //! The counters and timings of a run (the `xprotosphere` object of `metrics.json`).
 
 #[cfg(doc)]
-use super::{cleanup::push_inside, cleanup::SHRINK_MARGIN, local::relax_round, rounds::WITHDRAW_ABOVE};
-#[cfg(doc)]
-use super::{cleanup::regrow, swap, CONTAINMENT_SLACK};
+use super::{push_inside, swap, CONTAINMENT_SLACK};
 use serde::Serialize;
 
 /// Counters and timings of a run.
@@ -14,7 +12,7 @@ pub struct XpsStats {
     pub converged: u64,
     /// Spheres each round inserted (before withdrawals).
     pub inserted_per_round: Vec<u32>,
-    /// Spheres each round's relaxation left stuck and withdrew ([`WITHDRAW_ABOVE`]).
+    /// Spheres each round's relaxation left stuck and withdrew (`WITHDRAW_ABOVE`).
     pub withdrawn_per_round: Vec<u32>,
     pub relax_steps: u64,
     /// Neighbour-list rebuilds over every relaxation (each relaxation's first build
@@ -24,7 +22,7 @@ pub struct XpsStats {
     /// Steps times the spheres each moved, over every relaxation (the work of the steps:
     /// a local relaxation moves only part of the packing).
     pub relax_sphere_steps: u64,
-    /// Rounds' relaxations run locally ([`relax_round`]), and of those the ones where a
+    /// Rounds' relaxations run locally ([`super::local`]), and of those the ones where a
     /// sphere moved farther than the shell allows and the whole packing was relaxed after.
     pub local_relaxations: u32,
     pub local_escapes: u32,
@@ -36,13 +34,13 @@ pub struct XpsStats {
     pub solid_fraction_per_round: Vec<f64>,
     /// Spheres the final clean-up removed.
     pub removed_overlapping: u32,
-    /// Shrinks of the final passes ([`SHRINK_MARGIN`]: a sphere shrunk in two passes counts
+    /// Shrinks of the final passes (`SHRINK_MARGIN`: a sphere shrunk in two passes counts
     /// twice), and the largest relative shrink of one sphere over all of them.
     pub final_shrunk: u32,
     pub final_shrink_max: f64,
     /// Radius swaps of the inflation ([`swap`]; after every growth and before every removal).
     pub swapped: u64,
-    /// Spheres that grew back into free room after the final passes ([`regrow`]), and the
+    /// Spheres that grew back into free room after the final passes (the regrowth of [`super::cleanup`]), and the
     /// solid fraction that added.
     pub regrown: u32,
     pub regrow_solid_fraction: f64,
