@@ -8,10 +8,10 @@
 //! ```
 
 use grainpack_core::domain3::{Box3, Cylinder3, Domain3, MeshSdf, Sphere3, TriMesh};
+use grainpack_core::field::Field3;
 use grainpack_core::pack3d::{self, Af3dParams, Ranking3};
 use grainpack_core::progress::NoProgress;
 use grainpack_core::psd::{Basis, Psd, PsdSpec, RadiusDistribution};
-use grainpack_core::xps::field::Field3;
 use std::io::Write;
 use std::time::Instant;
 

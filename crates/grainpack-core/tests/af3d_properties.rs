@@ -12,11 +12,11 @@
 //! Cases per property: `PROPTEST_CASES` when set, else a few dozen (a few seconds).
 
 use grainpack_core::domain3::{Box3, Cylinder3, Domain3, MeshSdf, Sphere3, TriMesh};
+use grainpack_core::field::{Field, Field3};
 use grainpack_core::pack3d::{self, Af3dComponent, Af3dPacking, Af3dParams};
 use grainpack_core::progress::NoProgress;
 use grainpack_core::psd::{fidelity, Basis, Psd, PsdSpec, RadiusDistribution};
 use grainpack_core::rng_from_seed;
-use grainpack_core::xps::field::{Field, Field3};
 use proptest::prelude::*;
 
 /// Overlap and containment tolerance, relative to the smallest radius.

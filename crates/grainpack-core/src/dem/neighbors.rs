@@ -1,8 +1,8 @@
 //! Verlet neighbour lists in compressed rows: particle `i`'s neighbours are every `j != i`
 //! with `|x_i - x_j| < r_i + r_j + skin`, sorted, found through the multi-level sphere grid.
 
-use crate::xps::sphere_index::SphereIndex;
-use crate::xps::vector::{dot, norm, sub};
+use crate::spatial::sphere_index::SphereIndex;
+use crate::vector::{dot, norm, sub};
 use rayon::prelude::*;
 
 /// Particles per task of a build (fixed: the list does not depend on the thread count).
@@ -22,8 +22,7 @@ impl NeighborList {
         }
         let index = SphereIndex::<D>::around(x, radii);
         // rows gathered per fixed chunk into one buffer each (a list is rebuilt every few
-        // dozen steps; allocator calls, one per particle before, were about 4% of a bunny's
-        // relaxation)
+        // dozen steps, and one allocation per particle showed in the relaxation's time)
         let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..x.len().div_ceil(BUILD_CHUNK))
             .into_par_iter()
             .map(|c| {

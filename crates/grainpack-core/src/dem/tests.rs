@@ -1,10 +1,13 @@
 //! Tests of the relaxation: energy decreases, overlaps are resolved where room allows, and
 //! no sphere leaves the container.
 
+use super::relaxation::top_two;
 use super::*;
 use crate::domain3::{Box3, Domain3, MeshSdf, Sphere3};
+use crate::field::Field;
+use crate::field::Field3;
 use crate::progress::NoProgress;
-use crate::xps::field::Field3;
+use crate::vector::{norm, sub};
 
 fn params(steps: u32) -> DemParams {
     DemParams {
@@ -89,7 +92,7 @@ fn energy_never_grows_much_step_to_step() {
 #[test]
 fn two_dimensional_relaxation_works_too() {
     use crate::domain::Box2;
-    use crate::xps::field::DiscreteField2;
+    use crate::field::DiscreteField2;
     use crate::DVec2;
     let b = Box2::new(DVec2::new(0.0, 0.0), DVec2::new(10.0, 10.0)).unwrap();
     let f = DiscreteField2::new(&b, 64);
@@ -315,7 +318,7 @@ fn wall_lists_of_a_mesh_match_the_exact_box() {
 }
 
 /// The bits of every position of a relaxation (to compare two relaxations exactly).
-fn position_bits<F: Field<3>>(r: &Relaxation<3, F>) -> Vec<u64> {
+fn position_bits<F: Field<3>>(r: &Relaxation<'_, 3, F>) -> Vec<u64> {
     r.x.iter().flat_map(|p| p.map(f64::to_bits)).collect()
 }
 
@@ -453,12 +456,12 @@ fn clear_marks_are_conservative() {
     let mut relax = Relaxation::new(x, &r, &f, with(Integrator::Fire, 300));
     let (mut builds, mut kept) = (0, 0);
     let mut seen = relax.rebuilds;
-    let check = |relax: &Relaxation<3, Field3>| {
+    let check = |relax: &Relaxation<'_, 3, Field3<'_>>| {
         let mut kept = 0;
-        for i in 0..r.len() {
+        for (i, &ri) in r.iter().enumerate() {
             if relax.wall_clear[i] {
                 let d = b.signed_distance(relax.x_at_build[i]);
-                assert!(d - r[i] > 0.5 * relax.skin, "sphere {i} marked clear at {d} from the wall (radius {})", r[i]);
+                assert!(d - ri > 0.5 * relax.skin, "sphere {i} marked clear at {d} from the wall (radius {ri})");
             }
             kept += (relax.clear_at[i] != relax.x_at_build[i]) as usize;
         }

@@ -7,6 +7,9 @@ use rustc_hash::FxHashMap;
 use serde::Serialize;
 use thiserror::Error;
 
+/// A repaired mesh must enclose at least this share of its bounding box's volume.
+const MIN_VOLUME_REL: f64 = 1e-12;
+
 /// A triangle soup with shared vertices.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TriMesh {
@@ -187,6 +190,49 @@ impl TriMesh {
         }
         // 4. orientation: propagate the winding of a seed triangle over manifold edges
         let nt = self.triangles.len();
+        let (state, disagree) = self.propagate_winding(&edges);
+        if disagree > 0 {
+            return Err(MeshDefect::NotOrientable { edges: disagree / 2 });
+        }
+        for (i, s) in state.iter().enumerate() {
+            if *s == 2 {
+                self.triangles[i].swap(1, 2);
+                rep.reoriented += 1;
+            }
+        }
+        // a component-wise re-orientation keeps the majority winding of the mesh
+        if rep.reoriented * 2 > nt {
+            for t in &mut self.triangles {
+                t.swap(1, 2);
+            }
+            rep.reoriented = nt - rep.reoriented;
+        }
+        // 5. outward
+        let mut vol = self.signed_volume();
+        if vol < 0.0 {
+            for t in &mut self.triangles {
+                t.swap(1, 2);
+            }
+            rep.flipped = true;
+            vol = -vol;
+        }
+        let (lo, hi) = self.bounds();
+        let box_vol: f64 = (0..3).map(|a| (hi[a] - lo[a]).max(0.0)).product();
+        let min_vol = MIN_VOLUME_REL * box_vol;
+        if vol.is_nan() || min_vol.is_nan() || vol <= min_vol {
+            return Err(MeshDefect::NoVolume { volume: vol });
+        }
+        rep.volume = vol;
+        rep.vertices = self.vertices.len();
+        rep.triangles = self.triangles.len();
+        Ok(rep)
+    }
+
+    /// Orientation by propagation: from a seed triangle per component, over manifold
+    /// `edges`, each neighbour kept (1) or flipped (2) to run its shared edge the other
+    /// way; returns the states and the count of edge sides that disagree.
+    fn propagate_winding(&self, edges: &FxHashMap<(u32, u32), Vec<u32>>) -> (Vec<u8>, usize) {
+        let nt = self.triangles.len();
         let mut state = vec![0u8; nt]; // 0 unvisited, 1 kept, 2 flipped
         let mut disagree = 0usize;
         let mut queue = std::collections::VecDeque::new();
@@ -218,40 +264,7 @@ impl TriMesh {
                 }
             }
         }
-        if disagree > 0 {
-            return Err(MeshDefect::NotOrientable { edges: disagree / 2 });
-        }
-        for (i, s) in state.iter().enumerate() {
-            if *s == 2 {
-                self.triangles[i].swap(1, 2);
-                rep.reoriented += 1;
-            }
-        }
-        // a component-wise re-orientation keeps the majority winding of the mesh
-        if rep.reoriented * 2 > nt {
-            for t in &mut self.triangles {
-                t.swap(1, 2);
-            }
-            rep.reoriented = nt - rep.reoriented;
-        }
-        // 5. outward
-        let mut vol = self.signed_volume();
-        if vol < 0.0 {
-            for t in &mut self.triangles {
-                t.swap(1, 2);
-            }
-            rep.flipped = true;
-            vol = -vol;
-        }
-        let (lo, hi) = self.bounds();
-        let box_vol: f64 = (0..3).map(|a| (hi[a] - lo[a]).max(0.0)).product();
-        if !(vol > 1e-12 * box_vol) {
-            return Err(MeshDefect::NoVolume { volume: vol });
-        }
-        rep.volume = vol;
-        rep.vertices = self.vertices.len();
-        rep.triangles = self.triangles.len();
-        Ok(rep)
+        (state, disagree)
     }
 
     fn oriented(&self, i: usize, state: u8) -> [u32; 3] {

@@ -1,6 +1,6 @@
 //! Solid fraction.
 
-use crate::xps::vector::ball_measure;
+use crate::vector::ball_measure;
 
 /// Solid fraction of a packing: `sum(ball(r_i)) / measure`, `ball(r)` the area `π r²`
 /// (`D = 2`) or the volume `4/3 π r³` (`D = 3`) of a particle.

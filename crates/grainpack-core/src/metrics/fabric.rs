@@ -1,7 +1,7 @@
 //! The fabric tensor of the contact normals.
 
 use super::eigen::symmetric_eigenvalues;
-use crate::xps::vector::{norm, sub};
+use crate::vector::{norm, sub};
 
 /// Fabric tensor `phi_ab = (1/M) sum_c n_a n_b` of a packing, `n` the unit vector from the
 /// first to the second particle of each of the `M` contacts (the sign is irrelevant).

@@ -1,7 +1,7 @@
 //! The contact graph: pairs whose gap is below a fraction of their summed radii.
 
 use crate::dem::NeighborList;
-use crate::xps::vector::{norm, sub};
+use crate::vector::{norm, sub};
 
 /// Extra reach of the candidate search, relative to the largest radius: the neighbour list
 /// keeps pairs closer than `r_i + r_j + skin` by a squared test, so a pair exactly at the

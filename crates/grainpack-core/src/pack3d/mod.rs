@@ -19,7 +19,7 @@
 //! use grainpack_core::pack3d::{self, Af3dParams};
 //! use grainpack_core::psd::{Basis, Psd, PsdSpec, RadiusDistribution};
 //! use grainpack_core::progress::NoProgress;
-//! use grainpack_core::xps::field::Field3;
+//! use grainpack_core::field::Field3;
 //!
 //! let cube = Box3::new([0.0; 3], [0.3; 3]).unwrap();
 //! let spec = PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.02, max: 0.04 }, basis: Basis::Number };
@@ -44,8 +44,8 @@ mod stats;
 mod wall;
 
 // The shared geometry this module builds on, named once here.
-pub(crate) use crate::xps::field::Field;
-pub(crate) use crate::xps::vector as vec3;
+pub(crate) use crate::field::Field;
+pub(crate) use crate::vector as vec3;
 
 pub use apollonius::{tangent_circle, tangent_to_three, TangentCircle};
 pub use components::{pack_components, Af3dComponent};

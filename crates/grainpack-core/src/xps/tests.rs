@@ -1,17 +1,24 @@
 //! Tests of the XProtoSphere algorithm: the update rule (Eqs. 4-6), the insertion filter,
 //! whole packings in 2D and 3D (no overlap, containment, determinism).
 
-use super::field::{DiscreteField2, Field, Field3};
+use super::cleanup::{regrow, relieve_worst};
+use super::inflation::InflateLimits;
 use super::insertion::{admissible, select, Candidate, InsertionRule};
-use super::prototype::{offset_distance, step_budget, Prototype, WalkContext};
-use super::sphere_index::SphereIndex;
+use super::local::relax_round;
+use super::prototype::{step_budget, Prototype, WalkContext};
+use super::rounds::{pack_with, ROUND_STOP_OVERLAP};
 use super::*;
 use crate::dem::DemParams;
 use crate::domain::{Box2, Circle};
 use crate::domain3::{Box3, Domain3, Sphere3};
+use crate::field::offset_distance;
+use crate::field::{DiscreteField2, Field, Field3};
 use crate::progress::NoProgress;
 use crate::psd::{Basis, Psd, PsdSpec, RadiusDistribution};
+use crate::spatial::sphere_index::SphereIndex;
+use crate::vector::{norm, sub};
 use crate::{rng_from_seed, DVec2};
+use rand::Rng as _;
 
 fn uniform(lo: f64, hi: f64, dim: u8) -> Psd {
     Psd::new(PsdSpec { distribution: RadiusDistribution::Uniform { min: lo, max: hi }, basis: Basis::Number }, dim)
@@ -106,12 +113,12 @@ fn a_prototype_keeps_its_distance_to_inserted_spheres() {
         budget: step_budget(0.01),
     };
     let (p, r) = ctx.walk(&Prototype { p: [0.5, 0.72, 0.5], target: 0.08, offset_spacing: None }).expect("converges");
-    let gap = vector::norm(&vector::sub(&p, &centers[0])) - radii[0];
+    let gap = crate::vector::norm(&crate::vector::sub(&p, &centers[0])) - radii[0];
     assert!(gap >= r - 1e-12 && b.signed_distance(p) >= r - 1e-12);
     // with overlap ξ the sphere may end up to ξ r' inside the inserted one, never more
     let ctx = WalkContext { overlap: 0.5, ..ctx };
     let (p, r) = ctx.walk(&Prototype { p: [0.5, 0.72, 0.5], target: 0.08, offset_spacing: None }).expect("converges");
-    let gap = vector::norm(&vector::sub(&p, &centers[0])) - radii[0];
+    let gap = crate::vector::norm(&crate::vector::sub(&p, &centers[0])) - radii[0];
     assert!(gap >= r - 0.5 * 0.08 - 1e-9, "gap {gap} r {r}");
 }
 
@@ -307,8 +314,8 @@ fn a_jammed_inflation_stops_growing_until_it_has_room() {
     p.inflate = 1.25;
     p.relax.as_mut().unwrap().steps = 80;
     // (limits of its own: 80-step final relaxations clear what a 1e-3 hold leaves)
-    let lim = super::InflateLimits { jammed: 1e-3, hold: 1e-3, retries: 0, holds_max: 1000, remove_share: 0.005 };
-    let k = super::pack_with::<3, _>(&field, &psd, &p, lim, &mut rng_from_seed(2), &NoProgress).unwrap();
+    let lim = InflateLimits { jammed: 1e-3, hold: 1e-3, retries: 0, holds_max: 1000, remove_share: 0.005 };
+    let k = pack_with::<3, _>(&field, &psd, &p, lim, &mut rng_from_seed(2), &NoProgress).unwrap();
     assert_valid(&k, &field, FINAL_OVERLAP_MAX);
     let s = &k.stats;
     assert_eq!(s.inflate_reached, 1.0);
@@ -324,14 +331,14 @@ fn a_jammed_inflation_stops_growing_until_it_has_room() {
 
 #[test]
 fn morton_keys_interleave_the_cell_coordinates() {
-    assert_eq!(crate::geometry::morton([1u64, 0, 0]), 1);
-    assert_eq!(crate::geometry::morton([0u64, 1, 0]), 2);
-    assert_eq!(crate::geometry::morton([0u64, 0, 1]), 4);
-    assert_eq!(crate::geometry::morton([3u64, 0, 0]), 0b1001);
-    assert_eq!(crate::geometry::morton([1u64, 1]), 0b11);
-    assert_eq!(crate::geometry::morton([2u64, 1]), 0b110);
+    assert_eq!(crate::spatial::morton([1u64, 0, 0]), 1);
+    assert_eq!(crate::spatial::morton([0u64, 1, 0]), 2);
+    assert_eq!(crate::spatial::morton([0u64, 0, 1]), 4);
+    assert_eq!(crate::spatial::morton([3u64, 0, 0]), 0b1001);
+    assert_eq!(crate::spatial::morton([1u64, 1]), 0b11);
+    assert_eq!(crate::spatial::morton([2u64, 1]), 0b110);
     // neighbouring cells of a 2x2x2 block come before the next block
-    assert!(crate::geometry::morton([1u64, 1, 1]) < crate::geometry::morton([2u64, 0, 0]));
+    assert!(crate::spatial::morton([1u64, 1, 1]) < crate::spatial::morton([2u64, 0, 0]));
 }
 
 #[test]

@@ -31,7 +31,6 @@ pub mod xprotosphere;
 
 pub use domains::{build_domain_2d, build_domain_3d, build_polygon_domain, Built3, LOCAL_FRAME_RADII};
 pub use outputs::write_outputs;
-pub use xprotosphere::xps_params;
 
 use crate::error::GrainpackError;
 use crate::metrics::{measure_with_contacts, Container, Metrics};

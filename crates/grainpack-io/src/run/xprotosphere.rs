@@ -1,6 +1,6 @@
 //! Runner glue for XProtoSphere: build the container (3D primitives, a triangle mesh with
 //! its discrete signed distance field, or any 2D domain sampled onto a discrete field),
-//! map the scenario's `[method]` keys onto [`XpsParams`], pack, and measure (Table 1 of the
+//! pack with the scenario's [`grainpack_core::xps::XpsParams`], and measure (Table 1 of the
 //! paper: count, porosity, overlaps, BHD / JSD / KLD, plus coordination and fabric).
 
 use super::domains::{build_domain_2d, build_domain_3d, resolution_2d};
@@ -8,41 +8,14 @@ use super::RunOutput;
 use crate::error::GrainpackError;
 use crate::metrics::{measure, DomainMetrics, Metrics, SdfMetrics, Times, XpsTimes};
 use crate::scenario::{Scenario, XpsSpec};
-use grainpack_core::dem::DemParams;
 use grainpack_core::domain3::MeshReport;
+use grainpack_core::field::{DiscreteField2, Field, Field3};
 use grainpack_core::metrics;
 use grainpack_core::progress::Progress;
 use grainpack_core::psd::Psd;
 use grainpack_core::rng_from_seed;
-use grainpack_core::xps::field::{DiscreteField2, Field, Field3};
-use grainpack_core::xps::{self, XpsPacking, XpsParams, RELAX_STOP_OVERLAP};
+use grainpack_core::xps::{self, XpsPacking};
 use std::time::Instant;
-
-/// The scenario's parameters as the core takes them.
-pub fn xps_params(spec: &XpsSpec) -> XpsParams {
-    XpsParams {
-        insertions: spec.insertions,
-        grid: spec.grid.unwrap_or(0),
-        cooling_k: spec.cooling_k,
-        radius_tolerance: spec.radius_tolerance,
-        overlap_tolerance: spec.overlap_tolerance,
-        oddf: (spec.oddf.min, spec.oddf.max),
-        relax: (spec.relax.steps > 0).then(|| DemParams {
-            steps: spec.relax.steps,
-            stiffness: spec.relax.stiffness.unwrap_or(1.0),
-            damping: spec.relax.damping,
-            restitution: spec.relax.restitution,
-            stop_overlap: RELAX_STOP_OVERLAP,
-            stop_free: true,
-            integrator: spec.relax.integrator,
-            fire_dt_max: spec.relax.dt_max,
-            stall_steps: spec.relax.stall_steps,
-        }),
-        inflate: spec.inflate,
-        swap_tries: spec.swap_tries,
-        local_reach: spec.relax.local_reach,
-    }
-}
 
 /// What the container's building reported, for `metrics.json`.
 struct Setup {
@@ -62,8 +35,8 @@ pub fn run_xprotosphere(
 ) -> Result<RunOutput, GrainpackError> {
     let t_total = Instant::now();
     let file = scenario.display_file();
-    let params = xps_params(spec);
-    xps::validate(&params).map_err(|e| GrainpackError::core(&file, e))?;
+    // validated by the scenario reader (the core's ranges), checked again by the packer
+    let params = spec.params;
     let mut rng = rng_from_seed(scenario.seed);
     let core = |e| GrainpackError::core(&file, e);
     let domain = |kind: &str, m: f64, flat: bool| DomainMetrics {
