@@ -1,6 +1,7 @@
 //! Scenario files, readers, writers and the runner.
 //!
 //! * [`scenario`]: reading, overriding and validating scenario files (`SCENARIOS.md`);
+//! * [`view`]: [`PackingView`], a packing as writers and pictures see it;
 //! * [`writers`]: particles/contacts CSV, VTK, LIGGGHTS, YADE and JSON output;
 //! * [`pictures`]: PNG pictures of packings, size distributions and contact roses;
 //! * [`report`]: `grainpack report DIR`, the pictures of a finished run;
@@ -14,10 +15,11 @@ pub mod pictures;
 pub mod readers;
 pub mod report;
 pub mod scenario;
+pub mod view;
 pub mod writers;
 
 pub use scenario::{load_scenario, parse_scenario, scenario_from_table, Scenario, ScenarioError};
-pub use writers::PackingView;
+pub use view::PackingView;
 
 pub mod error;
 pub mod run_xps;

@@ -5,7 +5,7 @@
 use super::canvas::{Align, Canvas};
 use super::chart::{format_tick, LABEL_SCALE, TITLE_SCALE};
 use super::colour::{polygon_fill, viridis, Rgb, GREY, INK, POLYGON_FILLS};
-use crate::writers::PackingView;
+use crate::view::PackingView;
 use std::io;
 
 /// Colour levels disks are grouped into (one fill per level: fast for 10^5 disks, and

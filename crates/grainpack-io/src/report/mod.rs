@@ -17,7 +17,7 @@ pub use run_folder::{
 };
 
 use crate::pictures::{packing_picture, psd_chart, rose_chart, slice_picture, PictureOptions};
-use crate::writers::PackingView;
+use crate::view::PackingView;
 use crate::GrainpackError;
 use std::path::{Path, PathBuf};
 
