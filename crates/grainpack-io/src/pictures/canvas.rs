@@ -1,14 +1,14 @@
-//! A raster page to draw on: anti-aliased shapes through tiny-skia, text in an 8x8
-//! bitmap font, and an atomic PNG write.
+//! A raster page to draw on: anti-aliased shapes through tiny-skia, text in the
+//! embedded typeface of [`font`], and an atomic PNG write.
 
-use super::colour::{Rgb, WHITE};
+use super::colour::{Rgb, INK, WHITE};
+use super::font;
+use super::labels::{LABEL_SIZE, TITLE_SIZE};
 use crate::atomic::write_atomic;
 use std::io;
 use std::path::Path;
 use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, PremultipliedColorU8, Rect, Stroke, Transform};
 
-/// Pixels of one glyph cell of the bitmap font (before scaling).
-const GLYPH: usize = 8;
 /// The largest page side accepted (pixels); bigger pages would take gigabytes.
 pub const MAX_SIDE: u32 = 16_384;
 
@@ -148,87 +148,55 @@ impl Canvas {
         self.polyline(&[(x, y), (x + w, y), (x + w, y + h), (x, y + h)], colour, width, true);
     }
 
-    /// Width in pixels of `text` at `scale` (each glyph `8 * scale` pixels square).
-    pub fn text_width(text: &str, scale: u32) -> f32 {
-        (text.chars().count() * GLYPH * scale as usize) as f32
+    /// Width in pixels of `text` set at `size` pixels.
+    pub fn text_width(text: &str, size: f32) -> f32 {
+        font::text_width(text, size)
     }
 
-    /// Writes `text` with its top edge at `y` and its anchor at `x`, glyphs `8 * scale`
-    /// pixels square (ASCII; other characters are drawn as `?`). Pixels beyond the page
-    /// are skipped.
-    pub fn text(&mut self, x: f32, y: f32, text: &str, scale: u32, colour: Rgb, align: Align) {
-        let scale = scale.max(1) as i64;
-        let w = Self::text_width(text, scale as u32);
+    /// Writes `text` in the pictures' typeface ([`font`]), `size` pixels high, with the
+    /// top of its line at `y` and its anchor at `x`, anti-aliased over what is there.
+    /// Pixels beyond the page are skipped.
+    pub fn text(&mut self, x: f32, y: f32, text: &str, size: f32, colour: Rgb, align: Align) {
+        let w = Self::text_width(text, size);
         let x0 = match align {
             Align::Left => x,
             Align::Centre => x - w / 2.0,
             Align::Right => x - w,
-        }
-        .round() as i64;
-        let y0 = y.round() as i64;
+        };
         let (pw, ph) = (i64::from(self.width()), i64::from(self.height()));
-        let px = PremultipliedColorU8::from_rgba(colour.0, colour.1, colour.2, 255)
-            .unwrap_or(PremultipliedColorU8::TRANSPARENT);
         let pixels = self.pixmap.pixels_mut();
-        for (k, ch) in text.chars().enumerate() {
-            let code = if ch.is_ascii() { ch as usize } else { '?' as usize };
-            let glyph = font8x8::legacy::BASIC_LEGACY[code];
-            let gx = x0 + (k * GLYPH) as i64 * scale;
-            for (row, bits) in glyph.iter().enumerate() {
-                for col in 0..GLYPH {
-                    // bit 0 is the leftmost pixel of a row
-                    if bits & (1 << col) == 0 {
-                        continue;
-                    }
-                    for dy in 0..scale {
-                        let yy = y0 + row as i64 * scale + dy;
-                        if yy < 0 || yy >= ph {
-                            continue;
-                        }
-                        for dx in 0..scale {
-                            let xx = gx + col as i64 * scale + dx;
-                            if xx >= 0 && xx < pw {
-                                pixels[(yy * pw + xx) as usize] = px;
-                            }
-                        }
-                    }
-                }
+        font::rasterise(text, size, x0.round(), y.round(), |xx, yy, coverage| {
+            if xx < 0 || xx >= pw || yy < 0 || yy >= ph {
+                return;
             }
-        }
+            let p = &mut pixels[(yy * pw + xx) as usize];
+            let a = coverage.clamp(0.0, 1.0);
+            // the page is opaque: premultiplied and straight colour agree
+            let mix = |under: u8, over: u8| (f32::from(under) * (1.0 - a) + f32::from(over) * a).round() as u8;
+            if let Some(c) = PremultipliedColorU8::from_rgba(
+                mix(p.red(), colour.0),
+                mix(p.green(), colour.1),
+                mix(p.blue(), colour.2),
+                255,
+            ) {
+                *p = c;
+            }
+        });
     }
 
-    /// `text` rotated a quarter turn counter-clockwise (reading upward), centred on
-    /// `(x, y)`: the label of a vertical axis.
-    pub fn text_vertical(&mut self, x: f32, y: f32, text: &str, scale: u32, colour: Rgb) {
-        let scale_i = scale.max(1) as i64;
-        let len = (text.chars().count() * GLYPH) as i64 * scale_i;
-        let x0 = x.round() as i64 - (GLYPH as i64 * scale_i) / 2;
-        let y_bottom = y.round() as i64 + len / 2;
-        let (pw, ph) = (i64::from(self.width()), i64::from(self.height()));
-        let px = PremultipliedColorU8::from_rgba(colour.0, colour.1, colour.2, 255)
-            .unwrap_or(PremultipliedColorU8::TRANSPARENT);
-        let pixels = self.pixmap.pixels_mut();
-        for (k, ch) in text.chars().enumerate() {
-            let code = if ch.is_ascii() { ch as usize } else { '?' as usize };
-            let glyph = font8x8::legacy::BASIC_LEGACY[code];
-            for (row, bits) in glyph.iter().enumerate() {
-                for col in 0..GLYPH {
-                    if bits & (1 << col) == 0 {
-                        continue;
-                    }
-                    // glyph pixel (col, row) goes to (row, -col - k * 8) from the bottom
-                    for d1 in 0..scale_i {
-                        for d2 in 0..scale_i {
-                            let xx = x0 + row as i64 * scale_i + d1;
-                            let yy = y_bottom - ((k * GLYPH + col) as i64 * scale_i + d2) - 1;
-                            if xx >= 0 && xx < pw && yy >= 0 && yy < ph {
-                                pixels[(yy * pw + xx) as usize] = px;
-                            }
-                        }
-                    }
-                }
+    /// A page from rows of RGB bytes (`3 * width * height` of them), as plotters'
+    /// bitmap backend draws them.
+    pub fn from_rgb(width: u32, height: u32, rgb: &[u8]) -> io::Result<Canvas> {
+        let mut c = Canvas::new(width, height)?;
+        if rgb.len() != 3 * width as usize * height as usize {
+            return Err(io::Error::other(format!("{} bytes are not a {width} x {height} RGB picture", rgb.len())));
+        }
+        for (p, px) in c.pixmap.pixels_mut().iter_mut().zip(rgb.chunks_exact(3)) {
+            if let Some(q) = PremultipliedColorU8::from_rgba(px[0], px[1], px[2], 255) {
+                *p = q;
             }
         }
+        Ok(c)
     }
 
     /// The page as PNG bytes.
@@ -243,9 +211,17 @@ impl Canvas {
     }
 }
 
+/// The title line and the subtitle under it in the top-left corner of a chart (drawn
+/// here rather than by plotters, whose glyph placement drops the side bearings and
+/// spaces longer lines unevenly).
+pub fn header(c: &mut Canvas, title: &str, subtitle: &str) {
+    c.text(24.0, 16.0, title, TITLE_SIZE, INK, Align::Left);
+    c.text(24.0, 56.0, subtitle, LABEL_SIZE, INK, Align::Left);
+}
+
 #[cfg(test)]
 mod tests {
-    use super::super::colour::{INK, TARGET};
+    use super::super::colour::TARGET;
     use super::*;
 
     #[test]
@@ -265,22 +241,32 @@ mod tests {
     #[test]
     fn text_sets_pixels_inside_its_box_only() {
         let mut c = Canvas::new(200, 40).unwrap();
-        c.text(100.0, 10.0, "AB", 2, INK, Align::Centre);
-        let w = Canvas::text_width("AB", 2);
-        assert_eq!(w, 32.0);
+        c.text(100.0, 10.0, "AB", 16.0, INK, Align::Centre);
+        let w = Canvas::text_width("AB", 16.0);
+        assert!(w > 16.0 && w < 32.0, "{w}");
+        let (x0, x1) = ((100.0 - w / 2.0).floor() as u32, (100.0 + w / 2.0).ceil() as u32);
         let mut inked = 0;
         for y in 0..40 {
             for x in 0..200 {
-                if c.pixel(x, y) == Some(INK) {
+                if c.pixel(x, y) != Some(WHITE) {
                     inked += 1;
-                    assert!((84..116).contains(&x) && (10..26).contains(&y), "pixel ({x}, {y}) outside the text box");
+                    assert!((x0..=x1).contains(&x) && (10..27).contains(&y), "pixel ({x}, {y}) outside the text box");
                 }
             }
         }
         assert!(inked > 50);
         // off-page text is clipped, not a panic
-        c.text(-50.0, -5.0, "clipped", 3, INK, Align::Left);
-        c.text_vertical(5.0, 20.0, "vertical", 2, INK);
+        c.text(-50.0, -5.0, "clipped", 24.0, INK, Align::Left);
+    }
+
+    #[test]
+    fn rgb_rows_become_a_page() {
+        let mut rgb = vec![255u8; 3 * 4 * 2];
+        rgb[3 * 5..3 * 6].copy_from_slice(&[TARGET.0, TARGET.1, TARGET.2]);
+        let c = Canvas::from_rgb(4, 2, &rgb).unwrap();
+        assert_eq!(c.pixel(1, 1), Some(TARGET));
+        assert_eq!(c.pixel(0, 0), Some(WHITE));
+        assert!(Canvas::from_rgb(4, 2, &rgb[1..]).is_err());
     }
 
     #[test]

@@ -3,8 +3,8 @@
 //! sections through the middle of the packing along each axis.
 
 use super::canvas::{Align, Canvas};
-use super::chart::{format_tick, LABEL_SCALE, TITLE_SCALE};
 use super::colour::{polygon_fill, viridis, Rgb, GREY, INK, POLYGON_FILLS};
+use super::labels::{format_tick, LABEL_SIZE, TITLE_SIZE};
 use crate::view::PackingView;
 use std::io;
 
@@ -110,7 +110,7 @@ fn draw_disks(c: &mut Canvas, f: &Frame, disks: &[(f64, f64, f64, f64)], rmin: f
 
 /// The colour bar of the radius scale with its end values, at `(x, y)`.
 fn radius_legend(c: &mut Canvas, x: f32, y: f32, rmin: f64, rmax: f64, label: &str) -> f32 {
-    c.text(x, y, label, LABEL_SCALE, INK, Align::Left);
+    c.text(x, y, label, LABEL_SIZE, INK, Align::Left);
     let (bar_top, bar_h, bar_w) = (y + 28.0, 300.0f32, 36.0f32);
     let steps = 100;
     for k in 0..steps {
@@ -119,20 +119,20 @@ fn radius_legend(c: &mut Canvas, x: f32, y: f32, rmin: f64, rmax: f64, label: &s
         c.fill_rect(x, yy, bar_w, bar_h / steps as f32 + 1.0, viridis(t));
     }
     c.stroke_rect(x, bar_top, bar_w, bar_h, INK, 1.0);
-    c.text(x + bar_w + 10.0, bar_top - 4.0, &format_tick(rmax), LABEL_SCALE, INK, Align::Left);
-    c.text(x + bar_w + 10.0, bar_top + bar_h - 12.0, &format_tick(rmin), LABEL_SCALE, INK, Align::Left);
+    c.text(x + bar_w + 10.0, bar_top - 4.0, &format_tick(rmax), LABEL_SIZE, INK, Align::Left);
+    c.text(x + bar_w + 10.0, bar_top + bar_h - 18.0, &format_tick(rmin), LABEL_SIZE, INK, Align::Left);
     bar_top + bar_h + 24.0
 }
 
 /// Swatches of the polygon colours, at `(x, y)`.
 fn polygon_legend(c: &mut Canvas, x: f32, y: f32) {
-    c.text(x, y, "polygon sides", LABEL_SCALE, INK, Align::Left);
+    c.text(x, y, "polygon sides", LABEL_SIZE, INK, Align::Left);
     for (k, fill) in POLYGON_FILLS.iter().enumerate() {
-        let yy = y + 28.0 + k as f32 * 26.0;
-        c.fill_rect(x, yy, 36.0, 18.0, *fill);
-        c.stroke_rect(x, yy, 36.0, 18.0, GREY, 1.0);
+        let yy = y + 32.0 + k as f32 * 30.0;
+        c.fill_rect(x, yy, 36.0, 22.0, *fill);
+        c.stroke_rect(x, yy, 36.0, 22.0, GREY, 1.0);
         let label = if k == POLYGON_FILLS.len() - 1 { format!("{}+", k + 3) } else { format!("{}", k + 3) };
-        c.text(x + 46.0, yy + 1.0, &label, LABEL_SCALE, INK, Align::Left);
+        c.text(x + 46.0, yy - 1.0, &label, LABEL_SIZE, INK, Align::Left);
     }
 }
 
@@ -196,7 +196,7 @@ pub fn packing_picture(view: &PackingView<'_>, opts: &PictureOptions) -> io::Res
         draw_outline(&mut c, &f, o);
     }
     let title = opts.title.clone().unwrap_or_else(|| format!("{} disks", view.len()));
-    c.text(MARGIN, 20.0, &title, TITLE_SCALE, INK, Align::Left);
+    c.text(MARGIN, 20.0, &title, TITLE_SIZE, INK, Align::Left);
     let lx = MARGIN + f.width() + MARGIN + 20.0;
     let below = radius_legend(&mut c, lx, TOP, rmin, rmax, "radius");
     if opts.polygons && view.polygons.is_some_and(|p| !p.is_empty()) {
@@ -253,10 +253,10 @@ pub fn slice_picture(view: &PackingView<'_>, opts: &PictureOptions) -> io::Resul
         c.stroke_rect(f.left, f.top, f.width(), f.height(), GREY, 1.0);
         draw_disks(&mut c, f, &disks, rmin, rmax);
         let label = format!("{name} at {axis} = {} ({} cut)", format_tick(mid), disks.len());
-        c.text(f.left, TOP, &label, LABEL_SCALE, INK, Align::Left);
+        c.text(f.left, TOP, &label, LABEL_SIZE, INK, Align::Left);
     }
     let title = opts.title.clone().unwrap_or_else(|| format!("{} spheres: sections through the middle", view.len()));
-    c.text(MARGIN, 20.0, &title, TITLE_SCALE, INK, Align::Left);
+    c.text(MARGIN, 20.0, &title, TITLE_SIZE, INK, Align::Left);
     radius_legend(&mut c, right + MARGIN + 20.0, TOP, rmin, rmax, "sphere radius");
     Ok(c)
 }

@@ -4,16 +4,25 @@
 //! ([`grainpack_core::psd::Psd::target_bins`]): by number, or by mass (`r^d`) for sieve
 //! curves and `basis = "volume"`.
 
-use super::canvas::{Align, Canvas};
-use super::chart::{Axes, TITLE_SCALE};
-use super::colour::{ACHIEVED, INK, TARGET};
+use super::canvas::{header, Canvas};
+use super::colour::{Rgb, ACHIEVED, GREY, INK, TARGET};
+use super::labels::{format_tick, LABEL_SIZE};
+use super::plot::{render, rgb, text_style, Page, PlotResult};
 use grainpack_core::psd::{Basis, BinLayout, TargetBins};
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
 use std::io;
 
 /// Bins of the histogram when there is no target to take them from.
 const FALLBACK_BINS: usize = 40;
-/// Width and height of one panel, pixels.
-const PANEL: (f32, f32) = (760.0, 520.0);
+/// Width and height of the page, pixels: two panels side by side under the header.
+const PAGE: (u32, u32) = (1860, 720);
+/// Height of the header with the title and subtitle, pixels.
+const HEADER: u32 = 100;
+/// Vertices of the achieved cumulative curve, about (a stride over the sorted radii).
+const CURVE_VERTICES: usize = 2000;
+
+type PlotError = Box<dyn std::error::Error>;
 
 /// Observed fractions in the target's bins, with the same clipping as the fidelity
 /// measures; `weight(r)` is 1 (number) or `r^d` (volume).
@@ -67,6 +76,216 @@ fn own_bins(radii: &[f64]) -> TargetBins {
     TargetBins { basis: Basis::Number, layout: BinLayout::Edges(edges), expected: vec![0.0; FALLBACK_BINS] }
 }
 
+/// Where the bins lie on the radius axis: centres and widths, and the edges when the
+/// bins are intervals (a discrete distribution has values, drawn as thin bars).
+struct BinGeometry {
+    centres: Vec<f64>,
+    widths: Vec<f64>,
+    edges: Option<Vec<f64>>,
+}
+
+fn bin_geometry(bins: &TargetBins) -> BinGeometry {
+    match &bins.layout {
+        BinLayout::Edges(e) => BinGeometry {
+            centres: e.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect(),
+            widths: e.windows(2).map(|w| w[1] - w[0]).collect(),
+            edges: Some(e.clone()),
+        },
+        BinLayout::Values(v) => {
+            let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+            let w = if hi > lo { (hi - lo) / (4.0 * v.len() as f64) } else { lo.abs().max(1e-12) * 0.1 };
+            BinGeometry { centres: v.clone(), widths: vec![w; v.len()], edges: None }
+        }
+    }
+}
+
+/// A data range plotters can draw: empty or reversed ranges widen to a unit span.
+fn drawable(range: (f64, f64)) -> (f64, f64) {
+    let (a, b) = range;
+    if !(a.is_finite() && b.is_finite()) {
+        (0.0, 1.0)
+    } else if b > a {
+        (a, b)
+    } else {
+        (a - 0.5, a + 0.5)
+    }
+}
+
+/// Everything both panels draw.
+struct PsdData<'a> {
+    radii: &'a [f64],
+    dimension: u8,
+    bins: &'a TargetBins,
+    has_target: bool,
+    observed: Vec<f64>,
+    geometry: BinGeometry,
+    /// The radius axis: every bin and every achieved radius (radii outside the target's
+    /// range count in its end bins, as in the fidelity measures, but the cumulative
+    /// curve shows where they lie).
+    x: (f64, f64),
+    /// "number" or "mass".
+    basis: &'static str,
+}
+
+impl PsdData<'_> {
+    fn weight(&self, r: f64) -> f64 {
+        if self.bins.basis == Basis::Volume {
+            r.powi(i32::from(self.dimension))
+        } else {
+            1.0
+        }
+    }
+}
+
+type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A panel's axes over `x` and `y`: ticks with labels, light grid lines, axis titles.
+fn axes<'a, 'b>(area: &'a Page<'b>, x: (f64, f64), y: (f64, f64), y_title: &str) -> Result<Chart<'a, 'b>, PlotError> {
+    let (x, y) = (drawable(x), drawable(y));
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(10)
+        .margin_right(40)
+        .x_label_area_size(80)
+        .y_label_area_size(120)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
+    chart
+        .configure_mesh()
+        .x_labels(7)
+        .y_labels(6)
+        .max_light_lines(0)
+        .bold_line_style(rgb(Rgb(230, 230, 230)))
+        .axis_style(rgb(INK).stroke_width(2))
+        .x_label_formatter(&|v| format_tick(*v))
+        .y_label_formatter(&|v| format_tick(*v))
+        .label_style(text_style(LABEL_SIZE, INK))
+        .axis_desc_style(text_style(LABEL_SIZE, INK))
+        .x_desc("radius")
+        .y_desc(y_title)
+        .draw()?;
+    Ok(chart)
+}
+
+fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, position: SeriesLabelPosition) -> PlotResult {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .margin(16)
+        .background_style(WHITE)
+        .border_style(rgb(GREY))
+        .label_font(text_style(LABEL_SIZE, INK))
+        .draw()?;
+    Ok(())
+}
+
+/// A legend swatch of `colour` at the legend's anchor.
+fn swatch(colour: Rgb) -> impl Fn((i32, i32)) -> Rectangle<(i32, i32)> {
+    move |(x, y)| Rectangle::new([(x, y - 7), (x + 26, y + 7)], rgb(colour).filled())
+}
+
+/// The histogram: achieved fraction per bin as bars, the target as a step line (or
+/// squares for discrete values).
+fn histogram(area: &Page<'_>, d: &PsdData<'_>) -> PlotResult {
+    // headroom above the tallest bar for the legend
+    let ymax = d.observed.iter().chain(d.bins.expected.iter()).copied().fold(0.0, f64::max) * 1.3;
+    let mut chart = axes(area, d.x, (0.0, ymax.max(1e-12)), &format!("{} fraction per bin", d.basis))?;
+    let g = &d.geometry;
+    let bars = g
+        .centres
+        .iter()
+        .zip(&g.widths)
+        .zip(&d.observed)
+        .map(|((&m, &w), &f)| Rectangle::new([(m - 0.45 * w, 0.0), (m + 0.45 * w, f)], rgb(ACHIEVED).filled()));
+    let label = if d.has_target { "achieved" } else { "achieved (no target known)" };
+    chart.draw_series(bars)?.label(label).legend(swatch(ACHIEVED));
+    if d.has_target {
+        let expected = &d.bins.expected;
+        match &g.edges {
+            Some(e) => {
+                let mut steps = vec![(e[0], 0.0)];
+                for (i, &f) in expected.iter().enumerate() {
+                    steps.extend([(e[i], f), (e[i + 1], f)]);
+                }
+                steps.push((e[e.len() - 1], 0.0));
+                chart.draw_series(LineSeries::new(steps, rgb(TARGET).stroke_width(3)))?
+            }
+            None => {
+                chart.draw_series(g.centres.iter().zip(expected).map(|(&m, &f)| {
+                    EmptyElement::at((m, f)) + Rectangle::new([(-7, -7), (7, 7)], rgb(TARGET).filled())
+                }))?
+            }
+        }
+        .label("target")
+        .legend(swatch(TARGET));
+    }
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)
+}
+
+/// The empirical cumulative curve of the achieved radii, at most about
+/// [`CURVE_VERTICES`] vertices.
+fn achieved_cumulative(d: &PsdData<'_>) -> Vec<(f64, f64)> {
+    let mut sorted: Vec<f64> = d.radii.iter().copied().filter(|r| r.is_finite()).collect();
+    sorted.sort_by(f64::total_cmp);
+    let total: f64 = sorted.iter().map(|&r| d.weight(r)).sum();
+    if total <= 0.0 {
+        return vec![];
+    }
+    let stride = (sorted.len() / CURVE_VERTICES).max(1);
+    let mut acc = 0.0;
+    let mut pts = vec![(d.x.0, 0.0)];
+    for (k, &r) in sorted.iter().enumerate() {
+        acc += d.weight(r);
+        if k % stride == 0 || k + 1 == sorted.len() {
+            pts.push((r, acc / total));
+        }
+    }
+    pts.push((d.x.1, 1.0));
+    pts
+}
+
+/// The target's cumulative curve: through the bins' upper edges, or steps at the
+/// discrete values.
+fn target_cumulative(d: &PsdData<'_>) -> Vec<(f64, f64)> {
+    let mut acc = 0.0;
+    let expected = &d.bins.expected;
+    match &d.geometry.edges {
+        Some(e) => std::iter::once((e[0], 0.0))
+            .chain(expected.iter().enumerate().map(|(i, &f)| {
+                acc += f;
+                (e[i + 1], acc)
+            }))
+            .collect(),
+        None => {
+            let mut pts = vec![(d.x.0, 0.0)];
+            for (&m, &f) in d.geometry.centres.iter().zip(expected) {
+                pts.push((m, acc));
+                acc += f;
+                pts.push((m, acc));
+            }
+            pts.push((d.x.1, acc));
+            pts
+        }
+    }
+}
+
+fn cumulative(area: &Page<'_>, d: &PsdData<'_>) -> PlotResult {
+    let mut chart = axes(area, d.x, (0.0, 1.0), &format!("cumulative {} fraction", d.basis))?;
+    let achieved = achieved_cumulative(d);
+    if !achieved.is_empty() {
+        chart
+            .draw_series(LineSeries::new(achieved, rgb(ACHIEVED).stroke_width(5)))?
+            .label("achieved")
+            .legend(swatch(ACHIEVED));
+    }
+    if d.has_target {
+        chart
+            .draw_series(LineSeries::new(target_cumulative(d), rgb(TARGET).stroke_width(2)))?
+            .label("target")
+            .legend(swatch(TARGET));
+        legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+    }
+    Ok(())
+}
+
 /// The chart. `target` None draws the achieved distribution alone (equal bins over
 /// its range); `subtitle` goes under the title (e.g. the chi-square).
 pub fn psd_chart(
@@ -84,116 +303,31 @@ pub fn psd_chart(
             &own
         }
     };
-    let has_target = target.is_some_and(|t| !t.is_empty());
-    let obs = observed_fractions(bins, radii, dimension);
-    let basis = if bins.basis == Basis::Volume { "mass" } else { "number" };
-    let (left_margin, top) = (130.0f32, 110.0f32);
-    let left2 = left_margin * 2.0 + PANEL.0 + 40.0;
-    let mut c = Canvas::new((left2 + PANEL.0 + 40.0) as u32, (top + PANEL.1 + 90.0) as u32)?;
-    c.text(24.0, 18.0, title, TITLE_SCALE, INK, Align::Left);
-    c.text(24.0, 54.0, subtitle, 2, INK, Align::Left);
-
-    // positions of bins on the radius axis
-    let (centres, widths, edges): (Vec<f64>, Vec<f64>, Option<&Vec<f64>>) = match &bins.layout {
-        BinLayout::Edges(e) => {
-            (e.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect(), e.windows(2).map(|w| w[1] - w[0]).collect(), Some(e))
-        }
-        BinLayout::Values(v) => {
-            let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-            let w = if hi > lo { (hi - lo) / (4.0 * v.len() as f64) } else { lo.abs().max(1e-12) * 0.1 };
-            (v.clone(), vec![w; v.len()], None)
-        }
-    };
-    // the radius axis spans the bins and every achieved radius (radii outside the
-    // target's range count in its end bins, as in the fidelity measures, but the
-    // cumulative curve shows where they lie)
-    let xr = centres
+    let geometry = bin_geometry(bins);
+    let x = geometry
+        .centres
         .iter()
-        .zip(&widths)
+        .zip(&geometry.widths)
         .map(|(&m, &w)| (m - w, m + w))
         .chain(radii.iter().filter(|r| r.is_finite()).map(|&r| (r, r)))
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (lo, hi)| (a.min(lo), b.max(hi)));
-    // headroom above the tallest bar for the legend
-    let ymax = obs.iter().chain(bins.expected.iter()).copied().fold(0.0, f64::max) * 1.3;
-
-    // histogram
-    let h = Axes::new((left_margin, top, PANEL.0, PANEL.1), xr, (0.0, ymax.max(1e-12)));
-    h.draw_frame(&mut c, "radius", &format!("{basis} fraction per bin"));
-    for ((&m, &w), &f) in centres.iter().zip(&widths).zip(&obs) {
-        let (x0, y0) = h.map(m - 0.45 * w, f);
-        let (x1, y1) = h.map(m + 0.45 * w, 0.0);
-        c.fill_rect(x0, y0, x1 - x0, y1 - y0, ACHIEVED);
-    }
-    if has_target {
-        match edges {
-            Some(e) => {
-                let mut pts = vec![h.map(e[0], 0.0)];
-                for (i, &f) in bins.expected.iter().enumerate() {
-                    pts.push(h.map(e[i], f));
-                    pts.push(h.map(e[i + 1], f));
-                }
-                pts.push(h.map(e[e.len() - 1], 0.0));
-                c.polyline(&pts, TARGET, 3.0, false);
-            }
-            None => {
-                for (&m, &f) in centres.iter().zip(&bins.expected) {
-                    let (x, y) = h.map(m, f);
-                    c.fill_rect(x - 7.0, y - 7.0, 14.0, 14.0, TARGET);
-                }
-            }
-        }
-        h.legend(&mut c, &[(ACHIEVED, "achieved"), (TARGET, "target")]);
-    } else {
-        h.legend(&mut c, &[(ACHIEVED, "achieved (no target known)")]);
-    }
-
-    // cumulative
-    let cu = Axes::new((left2, top, PANEL.0, PANEL.1), xr, (0.0, 1.0));
-    cu.draw_frame(&mut c, "radius", &format!("cumulative {basis} fraction"));
-    let volume = bins.basis == Basis::Volume;
-    let mut sorted: Vec<f64> = radii.iter().copied().filter(|r| r.is_finite()).collect();
-    sorted.sort_by(f64::total_cmp);
-    let weight = |r: f64| if volume { r.powi(i32::from(dimension)) } else { 1.0 };
-    let total: f64 = sorted.iter().map(|&r| weight(r)).sum();
-    if total > 0.0 {
-        // an empirical curve with at most ~2000 vertices
-        let stride = (sorted.len() / 2000).max(1);
-        let mut acc = 0.0;
-        let mut pts = vec![cu.map(xr.0, 0.0)];
-        for (k, &r) in sorted.iter().enumerate() {
-            acc += weight(r);
-            if k % stride == 0 || k + 1 == sorted.len() {
-                pts.push(cu.map(r, acc / total));
-            }
-        }
-        pts.push(cu.map(xr.1, 1.0));
-        c.polyline(&pts, ACHIEVED, 5.0, false);
-    }
-    if has_target {
-        let mut acc = 0.0;
-        let pts: Vec<(f32, f32)> = match edges {
-            Some(e) => {
-                let mut pts = vec![cu.map(e[0], 0.0)];
-                for (i, &f) in bins.expected.iter().enumerate() {
-                    acc += f;
-                    pts.push(cu.map(e[i + 1], acc));
-                }
-                pts
-            }
-            None => {
-                let mut pts = vec![cu.map(xr.0, 0.0)];
-                for (&m, &f) in centres.iter().zip(&bins.expected) {
-                    pts.push(cu.map(m, acc));
-                    acc += f;
-                    pts.push(cu.map(m, acc));
-                }
-                pts.push(cu.map(xr.1, acc));
-                pts
-            }
-        };
-        c.polyline(&pts, TARGET, 2.0, false);
-        cu.legend_at(&mut c, &[(ACHIEVED, "achieved"), (TARGET, "target")], true);
-    }
+    let data = PsdData {
+        radii,
+        dimension,
+        bins,
+        has_target: target.is_some_and(|t| !t.is_empty()),
+        observed: observed_fractions(bins, radii, dimension),
+        geometry,
+        x,
+        basis: if bins.basis == Basis::Volume { "mass" } else { "number" },
+    };
+    let mut c = render(PAGE.0, PAGE.1, |page| {
+        let (_, body) = page.split_vertically(HEADER);
+        let (left, right) = body.split_horizontally(PAGE.0 / 2);
+        histogram(&left.margin(0, 0, 20, 0), &data)?;
+        cumulative(&right.margin(0, 0, 20, 0), &data)
+    })?;
+    header(&mut c, title, subtitle);
     Ok(c)
 }
 

@@ -3,14 +3,27 @@
 //! no sense (i-j and j-i are the same), so each counts at `theta` and `theta + 180`
 //! degrees and the rose is point-symmetric.
 
-use super::canvas::{Align, Canvas};
-use super::chart::{format_tick, LABEL_SCALE, TITLE_SCALE};
+use super::canvas::{header, Canvas};
 use super::colour::{Rgb, ACHIEVED, GREY, INK};
-use std::f64::consts::PI;
+use super::labels::{format_tick, LABEL_SIZE, TITLE_SIZE};
+use super::plot::{render, rgb, text_style_at, Page, PlotResult};
+use plotters::coord::ranged1d::Ranged;
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
+use std::f64::consts::{FRAC_1_SQRT_2, PI};
 use std::io;
 
 /// Angular bins over the full circle (10 degrees each).
 pub const ROSE_BINS: usize = 36;
+/// Radius of the longest wedge, pixels.
+const RADIUS: i32 = 360;
+/// Height of the rose's centre on the page, pixels from the top.
+const CENTRE_Y: i32 = 540;
+/// Straight pieces of a wedge's arc.
+const WEDGE_STEPS: usize = 8;
+/// Reference circles at round fractions, about.
+const REFERENCE_CIRCLES: usize = 4;
 
 /// Counts of contact directions per [`ROSE_BINS`] bin, counter-clockwise from +x, each
 /// direction counted at `theta` and `theta + 180`. Bin `k` is centred on `k * 10`
@@ -32,68 +45,71 @@ pub fn rose_counts(directions: &[(f64, f64)]) -> Vec<u64> {
     counts
 }
 
+/// The wedge of bin `k` reaching `r` pixels from the centre `(cx, cy)`, as a polygon
+/// in page pixels (y down).
+fn wedge(k: usize, r: f64, (cx, cy): (f64, f64)) -> Vec<(i32, i32)> {
+    let bin = 2.0 * PI / ROSE_BINS as f64;
+    let mut pts = vec![(cx.round() as i32, cy.round() as i32)];
+    for s in 0..=WEDGE_STEPS {
+        let a = (k as f64 - 0.5 + s as f64 / WEDGE_STEPS as f64) * bin;
+        // y up on the page: subtract the sine
+        pts.push(((cx + r * a.cos()).round() as i32, (cy - r * a.sin()).round() as i32));
+    }
+    pts
+}
+
+/// The axes through the centre, with their angles at the ends.
+fn draw_axes(page: &Page<'_>, (cx, cy): (i32, i32)) -> PlotResult {
+    let reach = RADIUS + 20;
+    let grey = rgb(GREY);
+    page.draw(&PathElement::new(vec![(cx - reach, cy), (cx + reach, cy)], grey))?;
+    page.draw(&PathElement::new(vec![(cx, cy - reach), (cx, cy + reach)], grey))?;
+    let out = RADIUS + 30;
+    for (deg, (x, y), h, v) in [
+        (0, (cx + out, cy), HPos::Left, VPos::Center),
+        (90, (cx, cy - out), HPos::Center, VPos::Bottom),
+        (180, (cx - out, cy), HPos::Right, VPos::Center),
+        (270, (cx, cy + out), HPos::Center, VPos::Top),
+    ] {
+        page.draw(&Text::new(format!("{deg}°"), (x, y), text_style_at(LABEL_SIZE, INK, h, v)))?;
+    }
+    Ok(())
+}
+
 /// The rose picture of `directions`; `subtitle` goes under the title.
 pub fn rose_chart(directions: &[(f64, f64)], title: &str, subtitle: &str) -> io::Result<Canvas> {
     let counts = rose_counts(directions);
     let total: u64 = counts.iter().sum();
     let fractions: Vec<f64> = counts.iter().map(|&k| if total > 0 { k as f64 / total as f64 } else { 0.0 }).collect();
     let fmax = fractions.iter().copied().fold(0.0, f64::max).max(1e-12);
-    let text_w = Canvas::text_width(subtitle, LABEL_SCALE).max(Canvas::text_width(title, TITLE_SCALE)) + 48.0;
+    let text_w = Canvas::text_width(subtitle, LABEL_SIZE).max(Canvas::text_width(title, TITLE_SIZE)) + 48.0;
     let (w, h) = ((text_w as u32).max(1120), 1000u32);
-    let mut c = Canvas::new(w, h)?;
-    c.text(24.0, 18.0, title, TITLE_SCALE, INK, Align::Left);
-    c.text(24.0, 54.0, subtitle, LABEL_SCALE, INK, Align::Left);
-    let (cx, cy, radius) = (f64::from(w) / 2.0, 540.0f64, 360.0f64);
-    c.line(((cx - radius - 20.0) as f32, cy as f32), ((cx + radius + 20.0) as f32, cy as f32), GREY, 1.0);
-    c.line((cx as f32, (cy - radius - 20.0) as f32), (cx as f32, (cy + radius + 20.0) as f32), GREY, 1.0);
-    let bin = 2.0 * PI / ROSE_BINS as f64;
-    let mut wedges: Vec<Vec<(f32, f32)>> = Vec::new();
-    for (k, &f) in fractions.iter().enumerate() {
-        if f <= 0.0 {
-            continue;
+    let centre = (i32::try_from(w / 2).unwrap_or(i32::MAX), CENTRE_Y);
+    let scale = f64::from(RADIUS) / fmax;
+    let mut c = render(w, h, |page| {
+        draw_axes(page, centre)?;
+        let c = (f64::from(centre.0), f64::from(centre.1));
+        let wedges: Vec<Vec<(i32, i32)>> =
+            fractions.iter().enumerate().filter(|&(_, &f)| f > 0.0).map(|(k, &f)| wedge(k, f * scale, c)).collect();
+        for p in &wedges {
+            page.draw(&Polygon::new(p.clone(), rgb(ACHIEVED).filled()))?;
         }
-        let r = f / fmax * radius;
-        let mut pts = vec![(cx as f32, cy as f32)];
-        for s in 0..=8 {
-            let a = (k as f64 - 0.5 + s as f64 / 8.0) * bin;
-            // y up on the page: subtract the sine
-            pts.push(((cx + r * a.cos()) as f32, (cy - r * a.sin()) as f32));
+        for p in &wedges {
+            let mut closed = p.clone();
+            closed.push(p[0]);
+            page.draw(&PathElement::new(closed, rgb(INK)))?;
         }
-        wedges.push(pts);
-    }
-    c.fill_polygons(wedges.iter().map(|p| p.as_slice()), ACHIEVED);
-    for p in &wedges {
-        c.polyline(p, INK, 1.0, true);
-    }
-    // reference circles at round fractions, over the wedges
-    for &f in super::chart::nice_ticks(0.0, fmax, 4).iter().filter(|&&f| f > 0.0) {
-        let r = (f / fmax * radius) as f32;
-        c.stroke_circles(&[(cx as f32, cy as f32, r)], Rgb(200, 200, 200), 1.0);
-        c.text(
-            cx as f32 + r * 0.707 + 4.0,
-            cy as f32 - r * 0.707 - 16.0,
-            &format_tick(f),
-            LABEL_SCALE,
-            GREY,
-            Align::Left,
-        );
-    }
-    for (deg, dx, dy, align) in [
-        (0, 1.0, 0.0, Align::Left),
-        (90, 0.0, 1.0, Align::Centre),
-        (180, -1.0, 0.0, Align::Right),
-        (270, 0.0, -1.0, Align::Centre),
-    ] {
-        let (x, y) = (cx + (radius + 30.0) * dx, cy - (radius + 30.0) * dy);
-        let y = if dy > 0.0 {
-            y - 16.0
-        } else if dy < 0.0 {
-            y
-        } else {
-            y - 8.0
-        };
-        c.text(x as f32, y as f32, &format!("{deg} deg"), LABEL_SCALE, INK, align);
-    }
+        // reference circles at round fractions (plotters' tick values), over the wedges
+        let ticks = RangedCoordf64::from(0.0..fmax).key_points(REFERENCE_CIRCLES);
+        for f in ticks.into_iter().filter(|&f| f > 0.0 && f <= fmax) {
+            let r = f * scale;
+            page.draw(&Circle::new(centre, r.round() as i32, rgb(Rgb(200, 200, 200))))?;
+            let at = ((c.0 + r * FRAC_1_SQRT_2) as i32 + 4, (c.1 - r * FRAC_1_SQRT_2) as i32 - 4);
+            page.draw(&Text::new(format_tick(f), at, text_style_at(LABEL_SIZE, GREY, HPos::Left, VPos::Bottom)))?;
+        }
+        Ok(())
+    })?;
+    header(&mut c, title, subtitle);
     Ok(c)
 }
 
