@@ -3,30 +3,155 @@
 //! polygon of a MultiPolygon) is a part. Other geometry types are skipped; a file with no
 //! polygon at all is refused. Positions may carry a third coordinate, which is ignored.
 //!
-//! serde_json is used directly rather than the `geojson` crate: it is already a dependency,
-//! reports line and column of syntax errors, and the walk below can name the JSON path of
-//! each problem (`features[2].geometry.coordinates[0][5]`).
+//! The text is read by serde_json (which reports the line and column of a syntax error)
+//! and the objects by the `geojson` crate; its errors are put in this project's words
+//! and placed at the feature or geometry that holds them.
 
 use super::ReadError;
+use geojson::{Feature, GeoJson, Geometry};
 use grainpack_core::domain::{Outline, PolygonWithHoles};
 use grainpack_core::DVec2;
-use serde_json::Value;
+use serde_json::Value as Json;
 
 /// Parses GeoJSON text into an outline.
 pub fn parse(text: &str) -> Result<Outline, ReadError> {
-    let v: Value = serde_json::from_str(text).map_err(|e| {
+    let json: Json = serde_json::from_str(text).map_err(|e| {
         ReadError::at(format!("line {}, column {}", e.line(), e.column()), format!("invalid JSON: {e}"))
     })?;
+    let doc = match GeoJson::from_json_value(json.clone()) {
+        Ok(doc) => doc,
+        Err(e) => {
+            let (path, at) = locate(&json);
+            return Err(ReadError::at(here(&path), describe(&e, at)));
+        }
+    };
     let mut parts = Vec::new();
-    walk(&v, "", &mut parts, 0)?;
+    match &doc {
+        GeoJson::FeatureCollection(fc) => {
+            for (i, f) in fc.features.iter().enumerate() {
+                feature(f, &format!("features[{i}]"), &mut parts)?;
+            }
+        }
+        GeoJson::Feature(f) => feature(f, "", &mut parts)?,
+        GeoJson::Geometry(g) => geometry(g, "", &mut parts)?,
+    }
     if parts.is_empty() {
         return Err(ReadError::new("the GeoJSON holds no Polygon or MultiPolygon"));
     }
     Ok(Outline { parts })
 }
 
-/// Deepest nesting of collections followed (GeometryCollection inside Feature ...).
-const MAX_DEPTH: usize = 32;
+/// The path and value of the innermost feature or geometry whose conversion fails
+/// (found only once the whole document has failed, by converting its members one at a
+/// time).
+fn locate(json: &Json) -> (String, &Json) {
+    let mut path = String::new();
+    let mut v = json;
+    loop {
+        let (name, next) = match v.get("type").and_then(Json::as_str) {
+            Some("FeatureCollection") => ("features", v.get("features")),
+            Some("GeometryCollection") => ("geometries", v.get("geometries")),
+            Some("Feature") => match v.get("geometry") {
+                Some(g) if g.is_object() && Geometry::from_json_value(g.clone()).is_err() => {
+                    path = join(&path, "geometry");
+                    v = g;
+                    continue;
+                }
+                _ => return (path, v),
+            },
+            _ => return (path, v),
+        };
+        let failing = next.and_then(Json::as_array).and_then(|members| {
+            members.iter().enumerate().find(|(_, m)| {
+                let m = (*m).clone();
+                if name == "features" {
+                    Feature::from_json_value(m).is_err()
+                } else {
+                    Geometry::from_json_value(m).is_err()
+                }
+            })
+        });
+        match failing {
+            Some((i, m)) => {
+                path = format!("{}[{i}]", join(&path, name));
+                v = m;
+            }
+            None => return (path, v),
+        }
+    }
+}
+
+/// Every value of a GeoJSON object's "type".
+const TYPES: [&str; 9] = [
+    "FeatureCollection",
+    "Feature",
+    "GeometryCollection",
+    "Polygon",
+    "MultiPolygon",
+    "Point",
+    "MultiPoint",
+    "LineString",
+    "MultiLineString",
+];
+
+/// A `geojson` error at the object `at`, in this project's words (the object's own
+/// "type" is checked here: the crate reports a missing and an unknown type alike).
+fn describe(e: &geojson::Error, at: &Json) -> String {
+    use geojson::Error as E;
+    match at.get("type") {
+        None if at.is_object() => return "a GeoJSON object needs a \"type\"".into(),
+        Some(Json::String(t)) if !TYPES.contains(&t.as_str()) => return format!("`{t}` is not a GeoJSON type"),
+        Some(t) if !t.is_string() => return format!("\"type\" must be a string, found {}", kind(t)),
+        _ => {}
+    }
+    match e {
+        E::GeoJsonExpectedObject(v) => format!("expected a GeoJSON object, found {}", kind(v)),
+        E::NotAFeature(t) => format!("expected a Feature, found `{t}`"),
+        E::ExpectedProperty(name) => format!("a GeoJSON object of this type needs \"{name}\""),
+        E::ExpectedArrayValue(found) => format!("expected an array, found {found}"),
+        E::ExpectedF64Value => "a coordinate is not a number".into(),
+        E::PositionTooShort(n) => format!("a position needs [x, y], found {n} number(s)"),
+        E::FeatureInvalidGeometryValue(v) => {
+            format!("a Feature's \"geometry\" must be an object or null, found {}", kind(v))
+        }
+        E::ExpectedType { expected, actual } => format!("expected a {expected}, found {actual}"),
+        other => other.to_string(),
+    }
+}
+
+fn feature(f: &Feature, path: &str, parts: &mut Vec<PolygonWithHoles>) -> Result<(), ReadError> {
+    match &f.geometry {
+        Some(g) => geometry(g, &join(path, "geometry"), parts),
+        None => Ok(()),
+    }
+}
+
+fn geometry(g: &Geometry, path: &str, parts: &mut Vec<PolygonWithHoles>) -> Result<(), ReadError> {
+    use geojson::Value as G;
+    match &g.value {
+        G::Polygon(rings) => parts.push(polygon(rings, &join(path, "coordinates"))?),
+        G::MultiPolygon(polys) => {
+            let p = join(path, "coordinates");
+            for (i, rings) in polys.iter().enumerate() {
+                parts.push(polygon(rings, &format!("{p}[{i}]"))?);
+            }
+        }
+        G::GeometryCollection(members) => {
+            let p = join(path, "geometries");
+            for (i, m) in members.iter().enumerate() {
+                geometry(m, &format!("{p}[{i}]"), parts)?;
+            }
+        }
+        G::Point(_) | G::MultiPoint(_) | G::LineString(_) | G::MultiLineString(_) => {}
+    }
+    Ok(())
+}
+
+fn polygon(rings: &[Vec<geojson::Position>], path: &str) -> Result<PolygonWithHoles, ReadError> {
+    let mut it = rings.iter().map(|ring| ring.iter().map(|p| DVec2::new(p[0], p[1])).collect::<Vec<_>>());
+    let outer = it.next().ok_or_else(|| ReadError::at(path, "a polygon needs at least its outer ring"))?;
+    Ok(PolygonWithHoles { outer, holes: it.collect() })
+}
 
 fn here(path: &str) -> String {
     if path.is_empty() {
@@ -34,58 +159,6 @@ fn here(path: &str) -> String {
     } else {
         path.to_string()
     }
-}
-
-fn walk(v: &Value, path: &str, parts: &mut Vec<PolygonWithHoles>, depth: usize) -> Result<(), ReadError> {
-    if depth > MAX_DEPTH {
-        return Err(ReadError::at(here(path), "GeoJSON objects nested too deep"));
-    }
-    let Some(obj) = v.as_object() else {
-        return Err(ReadError::at(here(path), format!("expected a GeoJSON object, found {}", kind(v))));
-    };
-    let ty = match obj.get("type") {
-        Some(Value::String(t)) => t.as_str(),
-        Some(other) => {
-            return Err(ReadError::at(join(path, "type"), format!("expected a string, found {}", kind(other))))
-        }
-        None => return Err(ReadError::at(here(path), "a GeoJSON object needs a \"type\"")),
-    };
-    let field = |name: &str| -> Result<&Value, ReadError> {
-        obj.get(name).ok_or_else(|| ReadError::at(here(path), format!("a {ty} needs \"{name}\"")))
-    };
-    match ty {
-        "FeatureCollection" => {
-            let p = join(path, "features");
-            for (i, f) in array(field("features")?, &p)?.iter().enumerate() {
-                walk(f, &format!("{p}[{i}]"), parts, depth + 1)?;
-            }
-        }
-        "Feature" => match field("geometry")? {
-            Value::Null => {}
-            g => walk(g, &join(path, "geometry"), parts, depth + 1)?,
-        },
-        "GeometryCollection" => {
-            let p = join(path, "geometries");
-            for (i, g) in array(field("geometries")?, &p)?.iter().enumerate() {
-                walk(g, &format!("{p}[{i}]"), parts, depth + 1)?;
-            }
-        }
-        "Polygon" => {
-            let p = join(path, "coordinates");
-            parts.push(polygon(field("coordinates")?, &p)?);
-        }
-        "MultiPolygon" => {
-            let p = join(path, "coordinates");
-            for (i, poly) in array(field("coordinates")?, &p)?.iter().enumerate() {
-                parts.push(polygon(poly, &format!("{p}[{i}]"))?);
-            }
-        }
-        "Point" | "MultiPoint" | "LineString" | "MultiLineString" => {}
-        other => {
-            return Err(ReadError::at(join(path, "type"), format!("`{other}` is not a GeoJSON type")));
-        }
-    }
-    Ok(())
 }
 
 fn join(path: &str, name: &str) -> String {
@@ -96,49 +169,15 @@ fn join(path: &str, name: &str) -> String {
     }
 }
 
-fn kind(v: &Value) -> &'static str {
+fn kind(v: &Json) -> &'static str {
     match v {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "an array",
-        Value::Object(_) => "an object",
+        Json::Null => "null",
+        Json::Bool(_) => "a boolean",
+        Json::Number(_) => "a number",
+        Json::String(_) => "a string",
+        Json::Array(_) => "an array",
+        Json::Object(_) => "an object",
     }
-}
-
-fn array<'a>(v: &'a Value, path: &str) -> Result<&'a Vec<Value>, ReadError> {
-    v.as_array().ok_or_else(|| ReadError::at(path, format!("expected an array, found {}", kind(v))))
-}
-
-fn polygon(v: &Value, path: &str) -> Result<PolygonWithHoles, ReadError> {
-    let rings = array(v, path)?;
-    if rings.is_empty() {
-        return Err(ReadError::at(path, "a polygon needs at least its outer ring"));
-    }
-    let mut out = Vec::with_capacity(rings.len());
-    for (i, r) in rings.iter().enumerate() {
-        let rp = format!("{path}[{i}]");
-        let pts = array(r, &rp)?;
-        let mut ring = Vec::with_capacity(pts.len());
-        for (j, p) in pts.iter().enumerate() {
-            let pp = format!("{rp}[{j}]");
-            let xy = array(p, &pp)?;
-            if xy.len() < 2 {
-                return Err(ReadError::at(pp, format!("a position needs [x, y], found {} number(s)", xy.len())));
-            }
-            let num = |k: usize| {
-                xy[k]
-                    .as_f64()
-                    .ok_or_else(|| ReadError::at(&pp, format!("coordinate {k} is {}, not a number", kind(&xy[k]))))
-            };
-            ring.push(DVec2::new(num(0)?, num(1)?));
-        }
-        out.push(ring);
-    }
-    let mut it = out.into_iter();
-    let outer = it.next().unwrap_or_default();
-    Ok(PolygonWithHoles { outer, holes: it.collect() })
 }
 
 #[cfg(test)]
@@ -167,16 +206,34 @@ mod tests {
         let e = parse("{\"type\": \"Polygon\",\n \"coordinates\": [[[0,0],[1,0],[1").unwrap_err();
         assert!(e.location.as_deref().unwrap().starts_with("line 2"), "{e}");
         let e = parse(r#"{"type": "Polygon", "coordinates": [[[0,0],[1,"a"],[1,1]]]}"#).unwrap_err();
-        assert_eq!(e.location.as_deref(), Some("coordinates[0][1]"));
+        assert_eq!(e.location.as_deref(), Some("the top-level object"));
+        assert!(e.message.contains("not a number"), "{e}");
         let e = parse(r#"{"type": "Feature", "geometry": {"type": "Polygon", "coordinates": [[[0,0],[1],[1,1]]]}}"#)
             .unwrap_err();
-        assert_eq!(e.location.as_deref(), Some("geometry.coordinates[0][1]"));
+        assert_eq!(e.location.as_deref(), Some("geometry"));
+        assert!(e.message.contains("a position needs [x, y], found 1"), "{e}");
+        let e = parse(
+            r#"{"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": null},
+            {"type": "Feature", "geometry": {"type": "GeometryCollection", "geometries": [
+              {"type": "Point", "coordinates": [0, 0]}, {"type": "Polygon"}]}}]}"#,
+        )
+        .unwrap_err();
+        assert_eq!(e.location.as_deref(), Some("features[1].geometry.geometries[1]"));
+        assert!(e.message.contains("needs \"coordinates\""), "{e}");
         let e = parse(r#"{"type": "LineString", "coordinates": [[0,0],[1,1]]}"#).unwrap_err();
         assert!(e.message.contains("no Polygon"), "{e}");
         let e = parse(r#"{"type": "Polygon", "coordinates": []}"#).unwrap_err();
         assert!(e.message.contains("outer ring"), "{e}");
+        assert_eq!(e.location.as_deref(), Some("coordinates"));
+        let e = parse(r#"{"type": "MultiPolygon", "coordinates": [[[[0,0],[1,0],[1,1]]], []]}"#).unwrap_err();
+        assert_eq!(e.location.as_deref(), Some("coordinates[1]"));
         let e = parse(r#"{"type": "Polyg", "coordinates": []}"#).unwrap_err();
         assert!(e.message.contains("not a GeoJSON type"), "{e}");
-        assert!(parse("[1, 2]").is_err());
+        let e = parse(r#"{"coordinates": []}"#).unwrap_err();
+        assert!(e.message.contains("needs a \"type\""), "{e}");
+        assert!(parse("[1, 2]").unwrap_err().message.contains("expected a GeoJSON object, found an array"));
+        // nesting as deep as JSON allows is an error, not a stack overflow
+        let deep = "{\"type\": \"GeometryCollection\", \"geometries\": [".repeat(200) + &"]}".repeat(200);
+        assert!(parse(&deep).is_err());
     }
 }
