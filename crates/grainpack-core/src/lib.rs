@@ -5,6 +5,7 @@
 //! * [`domain`]: containers as exact signed-distance functions;
 //! * [`grid`]: the spatial hash grid used for neighbour search and collision tests;
 //! * [`mesh`]: the polygonal contact mesh built during generation;
+//! * [`polygon_contains`]: the point-in-polygon (crossing-number) test;
 //! * [`pack2d`]: 2D packers (advancing front: AF16, AFMesh and its improvements);
 //! * [`metrics`]: density, coordination, fabric, contact angles, overlaps;
 //! * [`domain3`]: 3D containers (primitives, triangle meshes with a discrete signed
@@ -23,6 +24,7 @@ pub mod grid;
 pub mod mesh;
 pub mod metrics;
 pub mod pack2d;
+pub mod polygon_contains;
 pub mod progress;
 pub mod psd;
 pub mod tolerance;

@@ -17,6 +17,7 @@ use crate::error::CoreError;
 use crate::geometry::{halo_intersection, DVec2};
 use crate::grid::HashGrid2;
 use crate::mesh::{ContactMesh, InsertPreview, OUTER};
+use crate::polygon_contains::polygon_contains;
 
 use crate::progress::Progress;
 use crate::psd::Psd;
@@ -306,7 +307,7 @@ impl<'a> AfState<'a> {
         self.domain_holes
             .iter()
             .take_while(|h| h.1 < face.area)
-            .any(|&(h, _)| h.cmpge(lo).all() && h.cmple(hi).all() && point_in_polygon(h, &poly))
+            .any(|&(h, _)| h.cmpge(lo).all() && h.cmple(hi).all() && polygon_contains(&poly, h))
     }
 
     /// The polygons that enclose a hole of the domain, sorted.
@@ -683,17 +684,4 @@ pub fn pack_advancing_front(
         interrupted = progress.cancelled();
     }
     Ok(st.finish(interrupted))
-}
-
-/// Even-odd point-in-polygon test (the polygon as a closed vertex loop).
-fn point_in_polygon(p: DVec2, poly: &[DVec2]) -> bool {
-    let n = poly.len();
-    let mut inside = false;
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[(i + 1) % n]);
-        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
-            inside = !inside;
-        }
-    }
-    inside
 }

@@ -17,6 +17,7 @@ use super::advancing_front::AfState;
 use super::apollonius::tangent_circles;
 use super::neighborhood::{Fit, Neighborhood};
 use crate::geometry::{halo_intersection, DVec2};
+use crate::polygon_contains::polygon_contains;
 use smallvec::SmallVec;
 use std::collections::BTreeMap;
 
@@ -130,25 +131,6 @@ impl HoleSet {
     }
 }
 
-/// Whether `p` lies inside the closed walk `poly` (crossing number; a walk that repeats a
-/// vertex where it pinches counts each pass).
-pub(crate) fn point_in_polygon(p: DVec2, poly: &[DVec2]) -> bool {
-    let n = poly.len();
-    let mut inside = false;
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[j]);
-        if (a.y > p.y) != (b.y > p.y) {
-            let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
-            if p.x < x {
-                inside = !inside;
-            }
-        }
-        j = i;
-    }
-    inside
-}
-
 impl AfState<'_> {
     /// Register the holes of the polygons `created` and forget those of `destroyed`.
     pub(crate) fn update_holes(&mut self, created: &[u32], destroyed: &[u32]) {
@@ -210,7 +192,7 @@ impl AfState<'_> {
         let mut consider = |t: [u32; 3]| {
             let c = t.map(|v| (centers[v as usize], radii[v as usize]));
             for (x, r) in tangent_circles(c) {
-                if r >= min_r && point_in_polygon(x, &poly) {
+                if r >= min_r && polygon_contains(&poly, x) {
                     cands.push((r, x, t));
                 }
             }
@@ -516,25 +498,5 @@ mod tests {
         assert_eq!(radii, vec![0.07, 0.1, 0.3, 0.42]);
         s.clear();
         assert!(s.is_empty() && s.largest().is_none());
-    }
-
-    #[test]
-    fn point_in_polygon_square_and_pinched_walk() {
-        let sq = [DVec2::ZERO, DVec2::new(2.0, 0.0), DVec2::new(2.0, 2.0), DVec2::new(0.0, 2.0)];
-        assert!(point_in_polygon(DVec2::new(1.0, 1.0), &sq));
-        assert!(!point_in_polygon(DVec2::new(3.0, 1.0), &sq));
-        assert!(!point_in_polygon(DVec2::new(-0.1, 1.0), &sq));
-        // a walk with a dangling spike (vertex repeated): the spike does not change insideness
-        let spiked = [
-            DVec2::ZERO,
-            DVec2::new(2.0, 0.0),
-            DVec2::new(1.0, 1.0),
-            DVec2::new(1.5, 1.5),
-            DVec2::new(1.0, 1.0),
-            DVec2::new(2.0, 2.0),
-            DVec2::new(0.0, 2.0),
-        ];
-        assert!(point_in_polygon(DVec2::new(0.5, 1.0), &spiked));
-        assert!(!point_in_polygon(DVec2::new(3.0, 1.0), &spiked));
     }
 }

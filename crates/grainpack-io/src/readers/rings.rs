@@ -3,6 +3,7 @@
 
 use grainpack_core::domain::outline::ring_signed_area;
 use grainpack_core::domain::{Outline, PolygonWithHoles};
+use grainpack_core::polygon_contains::polygon_contains;
 use grainpack_core::DVec2;
 
 /// Inline `rings = [[[x, y], ...], ...]`: the first ring is the outer one, the rest holes.
@@ -32,7 +33,7 @@ pub fn group_by_containment(rings: Vec<Vec<DVec2>>) -> Outline {
                 continue;
             }
             let (lo, hi) = boxes[j];
-            if q.x < lo.x || q.x > hi.x || q.y < lo.y || q.y > hi.y || !point_in_ring(&rings[j], q) {
+            if q.x < lo.x || q.x > hi.x || q.y < lo.y || q.y > hi.y || !polygon_contains(&rings[j], q) {
                 continue;
             }
             if parent[i].is_none_or(|p| areas[j] < areas[p]) {
@@ -68,22 +69,6 @@ pub fn group_by_containment(rings: Vec<Vec<DVec2>>) -> Outline {
         }
     }
     Outline { parts }
-}
-
-/// Even-odd point-in-ring test (points on the boundary count either way).
-pub fn point_in_ring(ring: &[DVec2], q: DVec2) -> bool {
-    let mut inside = false;
-    let n = ring.len();
-    for i in 0..n {
-        let (a, b) = (ring[i], ring[(i + 1) % n]);
-        if (a.y > q.y) != (b.y > q.y) {
-            let x = a.x + (q.y - a.y) / (b.y - a.y) * (b.x - a.x);
-            if q.x < x {
-                inside = !inside;
-            }
-        }
-    }
-    inside
 }
 
 #[cfg(test)]

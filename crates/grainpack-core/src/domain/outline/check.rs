@@ -14,6 +14,7 @@
 
 use super::{Outline, OutlineError};
 use crate::geometry::DVec2;
+use crate::polygon_contains::crosses_ray;
 
 /// Grid cells per segment, about: more cells mean fewer pairs per cell but more entries.
 const CELLS_PER_SEGMENT: f64 = 1.0;
@@ -286,11 +287,8 @@ impl<'a> RingIndex<'a> {
             if orient(a, c, q) == 0.0 && on_segment(a, c, q) {
                 return Side::Boundary;
             }
-            if (a.y > q.y) != (c.y > q.y) {
-                let x = a.x + (q.y - a.y) / (c.y - a.y) * (c.x - a.x);
-                if q.x < x {
-                    inside = !inside;
-                }
+            if crosses_ray(a, c, q) {
+                inside = !inside;
             }
         }
         if inside {
