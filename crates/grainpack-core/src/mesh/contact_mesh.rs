@@ -427,7 +427,24 @@ impl ContactMesh {
             }
             return (host, created);
         }
-        // Outer region: trace the k sector cycles in lockstep; the one closing with
+        self.split_outer(w, &spokes, pts, radii, &mut created);
+        (host, created)
+    }
+
+    /// Vertex `w`, joined by `spokes` (sorted counter-clockwise) to vertices of the outer
+    /// region, splits it: the bounded cycles it closes become faces (pushed to
+    /// `created`), the rest stays outer.
+    fn split_outer(
+        &mut self,
+        w: u32,
+        spokes: &[HalfEdge],
+        pts: &[DVec2],
+        radii: &[f64],
+        created: &mut SmallVec<[u32; 4]>,
+    ) {
+        let k = spokes.len();
+        let pw = pts[w as usize];
+        // trace the k sector cycles in lockstep; the one closing with
         // negative area (or the last one left) stays the outer region.
         struct Tracer {
             verts: Vec<u32>,
@@ -480,7 +497,6 @@ impl ContactMesh {
             self.label_cycle(id);
             created.push(id);
         }
-        (host, created)
     }
 
     pub(super) fn label_cycle(&mut self, id: u32) {

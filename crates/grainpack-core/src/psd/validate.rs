@@ -112,113 +112,126 @@ pub(crate) fn validate(spec: &PsdSpec, dimension: u8) -> Result<(), CoreError> {
             range(*min, *max)?;
             truncation(*mean, *std, *min, *max, false)?;
         }
-        RadiusDistribution::Discrete { values, weights: w } => {
-            if values.is_empty() {
-                return Err(CoreError::param("radii.values", "is empty; give at least one radius"));
-            }
-            for (i, &v) in values.iter().enumerate() {
-                radius("radii.values", &format!("values[{i}]"), v)?;
-            }
-            for i in 0..values.len() {
-                for j in 0..i {
-                    if values[i] == values[j] {
-                        return Err(CoreError::param(
-                            "radii.values",
-                            format!("values[{j}] and values[{i}] are both {}; values must be distinct", values[i]),
-                        ));
-                    }
-                }
-            }
-            weights(w, values.len(), "one weight per entry of values")?;
-        }
-        RadiusDistribution::Histogram { edges, weights: w } => {
-            if edges.len() < 2 {
+        RadiusDistribution::Discrete { values, weights: w } => discrete(values, w)?,
+        RadiusDistribution::Histogram { edges, weights: w } => histogram(edges, w)?,
+        RadiusDistribution::Sieve { diameters, passing } => sieve(diameters, passing)?,
+    }
+    Ok(())
+}
+
+/// Discrete radii: positive, distinct, with one weight each.
+fn discrete(values: &[f64], w: &[f64]) -> Result<(), CoreError> {
+    if values.is_empty() {
+        return Err(CoreError::param("radii.values", "is empty; give at least one radius"));
+    }
+    for (i, &v) in values.iter().enumerate() {
+        radius("radii.values", &format!("values[{i}]"), v)?;
+    }
+    for i in 0..values.len() {
+        for j in 0..i {
+            if values[i] == values[j] {
                 return Err(CoreError::param(
-                    "radii.edges",
-                    format!("has {} entries; a histogram needs at least 2 edges", edges.len()),
-                ));
-            }
-            for (i, &e) in edges.iter().enumerate() {
-                radius("radii.edges", &format!("edges[{i}]"), e)?;
-            }
-            for i in 1..edges.len() {
-                if edges[i] <= edges[i - 1] {
-                    return Err(CoreError::param(
-                        "radii.edges",
-                        format!(
-                            "edges[{i}] = {} does not exceed edges[{}] = {}; edges must be strictly increasing",
-                            edges[i],
-                            i - 1,
-                            edges[i - 1]
-                        ),
-                    ));
-                }
-            }
-            weights(w, edges.len() - 1, "one weight per bin (edges minus one)")?;
-        }
-        RadiusDistribution::Sieve { diameters, passing } => {
-            let n = diameters.len();
-            if n < 2 {
-                return Err(CoreError::param(
-                    "radii.diameters",
-                    format!("has {n} entries; a gradation curve needs at least 2 sieves"),
-                ));
-            }
-            for (i, &d) in diameters.iter().enumerate() {
-                radius("radii.diameters", &format!("diameters[{i}]"), d)?;
-            }
-            let ascending = diameters[1] > diameters[0];
-            for i in 1..n {
-                let ok = if ascending { diameters[i] > diameters[i - 1] } else { diameters[i] < diameters[i - 1] };
-                if !ok {
-                    return Err(CoreError::param(
-                        "radii.diameters",
-                        format!(
-                            "diameters[{i}] = {} after diameters[{}] = {}; diameters must be strictly increasing or strictly decreasing",
-                            diameters[i],
-                            i - 1,
-                            diameters[i - 1]
-                        ),
-                    ));
-                }
-            }
-            if passing.len() != n {
-                return Err(CoreError::param(
-                    "radii.passing",
-                    format!("has {} entries; one per sieve in diameters ({n}) is needed", passing.len()),
-                ));
-            }
-            for (i, &p) in passing.iter().enumerate() {
-                if !(p.is_finite() && (0.0..=100.0).contains(&p)) {
-                    return Err(CoreError::param(
-                        "radii.passing",
-                        format!("passing[{i}] = {p} must be a percentage in [0, 100]"),
-                    ));
-                }
-            }
-            // non-decreasing with diameter
-            for i in 1..n {
-                let (prev, cur) = (i - 1, i);
-                let (finer, coarser) = if ascending { (prev, cur) } else { (cur, prev) };
-                if passing[coarser] < passing[finer] {
-                    return Err(CoreError::param(
-                        "radii.passing",
-                        format!(
-                            "passing[{coarser}] = {} (diameter {}) is below passing[{finer}] = {} (diameter {}); \
-                             the percentage passing must not decrease as the sieve opening grows",
-                            passing[coarser], diameters[coarser], passing[finer], diameters[finer]
-                        ),
-                    ));
-                }
-            }
-            let (first, last) = if ascending { (passing[0], passing[n - 1]) } else { (passing[n - 1], passing[0]) };
-            if last <= first {
-                return Err(CoreError::param(
-                    "radii.passing",
-                    format!("all entries equal {first}; the curve must rise between the finest and the coarsest sieve"),
+                    "radii.values",
+                    format!("values[{j}] and values[{i}] are both {}; values must be distinct", values[i]),
                 ));
             }
         }
+    }
+    weights(w, values.len(), "one weight per entry of values")?;
+    Ok(())
+}
+
+/// Histogram edges: positive, strictly increasing, with one weight per bin.
+fn histogram(edges: &[f64], w: &[f64]) -> Result<(), CoreError> {
+    if edges.len() < 2 {
+        return Err(CoreError::param(
+            "radii.edges",
+            format!("has {} entries; a histogram needs at least 2 edges", edges.len()),
+        ));
+    }
+    for (i, &e) in edges.iter().enumerate() {
+        radius("radii.edges", &format!("edges[{i}]"), e)?;
+    }
+    for i in 1..edges.len() {
+        if edges[i] <= edges[i - 1] {
+            return Err(CoreError::param(
+                "radii.edges",
+                format!(
+                    "edges[{i}] = {} does not exceed edges[{}] = {}; edges must be strictly increasing",
+                    edges[i],
+                    i - 1,
+                    edges[i - 1]
+                ),
+            ));
+        }
+    }
+    weights(w, edges.len() - 1, "one weight per bin (edges minus one)")?;
+    Ok(())
+}
+
+/// A sieve curve: diameters strictly monotonic, one percentage passing per sieve in
+/// `[0, 100]`, not decreasing as the opening grows, and rising overall.
+fn sieve(diameters: &[f64], passing: &[f64]) -> Result<(), CoreError> {
+    let n = diameters.len();
+    if n < 2 {
+        return Err(CoreError::param(
+            "radii.diameters",
+            format!("has {n} entries; a gradation curve needs at least 2 sieves"),
+        ));
+    }
+    for (i, &d) in diameters.iter().enumerate() {
+        radius("radii.diameters", &format!("diameters[{i}]"), d)?;
+    }
+    let ascending = diameters[1] > diameters[0];
+    for i in 1..n {
+        let ok = if ascending { diameters[i] > diameters[i - 1] } else { diameters[i] < diameters[i - 1] };
+        if !ok {
+            return Err(CoreError::param(
+                "radii.diameters",
+                format!(
+                    "diameters[{i}] = {} after diameters[{}] = {}; diameters must be strictly increasing or strictly decreasing",
+                    diameters[i],
+                    i - 1,
+                    diameters[i - 1]
+                ),
+            ));
+        }
+    }
+    if passing.len() != n {
+        return Err(CoreError::param(
+            "radii.passing",
+            format!("has {} entries; one per sieve in diameters ({n}) is needed", passing.len()),
+        ));
+    }
+    for (i, &p) in passing.iter().enumerate() {
+        if !(p.is_finite() && (0.0..=100.0).contains(&p)) {
+            return Err(CoreError::param(
+                "radii.passing",
+                format!("passing[{i}] = {p} must be a percentage in [0, 100]"),
+            ));
+        }
+    }
+    // non-decreasing with diameter
+    for i in 1..n {
+        let (prev, cur) = (i - 1, i);
+        let (finer, coarser) = if ascending { (prev, cur) } else { (cur, prev) };
+        if passing[coarser] < passing[finer] {
+            return Err(CoreError::param(
+                "radii.passing",
+                format!(
+                    "passing[{coarser}] = {} (diameter {}) is below passing[{finer}] = {} (diameter {}); \
+                     the percentage passing must not decrease as the sieve opening grows",
+                    passing[coarser], diameters[coarser], passing[finer], diameters[finer]
+                ),
+            ));
+        }
+    }
+    let (first, last) = if ascending { (passing[0], passing[n - 1]) } else { (passing[n - 1], passing[0]) };
+    if last <= first {
+        return Err(CoreError::param(
+            "radii.passing",
+            format!("all entries equal {first}; the curve must rise between the finest and the coarsest sieve"),
+        ));
     }
     Ok(())
 }
