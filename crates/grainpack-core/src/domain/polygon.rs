@@ -62,7 +62,7 @@ impl PolygonDomain {
         let segs = Segments::from_rings(outline.parts.iter().flat_map(|p| p.rings()));
         let bbox = segs.bounding_box().ok_or_else(|| CoreError::Domain("the outline has no segment".into()))?;
         let area = outline.area();
-        if !(area > 0.0) {
+        if area.is_nan() || area <= 0.0 {
             return Err(CoreError::Domain(format!("the outline has no area ({area})")));
         }
         let (m, a) =
@@ -152,7 +152,7 @@ impl PolygonDomain {
 /// gives one).
 fn point_inside_ring(ring: &[DVec2]) -> Option<DVec2> {
     let (lo, hi) = ring.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p.y), h.max(p.y)));
-    if !(hi > lo) || ring_signed_area(ring) == 0.0 {
+    if hi.is_nan() || lo.is_nan() || hi <= lo || ring_signed_area(ring) == 0.0 {
         return None;
     }
     for k in 1..16 {

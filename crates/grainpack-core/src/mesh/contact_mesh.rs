@@ -715,7 +715,7 @@ mod tests {
         let (host, created) = m.insert_vertex(6, &[0, 1, 2, 3, 4, 5], &pts, &radii);
         assert_eq!(host, hex);
         assert_eq!(created.len(), 6);
-        assert!(m.face(hex).map_or(true, |f| f.sides() == 3));
+        assert!(m.face(hex).is_none_or(|f| f.sides() == 3));
         m.check(&pts).unwrap();
         assert_eq!(m.polygon_sides().get(&3), Some(&6));
         assert!(!m.is_boundary_vertex(6));
