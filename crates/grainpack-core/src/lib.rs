@@ -8,6 +8,7 @@
 //! * [`psd`]: particle size distributions (specification, inverse-CDF sampling, fidelity);
 //! * [`domain`]: containers as exact signed-distance functions;
 //! * [`mesh`]: the polygonal contact mesh built during generation;
+//! * [`polygon_contains`]: the point-in-polygon (crossing-number) test;
 //! * [`pack2d`]: 2D packers (advancing front: AF16, AFMesh and its improvements);
 //! * [`metrics`]: density, coordination, fabric, contact angles, overlaps;
 //! * [`domain3`]: 3D containers (primitives, triangle meshes with a discrete signed
@@ -31,6 +32,7 @@ pub mod mesh;
 pub mod metrics;
 pub mod pack2d;
 pub mod pack3d;
+pub mod polygon_contains;
 pub mod progress;
 pub mod psd;
 pub mod spatial;

@@ -427,7 +427,24 @@ impl ContactMesh {
             }
             return (host, created);
         }
-        // Outer region: trace the k sector cycles in lockstep; the one closing with
+        self.split_outer(w, &spokes, pts, radii, &mut created);
+        (host, created)
+    }
+
+    /// Vertex `w`, joined by `spokes` (sorted counter-clockwise) to vertices of the outer
+    /// region, splits it: the bounded cycles it closes become faces (pushed to
+    /// `created`), the rest stays outer.
+    fn split_outer(
+        &mut self,
+        w: u32,
+        spokes: &[HalfEdge],
+        pts: &[DVec2],
+        radii: &[f64],
+        created: &mut SmallVec<[u32; 4]>,
+    ) {
+        let k = spokes.len();
+        let pw = pts[w as usize];
+        // trace the k sector cycles in lockstep; the one closing with
         // negative area (or the last one left) stays the outer region.
         struct Tracer {
             verts: Vec<u32>,
@@ -480,7 +497,6 @@ impl ContactMesh {
             self.label_cycle(id);
             created.push(id);
         }
-        (host, created)
     }
 
     pub(super) fn label_cycle(&mut self, id: u32) {
@@ -699,7 +715,7 @@ mod tests {
         let (host, created) = m.insert_vertex(6, &[0, 1, 2, 3, 4, 5], &pts, &radii);
         assert_eq!(host, hex);
         assert_eq!(created.len(), 6);
-        assert!(m.face(hex).map_or(true, |f| f.sides() == 3));
+        assert!(m.face(hex).is_none_or(|f| f.sides() == 3));
         m.check(&pts).unwrap();
         assert_eq!(m.polygon_sides().get(&3), Some(&6));
         assert!(!m.is_boundary_vertex(6));
