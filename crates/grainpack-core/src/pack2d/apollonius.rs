@@ -162,7 +162,8 @@ fn polish(mut x: DVec2, mut r: f64, pts: &[DVec2; 3], rad: &[f64; 3]) -> Option<
         let Some(step) = solve3(jac, f) else { break };
         let (nx, nr) = (x - DVec2::new(step[0], step[1]), r - step[2]);
         let nres = residual(nx, nr, pts, rad);
-        if !(nres < res) {
+        // stop unless the residual fell (a NaN stops too)
+        if nres.is_nan() || res.is_nan() || nres >= res {
             break;
         }
         x = nx;
@@ -179,7 +180,7 @@ fn solve3(m: [[f64; 3]; 3], f: [f64; 3]) -> Option<[f64; 3]> {
             + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
     };
     let d = det3(m);
-    if !(d.abs() > 1e-300) {
+    if d.is_nan() || d.abs() <= 1e-300 {
         return None;
     }
     let mut s = [0.0; 3];

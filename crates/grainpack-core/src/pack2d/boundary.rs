@@ -135,7 +135,7 @@ impl AfState<'_> {
     /// two particles and the wall, largest first, down to radius `r_lo`, until nothing fits.
     /// Returns the number of disks added.
     pub(crate) fn boundary_strategy(&mut self, r_lo: f64) -> usize {
-        if !(r_lo > 0.0) || r_lo > self.r_max {
+        if r_lo.is_nan() || r_lo <= 0.0 || r_lo > self.r_max {
             return 0;
         }
         let mut total = 0;

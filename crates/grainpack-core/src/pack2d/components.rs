@@ -24,6 +24,7 @@ pub const MIN_COMPONENT_PARTICLES: usize = 3;
 
 /// The outcome of one component.
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)] // one value per component, moved once: boxing buys nothing
 pub enum ComponentResult {
     /// Packed.
     Packed(Packing2),

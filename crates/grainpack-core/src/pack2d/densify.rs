@@ -13,7 +13,7 @@ impl AfState<'_> {
     /// splitting holes as disks go in, until the largest hole is below `r_lo`.
     /// Returns the number of disks added.
     pub(crate) fn densify_holes(&mut self, r_lo: f64, r_hi: f64) -> usize {
-        if !(r_lo > 0.0) || r_hi < r_lo {
+        if r_lo.is_nan() || r_lo <= 0.0 || r_hi < r_lo {
             return 0;
         }
         self.track_holes = true;

@@ -30,6 +30,7 @@ impl Neighborhood {
     /// (a disk tangent to a front of radius `r_c` with radius `r` can only touch or hit
     /// particles with `|c_q - c| < r_c + 2 r + r_q`: pass `reach = r_c + 2 r + eps`).
     /// `r_max` bounds the radii, for the grid box.
+    #[allow(clippy::too_many_arguments)] // the packer's borrowed state, on the hot path
     pub fn gather(
         &mut self,
         grid: &HashGrid2,
@@ -78,6 +79,7 @@ impl Neighborhood {
     /// overlap beyond `eps` collides; gaps below `min(contact_rel * (r + r_q), cap)` are
     /// appended to `contacts` (as particle ids).
     #[inline]
+    #[allow(clippy::too_many_arguments)] // the packer's borrowed state, on the hot path
     pub fn fit(
         &self,
         p: DVec2,

@@ -56,7 +56,8 @@ fn argmin_by_key(
         }
         let k = key(a);
         match &best {
-            Some((_, bk)) if !(k < *bk) => {}
+            // keep the first of equals (and of incomparable keys)
+            Some((_, bk)) if k.partial_cmp(bk) != Some(std::cmp::Ordering::Less) => {}
             _ => best = Some((i, k)),
         }
     }
