@@ -93,6 +93,7 @@ fn complete(sdf: SdfMetrics) -> Metrics {
         advancing_front: Some(af),
         distance_field: Some(DistanceFieldMetrics::default()),
         xprotosphere: Some(XpsStats::default()),
+        front3d: Some(grainpack_core::pack3d::Af3dStats::default()),
         mesh: Some(MeshReport::default()),
         sdf: Some(sdf),
         time_s: Times {

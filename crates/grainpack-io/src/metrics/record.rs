@@ -4,6 +4,7 @@ use super::methods::{AdvancingFrontMetrics, DistanceFieldMetrics, SdfMetrics};
 use grainpack_core::domain3::MeshReport;
 use grainpack_core::metrics::OverlapStats;
 use grainpack_core::psd::PsdFidelity;
+use grainpack_core::pack3d::Af3dStats;
 use grainpack_core::xps::XpsStats;
 use serde::Serialize;
 
@@ -70,6 +71,9 @@ pub struct Metrics {
     /// XProtoSphere's counters.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub xprotosphere: Option<XpsStats>,
+    /// The 3D advancing front's counters.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub front3d: Option<Af3dStats>,
     /// XProtoSphere in a mesh: what the checks found and repaired.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mesh: Option<MeshReport>,

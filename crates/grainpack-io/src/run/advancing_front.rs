@@ -278,7 +278,7 @@ fn measure_af(
     m.algorithm = Some("advancing-front".into());
     m.variant = match &scenario.method {
         MethodSpec::AdvancingFront(p) => Some(p.variant.name().to_string()),
-        MethodSpec::XProtoSphere(_) => None,
+        MethodSpec::XProtoSphere(_) | MethodSpec::AdvancingFront3(_) => None,
     };
     m.partial = a.partial;
     m.advancing_front = Some(a.section);

@@ -25,6 +25,7 @@
 //! ```
 
 pub mod advancing_front;
+pub mod advancing_front3d;
 pub mod domains;
 mod outputs;
 pub mod xprotosphere;
@@ -180,6 +181,7 @@ pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunO
     match &scenario.method {
         MethodSpec::AdvancingFront(params) => advancing_front::run_advancing_front(scenario, params, &psd, progress),
         MethodSpec::XProtoSphere(spec) => xprotosphere::run_xprotosphere(scenario, spec, &psd, progress),
+        MethodSpec::AdvancingFront3(spec) => advancing_front3d::run_advancing_front3d(scenario, spec, &psd, progress),
     }
 }
 

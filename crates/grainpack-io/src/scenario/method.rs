@@ -1,6 +1,7 @@
 //! The `[method]` table: which packer and its parameters.
 
 use super::error::Problems;
+use super::method_af3d::{parse_af3d, Af3dSpec, AF3D_KEYS};
 use super::reader::{describe, unknown_name, Section};
 use grainpack_core::dem::params::STALL_STEPS_MAX;
 use grainpack_core::dem::{DemParams, Integrator, CHECK_EVERY};
@@ -18,13 +19,15 @@ pub enum MethodSpec {
     AdvancingFront(AfParams),
     /// XProtoSphere (2D or 3D).
     XProtoSphere(XpsSpec),
+    /// The advancing front in 3D (spheres).
+    AdvancingFront3(Af3dSpec),
 }
 
 impl MethodSpec {
     /// The `algorithm` name in a scenario.
     pub fn algorithm(&self) -> &'static str {
         match self {
-            MethodSpec::AdvancingFront(_) => "advancing-front",
+            MethodSpec::AdvancingFront(_) | MethodSpec::AdvancingFront3(_) => "advancing-front",
             MethodSpec::XProtoSphere(_) => "xprotosphere",
         }
     }
@@ -34,6 +37,7 @@ impl MethodSpec {
         match self {
             MethodSpec::AdvancingFront(af) => af.contact_tolerance,
             MethodSpec::XProtoSphere(x) => x.contact_tolerance,
+            MethodSpec::AdvancingFront3(a) => a.contact_tolerance,
         }
     }
 }
@@ -109,17 +113,19 @@ pub(crate) fn parse(mut s: Section<'_>, cx: &MethodContext<'_>, p: &mut Problems
         None => Some("xprotosphere"),
     };
     let method = match algorithm {
-        Some("advancing-front") => {
-            if cx.dimension != 2 {
-                p.push(
-                    s.key("algorithm"),
-                    format!(
-                        "advancing-front packs disks (2D) only for now, but dimension = {}; \
-                         use algorithm = \"xprotosphere\" for spheres",
-                        cx.dimension
-                    ),
-                );
+        Some("advancing-front") if cx.dimension == 3 => {
+            for k in XPS_KEYS {
+                s.hint(k, format!("`{k}` belongs to algorithm = \"xprotosphere\", not advancing-front"));
             }
+            for k in AF_KEYS.into_iter().filter(|k| !AF3D_KEYS.contains(k)) {
+                s.hint(k, format!("`{k}` is a key of the 2D advancing front; the 3D front takes {}", AF3D_KEYS.join(", ")));
+            }
+            parse_af3d(&mut s, cx, p).map(MethodSpec::AdvancingFront3)
+        }
+        Some("advancing-front") => {
+            s.hint("compact", "`compact` is a key of the 3D advancing front (dimension = 3)");
+            s.hint("reseed", "`reseed` is a key of the 3D advancing front (dimension = 3)");
+            s.hint("seed_at_wall", "`seed_at_wall` is a key of the 3D advancing front (dimension = 3)");
             for k in XPS_KEYS {
                 s.hint(k, format!("`{k}` belongs to algorithm = \"xprotosphere\", not advancing-front"));
             }
@@ -134,7 +140,7 @@ pub(crate) fn parse(mut s: Section<'_>, cx: &MethodContext<'_>, p: &mut Problems
         Some(other) => {
             p.push(s.key("algorithm"), unknown_name("algorithm", other, &ALGORITHMS));
             // the other keys cannot be judged without the algorithm; only report strangers
-            for k in AF_KEYS.iter().chain(&XPS_KEYS).chain(&["contact_tolerance"]) {
+            for k in AF_KEYS.iter().chain(&XPS_KEYS).chain(&AF3D_KEYS).chain(&["contact_tolerance"]) {
                 s.allow(k);
             }
             None
@@ -295,7 +301,7 @@ fn positive(s: &mut Section<'_>, p: &mut Problems, key: &'static str) -> Option<
 }
 
 /// A number in `(0, 1]` (or `[0, 1]` with `zero_ok`).
-fn fraction(s: &mut Section<'_>, p: &mut Problems, key: &'static str, zero_ok: bool) -> Option<f64> {
+pub(super) fn fraction(s: &mut Section<'_>, p: &mut Problems, key: &'static str, zero_ok: bool) -> Option<f64> {
     let x = s.f64(p, key)?;
     let ok = if zero_ok { (0.0..=1.0).contains(&x) } else { x > 0.0 && x <= 1.0 };
     if !ok {

@@ -32,6 +32,7 @@
 mod domain;
 mod error;
 mod method;
+mod method_af3d;
 mod output;
 pub mod overrides;
 mod radii;
@@ -40,6 +41,7 @@ mod reader;
 pub use domain::{DomainSpec, PolygonSource, RawDtype, RawLayout, Solid, DOMAIN_TYPES};
 pub use error::{Problem, ScenarioError};
 pub use method::{MethodSpec, XpsSpec, ALGORITHMS};
+pub use method_af3d::{Af3dSpec, AF3D_KEYS};
 pub use output::{Format, OutputSpec};
 pub use radii::RADII_TYPES;
 
