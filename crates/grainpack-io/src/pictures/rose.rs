@@ -105,7 +105,7 @@ pub fn rose_chart(directions: &[(f64, f64)], title: &str, subtitle: &str) -> io:
             let r = f * scale;
             page.draw(&Circle::new(centre, r.round() as i32, rgb(Rgb(200, 200, 200))))?;
             let at = ((c.0 + r * FRAC_1_SQRT_2) as i32 + 4, (c.1 - r * FRAC_1_SQRT_2) as i32 - 4);
-            page.draw(&Text::new(format_tick(f), at, text_style_at(LABEL_SIZE, GREY, HPos::Left, VPos::Bottom)))?;
+            page.draw(&Text::new(format_tick(f), at, text_style_at(LABEL_SIZE, INK, HPos::Left, VPos::Bottom)))?;
         }
         Ok(())
     })?;
