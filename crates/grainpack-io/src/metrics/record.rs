@@ -3,8 +3,8 @@
 use super::methods::{AdvancingFrontMetrics, DistanceFieldMetrics, SdfMetrics};
 use grainpack_core::domain3::MeshReport;
 use grainpack_core::metrics::OverlapStats;
-use grainpack_core::psd::PsdFidelity;
 use grainpack_core::pack3d::Af3dStats;
+use grainpack_core::psd::PsdFidelity;
 use grainpack_core::xps::XpsStats;
 use serde::Serialize;
 

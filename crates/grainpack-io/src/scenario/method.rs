@@ -118,7 +118,10 @@ pub(crate) fn parse(mut s: Section<'_>, cx: &MethodContext<'_>, p: &mut Problems
                 s.hint(k, format!("`{k}` belongs to algorithm = \"xprotosphere\", not advancing-front"));
             }
             for k in AF_KEYS.into_iter().filter(|k| !AF3D_KEYS.contains(k)) {
-                s.hint(k, format!("`{k}` is a key of the 2D advancing front; the 3D front takes {}", AF3D_KEYS.join(", ")));
+                s.hint(
+                    k,
+                    format!("`{k}` is a key of the 2D advancing front; the 3D front takes {}", AF3D_KEYS.join(", ")),
+                );
             }
             parse_af3d(&mut s, cx, p).map(MethodSpec::AdvancingFront3)
         }

@@ -612,3 +612,58 @@ fn syntax_errors_give_line_and_column() {
     assert!(p.key.starts_with("line 3, column "), "{p:?}");
     assert!(p.message.starts_with("TOML syntax error"), "{p:?}");
 }
+
+/// A 3D box scenario with the advancing front and the given `[method]` lines.
+fn af3d_scenario(method: &str) -> Result<Scenario, ScenarioError> {
+    let text = format!(
+        "dimension = 3\n[domain]\ntype = \"box\"\nmin = [0, 0, 0]\nmax = [1, 1, 1]\nseed_position = [0.5, 0.5, 0.5]\n\
+         [radii]\ntype = \"uniform\"\nmin = 0.02\nmax = 0.04\n[method]\nalgorithm = \"advancing-front\"\n{method}"
+    );
+    parse_scenario(&text, None, Path::new("."), &[])
+}
+
+#[test]
+fn af3d_keys_parse_into_the_cores_parameters() {
+    let sc = af3d_scenario(
+        "ranking = \"contacts\"\nmax_rejections = 3\nmax_queue_size = 4\nwall_candidates = false\n\
+         reseed = false\nseed_at_wall = false\ncontact_tolerance = 0.1",
+    )
+    .unwrap();
+    let MethodSpec::AdvancingFront3(spec) = &sc.method else { panic!("expected the 3D front, got {:?}", sc.method) };
+    let p = &spec.params;
+    assert_eq!(p.ranking, grainpack_core::pack3d::Ranking3::Contacts);
+    assert_eq!((p.max_rejections, p.max_queue_size), (3, 4));
+    assert!(!p.wall_candidates && !p.reseed && !p.seed_at_wall);
+    assert_eq!(p.seed_position, Some([0.5, 0.5, 0.5]), "domain.seed_position starts the front");
+    assert_eq!(spec.contact_tolerance, 0.1);
+    assert_eq!(sc.method.algorithm(), "advancing-front");
+    // the defaults are the core's
+    let sc = af3d_scenario("").unwrap();
+    let MethodSpec::AdvancingFront3(spec) = &sc.method else { panic!() };
+    let defaults = grainpack_core::pack3d::Af3dParams { seed_position: Some([0.5, 0.5, 0.5]), ..Default::default() };
+    assert_eq!(spec.params, defaults);
+}
+
+#[test]
+fn af3d_refuses_compact_and_2d_only_keys_with_one_message_each() {
+    let msg = |method: &str| {
+        af3d_scenario(method)
+            .unwrap_err()
+            .problems()
+            .iter()
+            .map(|p| format!("{}: {}", p.key, p.message))
+            .collect::<Vec<_>>()
+    };
+    let compact = msg("compact = true");
+    assert_eq!(compact.len(), 1, "{compact:?}");
+    assert!(compact[0].starts_with("method.compact: compaction after the 3D advancing front is not implemented"));
+    let variant = msg("variant = \"AFMesh\"");
+    assert_eq!(variant.len(), 1, "{variant:?}");
+    assert!(variant[0].contains("2D advancing front"), "{variant:?}");
+    let bad = msg("ranking = \"dff\"\nmax_queue_size = 0");
+    assert_eq!(bad.len(), 2, "{bad:?}");
+    assert!(bad[0].starts_with("method.ranking:") && bad[0].contains("df"), "{bad:?}");
+    assert!(bad[1].starts_with("method.max_queue_size:"), "{bad:?}");
+    // compact = false is the default and accepted
+    assert!(af3d_scenario("compact = false").is_ok());
+}
