@@ -20,7 +20,7 @@ use crate::polygon_contains::polygon_contains;
 use crate::spatial::HashGrid2;
 
 use crate::progress::Progress;
-use crate::psd::Psd;
+use crate::psd::{Psd, RadiusQueues};
 use crate::tolerance::{MESH_GAP_CAP_REL, OVERLAP_REL};
 use crate::Rng;
 use rand::Rng as _;
@@ -83,27 +83,6 @@ pub struct Packing2 {
     /// Polygons of `mesh` that walk around a hole of the domain (not voids: left out of
     /// the polygon statistics, seed thesis section 6.10.2).
     pub hole_faces: Vec<u32>,
-}
-
-/// The rejected-radius queues of Algorithm 2.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub(crate) struct RadiusQueues {
-    pub prev: VecDeque<f64>,
-    pub newly: Vec<f64>,
-    pub prev_max: usize,
-}
-
-impl RadiusQueues {
-    fn next(&mut self, psd: &Psd, rng: &mut Rng) -> f64 {
-        match self.prev.pop_front() {
-            Some(r) => r,
-            None => psd.sample(rng),
-        }
-    }
-    fn flush(&mut self) {
-        self.prev.extend(self.newly.drain(..));
-        self.prev_max = self.prev_max.max(self.prev.len());
-    }
 }
 
 /// What is known about the front at the head of the queue since the last insertion

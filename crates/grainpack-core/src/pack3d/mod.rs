@@ -38,7 +38,6 @@ mod front;
 mod grid;
 mod overlap;
 mod params;
-mod queues;
 mod seeds;
 mod stats;
 mod wall;

@@ -8,11 +8,13 @@ mod spec;
 
 mod fidelity;
 mod math;
+mod queues;
 mod sampler;
 #[cfg(test)]
 mod tests;
 mod validate;
 
 pub use fidelity::{fidelity, BinLayout, PsdFidelity, TargetBins};
+pub(crate) use queues::RadiusQueues;
 pub use sampler::Psd;
 pub use spec::{Basis, PsdSpec, RadiusDistribution};

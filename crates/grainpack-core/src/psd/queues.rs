@@ -1,6 +1,7 @@
 //! The rejected-radius queues of the thesis's Algorithm 2: a radius that finds no place
 //! waits and is offered again before any new draw, so the placed radii follow the
-//! distribution rather than the radii that fit most easily.
+//! distribution rather than the radii that fit most easily. Both advancing fronts (2D and
+//! 3D) draw through them.
 
 use crate::psd::Psd;
 use crate::Rng;
