@@ -9,7 +9,8 @@
 # after each row: an interrupted run keeps the rows it finished.
 #
 #   (default)    the quick rows: the 2D thesis cases, throughput and memory, the complex
-#                containers, the small XProtoSphere cases (a few minutes on two cores)
+#                containers, the small XProtoSphere and 3D-front cases (a few minutes on two
+#                cores)
 #   --full       also the slow rows: the full bunnies, the small armadillo, the every-mesh
 #                sweep (hours), the DEM clients and the Box2D stability table
 #   --runs N     runs a case, the median wall time is written (default 1)
@@ -106,6 +107,12 @@ ROWS = [
         "282k; 0.31; 3.5e-3; 384.5 s", slow=True),
     row("xps", "xps-bunny-B", "xps-bunny-B", [], "387k; 0.352; 6.1e-3; 571.0 s", slow=True),
     row("xps", "xps-bunny-C", "xps-bunny-C", [], "206k; 0.38; 2.79e-2; 278.3 s", slow=True),
+    # the 3D advancing front (issue 30's targets in the reference column)
+    row("af3d", "af3d-box", "next/af3d-box", [], "pacgen 0.528; xps-box-3d 0.6218 in 25 s user; target >= 0.57"),
+    row("af3d", "af3d-box side 1.3", "next/af3d-box", ["domain.max=[1.3, 1.3, 1.3]"]),
+    row("af3d", "af3d-box side 2.8", "next/af3d-box", ["domain.max=[2.8, 2.8, 2.8]"]),
+    row("af3d", "af3d-bunny-million", "next/af3d-bunny-million", [], "target <= 40 s, <= 600 B/sphere, >= 0.57",
+        slow=True),
 ] + [
     row("mesh", m, None, slow=True, text=SWEEP)
     for m in ("bunny.obj", "armadillo.obj", "bunny_xprotosphere.obj", "penguin.obj", "spot.obj",
@@ -180,6 +187,10 @@ def cells(r, m, wall, user, peak):
     por = get(m, "porosity", default=1.0 - dens)
     ov = get(m, "overlap.max_rel")
     bhd = get(m, "psd.bhattacharyya")
+    if t == "af3d":
+        chi = get(m, "psd.chi2_over_noise")
+        return [f"{n:,}", f"{dens:.4f}", sci(ov), f"{chi:.2f}", f"{wall:,.2f} ({user:,.2f})", f"{peak / 1024:.0f}",
+                f"{peak * 1024 / n:.0f}", r["ref"]]
     if t == "xps":
         return [f"{n:,}", f"{por:.4f}", sci(ov), sci(bhd), f"{wall:,.0f} ({user:,.0f})", f"{peak / 1024:.0f}",
                 r["ref"]]
