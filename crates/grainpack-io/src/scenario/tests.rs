@@ -280,10 +280,12 @@ fn malformed_scenarios_name_file_key_and_problem() {
         (m2("[method]\nalgorithm = \"advancing-front\"\nvariant = \"AFMeshOLSISB\""), none, "method.variant", "did you mean `AFMeshOLSISBS`?"),
         (m2("[method]\nalgorithm = \"protosphere\""), none, "method.algorithm", "unknown algorithm `protosphere`; did you mean `xprotosphere`?"),
         (
-            format!("dimension = 3\n[domain]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1.0\n{RADII}\n{METHOD}"),
+            format!(
+                "dimension = 3\n[domain]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1.0\n{RADII}\n{METHOD}compact = true\n"
+            ),
             none,
-            "method.algorithm",
-            "advancing-front packs disks (2D) only for now, but dimension = 3",
+            "method.compact",
+            "compaction after the 3D advancing front is not implemented yet",
         ),
         (
             m2("[method]\nalgorithm = \"advancing-front\"\nols_trigger = { porosity = 0.2, sides = 2 }"),
