@@ -211,7 +211,7 @@ def measure(
     domain : Domain or dict
         The container (a scenario's ``[domain]`` table), of the dimension of `centers`.
     target : Distribution or dict, optional
-        The size distribution the radii should follow; ``"psd"`` is None without it.
+        The size distribution the radii should follow; without it the ``"psd"`` section is absent.
     contact_tolerance : float, optional
         Two particles touch when their gap is below this fraction of ``r_i + r_j``, in
         (0, 1]; default 0.05 (the scenario key ``method.contact_tolerance``).

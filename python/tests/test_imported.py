@@ -60,7 +60,7 @@ def test_measure_is_the_metrics_of_from_arrays(disks):
     m = grainpack.measure(disks.centers, disks.radii, BOX)
     p.metrics.pop("time_s"), m.pop("time_s")
     assert m == {k: v for k, v in p.metrics.items() if k != "time_s"}
-    assert m["psd"] is None  # no target given
+    assert "psd" not in m  # no target given: the section is absent, as in metrics.json
 
 
 def test_arrays_and_properties_of_an_imported_packing(spheres):

@@ -118,7 +118,7 @@ impl Packing {
     /// target : Distribution or dict, optional
     ///     The size distribution the radii were drawn from (a ``[radii]`` table); when
     ///     given, ``metrics["psd"]`` measures how well they follow it. Default: a
-    ///     histogram of the radii themselves, and ``metrics["psd"]`` is None.
+    ///     histogram of the radii themselves, and ``metrics`` has no ``"psd"`` section.
     /// contact_tolerance : float, optional
     ///     Two particles touch when their gap is below this fraction of ``r_i + r_j``
     ///     (the scenario key ``method.contact_tolerance``), in (0, 1]; default 0.05.
