@@ -3,6 +3,7 @@
 //! [`grainpack_core::pack3d::pack`], and measure.
 
 use super::domains::build_domain_3d;
+use super::xprotosphere::worst_containment;
 use super::RunOutput;
 use crate::error::GrainpackError;
 use crate::metrics::{measure, DomainMetrics, Metrics, Times};
@@ -13,7 +14,6 @@ use grainpack_core::pack3d::{self, Af3dPacking};
 use grainpack_core::progress::Progress;
 use grainpack_core::psd::Psd;
 use grainpack_core::rng_from_seed;
-use rayon::prelude::*;
 use std::time::Instant;
 
 /// Run a 3D advancing-front scenario.
@@ -46,11 +46,7 @@ pub fn run_advancing_front3d(
         components: None,
     };
     let (common, per) = measure::common(&centers, &radii, &contacts, domain, Some(psd), spec.contact_tolerance);
-    let worst_out = centers
-        .par_iter()
-        .zip(&radii)
-        .map(|(c, &r)| ((r - field.sdf_within(c, 2.0 * r).0) / r).max(0.0))
-        .reduce(|| 0.0, f64::max);
+    let worst_out = worst_containment(&field, &centers, &radii);
     let times = Times {
         total: t_total.elapsed().as_secs_f64(),
         setup: Some(setup_s),

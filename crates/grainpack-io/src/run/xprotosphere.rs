@@ -85,7 +85,7 @@ pub fn run_xprotosphere(
 
 /// Worst containment against the exact field, relative to the radius (exact wherever the
 /// wall is within 2 r, which covers every sphere that could cross it).
-fn worst_containment<const D: usize, F: Field<D>>(field: &F, centers: &[[f64; D]], radii: &[f64]) -> f64 {
+pub(super) fn worst_containment<const D: usize, F: Field<D>>(field: &F, centers: &[[f64; D]], radii: &[f64]) -> f64 {
     use rayon::prelude::*;
     centers
         .par_iter()
