@@ -49,3 +49,50 @@ def test_af3d_bunny_mesh_small(binary, shared, tmp_path):
     run_grainpack(binary, scen, out)
     v = check(shared, scen, out, r_min=0.01)
     assert v["density"] >= 0.55
+
+
+# compaction (method.compact = true): the front packs shrunken radii, growth and relaxation
+# go towards jamming; overlaps are bounded by the relaxation, not by the front's 1e-9
+COMPACT_MEAN_OVERLAP_MAX = 1e-5
+COMPACT_BHD_MAX = 3.5e-3
+
+
+def check_compact(shared, scen, out):
+    metrics = json.loads((out / "metrics.json").read_text())
+    v = verify(shared, scen, out / "particles.csv")
+    assert v["n"] == metrics["n"] > 0
+    c = metrics["compaction"]
+    assert c["scale_reached"] == 1.0 and not metrics.get("partial", False)
+    assert v["overlap"]["mean_rel_over_all_particles"] <= COMPACT_MEAN_OVERLAP_MAX, v["overlap"]
+    assert v["overlap"]["max_rel"] <= 1e-4, v["overlap"]
+    assert v["containment"]["violations"] == 0, v["containment"]
+    assert v["psd"]["bhattacharyya"] <= COMPACT_BHD_MAX, v["psd"]
+    assert v["psd"]["chi2_over_noise"] <= CHI2_OVER_NOISE_MAX, v["psd"]
+    print(f"{scen.name} compact: n={v['n']} solid fraction={v['density']:.4f} (front {c['solid_fraction_start']:.4f} "
+          f"at scale {c['scale_start']:.4f}) removed={c['removed']} steps={c['steps']} "
+          f"time={metrics['time_s']['total']:.2f}s")
+    return v
+
+
+def test_af3d_box_compact(binary, shared, tmp_path):
+    scen = shared / "scenarios" / "next" / "af3d-box.toml"
+    run_grainpack(binary, scen, tmp_path, "method.compact=true")
+    v = check_compact(shared, scen, tmp_path)
+    # the front alone reaches 0.58 here; the compaction's jammed end in this box is 0.61
+    # (issue 30 asks 0.62: see BENCHMARKS.md)
+    assert v["density"] >= 0.605
+
+
+def test_af3d_bunny_compact_small(binary, shared, tmp_path):
+    """af3d-bunny-A's distribution (radii 1:5) with radii three times larger: ~7,000 spheres."""
+    src = shared / "scenarios" / "next" / "af3d-bunny-A.toml"
+    scen = tmp_path / "af3d-bunny-A-small.toml"
+    mesh = (src.parent / "../../data/meshes/bunny_xprotosphere.obj").resolve()
+    text = src.read_text().replace("../../data/meshes/bunny_xprotosphere.obj", str(mesh))
+    text = text.replace("edges   = [0.003, 0.006, 0.010, 0.015]", "edges   = [0.009, 0.018, 0.030, 0.045]")
+    assert "0.009" in text
+    scen.write_text(text)
+    out = tmp_path / "out"
+    run_grainpack(binary, scen, out)
+    v = check_compact(shared, scen, out)
+    assert v["density"] >= 0.62

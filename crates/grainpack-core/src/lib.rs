@@ -14,6 +14,8 @@
 //! * [`domain3`]: 3D containers (primitives, triangle meshes with a discrete signed
 //!   distance field);
 //! * [`dem`]: the discrete-element relaxation of overlapping spheres (disks);
+//! * [`compact`]: growth and relaxation of a constructive packing towards jamming, the
+//!   radii kept to the distribution;
 //! * [`xps`]: XProtoSphere, size-distribution-driven sphere (disk) packing in 3D (2D), with
 //!   the relaxation of [`dem`].
 //!
@@ -22,6 +24,7 @@
 //!
 //! Every random choice draws from a generator passed in explicitly; nothing is global.
 
+pub mod compact;
 pub mod dem;
 pub mod domain;
 pub mod domain3;

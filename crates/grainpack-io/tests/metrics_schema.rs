@@ -94,6 +94,7 @@ fn complete(sdf: SdfMetrics) -> Metrics {
         distance_field: Some(DistanceFieldMetrics::default()),
         xprotosphere: Some(XpsStats::default()),
         front3d: Some(grainpack_core::pack3d::Af3dStats::default()),
+        compaction: Some(grainpack_core::compact::CompactStats::default()),
         mesh: Some(MeshReport::default()),
         sdf: Some(sdf),
         time_s: Times {

@@ -362,6 +362,46 @@ impl Psd {
         x.clamp(self.r_min, self.r_max)
     }
 
+    /// The same distribution with every radius multiplied by `factor` (> 0): the shape, the
+    /// basis and the dimension kept. A packing of the scaled distribution grown by
+    /// `1 / factor` follows this one ([`crate::compact`] packs so).
+    ///
+    /// ```
+    /// use grainpack_core::psd::{Basis, Psd, PsdSpec, RadiusDistribution};
+    /// let spec = PsdSpec { distribution: RadiusDistribution::Uniform { min: 1.0, max: 2.0 }, basis: Basis::Number };
+    /// let psd = Psd::new(spec, 3).unwrap();
+    /// let half = psd.scaled(0.5).unwrap();
+    /// assert_eq!((half.r_min(), half.r_max()), (0.5, 1.0));
+    /// assert!((half.mean_measure() - psd.mean_measure() / 8.0).abs() < 1e-12);
+    /// ```
+    pub fn scaled(&self, factor: f64) -> Result<Psd, CoreError> {
+        if !(factor > 0.0 && factor.is_finite()) {
+            return Err(CoreError::param("radii", format!("scale factor must be a positive number, found {factor}")));
+        }
+        let f = factor;
+        let times = |v: &[f64]| v.iter().map(|x| x * f).collect::<Vec<f64>>();
+        let distribution = match &self.spec.distribution {
+            RadiusDistribution::Constant { value } => RadiusDistribution::Constant { value: value * f },
+            RadiusDistribution::Uniform { min, max } => RadiusDistribution::Uniform { min: min * f, max: max * f },
+            RadiusDistribution::LogNormal { mu, sigma, min, max } => {
+                RadiusDistribution::LogNormal { mu: mu + f.ln(), sigma: *sigma, min: min * f, max: max * f }
+            }
+            RadiusDistribution::Normal { mean, std, min, max } => {
+                RadiusDistribution::Normal { mean: mean * f, std: std * f, min: min * f, max: max * f }
+            }
+            RadiusDistribution::Discrete { values, weights } => {
+                RadiusDistribution::Discrete { values: times(values), weights: weights.clone() }
+            }
+            RadiusDistribution::Histogram { edges, weights } => {
+                RadiusDistribution::Histogram { edges: times(edges), weights: weights.clone() }
+            }
+            RadiusDistribution::Sieve { diameters, passing } => {
+                RadiusDistribution::Sieve { diameters: times(diameters), passing: passing.clone() }
+            }
+        };
+        Psd::new(PsdSpec { distribution, basis: self.spec.basis }, self.dimension)
+    }
+
     /// Smallest radius [`Psd::sample`] can return: the lower truncation bound of a
     /// continuous law, the smallest value (discrete) or left edge (histogram, sieve)
     /// carrying positive weight.

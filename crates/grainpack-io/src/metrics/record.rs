@@ -1,6 +1,7 @@
 //! The `metrics.json` record: the keys every run has, whatever its method and dimension.
 
 use super::methods::{AdvancingFrontMetrics, DistanceFieldMetrics, SdfMetrics};
+use grainpack_core::compact::CompactStats;
 use grainpack_core::domain3::MeshReport;
 use grainpack_core::metrics::OverlapStats;
 use grainpack_core::pack3d::Af3dStats;
@@ -74,6 +75,9 @@ pub struct Metrics {
     /// The 3D advancing front's counters.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub front3d: Option<Af3dStats>,
+    /// The 3D advancing front with `compact = true`: the growth towards jamming.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub compaction: Option<CompactStats>,
     /// XProtoSphere in a mesh: what the checks found and repaired.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mesh: Option<MeshReport>,

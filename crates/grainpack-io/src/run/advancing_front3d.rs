@@ -8,12 +8,17 @@ use super::RunOutput;
 use crate::error::GrainpackError;
 use crate::metrics::{measure, DomainMetrics, Metrics, Times};
 use crate::scenario::{Af3dSpec, Scenario, XpsSpec};
+use grainpack_core::compact;
 use grainpack_core::field::{Field, Field3};
 use grainpack_core::metrics;
 use grainpack_core::pack3d::{self, Af3dPacking};
 use grainpack_core::progress::Progress;
 use grainpack_core::psd::Psd;
 use grainpack_core::rng_from_seed;
+
+/// The pilot packing's generator is seeded from the scenario's seed mixed with this (its own
+/// stream: the front's draws stay those of the seed).
+const PILOT_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
 use std::time::Instant;
 
 /// Run a 3D advancing-front scenario.
@@ -32,12 +37,36 @@ pub fn run_advancing_front3d(
     let setup_s = t_setup.elapsed().as_secs_f64();
     let mut rng = rng_from_seed(scenario.seed);
     let t_pack = Instant::now();
-    let packing =
-        pack3d::pack(&field, psd, &spec.params, &mut rng, progress).map_err(|e| GrainpackError::core(&file, e))?;
+    // with compaction the front packs the radii shrunk so that, grown back, they aim at
+    // the compaction's solid fraction
+    let shrink = match spec.compact {
+        Some(c) => {
+            let mut pilot_rng = rng_from_seed(scenario.seed ^ PILOT_SEED_MIX);
+            let front = pack3d::pilot_solid_fraction(psd, &spec.params, &mut pilot_rng)
+                .map_err(|e| GrainpackError::core(&file, e))?;
+            compact::shrink_for(front, c.aim, 3)
+        }
+        None => 1.0,
+    };
+    let packed_psd =
+        if shrink < 1.0 { psd.scaled(shrink).map_err(|e| GrainpackError::core(&file, e))? } else { psd.clone() };
+    let packing = pack3d::pack(&field, &packed_psd, &spec.params, &mut rng, progress)
+        .map_err(|e| GrainpackError::core(&file, e))?;
+    let Af3dPacking { centers, radii, stats, mut partial } = packing;
+    let mut compaction = None;
+    let (centers, radii) = match spec.compact {
+        Some(cp) if !partial => {
+            let bounds = (psd.r_min(), psd.r_max());
+            let c = compact::compact(centers, radii, shrink, bounds, &field, &cp, &mut rng, progress);
+            partial = c.partial;
+            compaction = Some(c.stats);
+            (c.centers, c.radii)
+        }
+        _ => (centers, radii),
+    };
     let pack_s = t_pack.elapsed().as_secs_f64();
 
     let t_metrics = Instant::now();
-    let Af3dPacking { centers, radii, stats, partial } = packing;
     let contacts = metrics::contacts(&centers, &radii, spec.contact_tolerance);
     let domain = DomainMetrics {
         kind: built.domain.kind().to_string(),
@@ -62,6 +91,7 @@ pub fn run_advancing_front3d(
         partial,
         containment_worst_rel: Some(worst_out),
         front3d: Some(stats),
+        compaction,
         mesh: built.mesh_report.clone(),
         sdf: built.sdf_stats.clone(),
         time_s: times,

@@ -359,7 +359,7 @@ fn parse_xps(s: &mut Section<'_>, p: &mut Problems) -> Option<XpsSpec> {
 }
 
 /// The `[method.relax]` table into `dem` (and `local_reach`, which the rounds use).
-fn parse_relax(r: &mut Section<'_>, p: &mut Problems, dem: &mut DemParams, local_reach: &mut f64) {
+pub(super) fn parse_relax(r: &mut Section<'_>, p: &mut Problems, dem: &mut DemParams, local_reach: &mut f64) {
     read_u32(r, p, "steps", (0, u32::MAX), &mut dem.steps);
     read_f64(r, p, "stiffness", &mut dem.stiffness);
     read_f64(r, p, "damping", &mut dem.damping);

@@ -4,13 +4,14 @@
 use super::error::Problems;
 use super::method::MethodContext;
 use super::reader::{unknown_name, Section};
+use grainpack_core::compact::CompactParams;
 use grainpack_core::pack3d::{Af3dParams, Ranking3};
 use serde::Serialize;
 
 /// The keys of the 3D front's `[method]` table (besides `algorithm` and
 /// `contact_tolerance`).
-pub const AF3D_KEYS: [&str; 7] =
-    ["ranking", "max_rejections", "max_queue_size", "wall_candidates", "reseed", "seed_at_wall", "compact"];
+pub const AF3D_KEYS: [&str; 8] =
+    ["ranking", "max_rejections", "max_queue_size", "wall_candidates", "reseed", "seed_at_wall", "compact", "relax"];
 
 /// The 3D advancing front's settings.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -20,11 +21,19 @@ pub struct Af3dSpec {
     pub params: Af3dParams,
     /// The metric contact threshold, relative to `r_i + r_j`.
     pub contact_tolerance: f64,
+    /// `compact = true`: the front packs shrunken radii, then growth and relaxation go
+    /// towards jamming with these settings (the `[method.relax]` table applies to them).
+    #[serde(skip)]
+    pub compact: Option<CompactParams>,
 }
 
 impl Default for Af3dSpec {
     fn default() -> Self {
-        Af3dSpec { params: Af3dParams::default(), contact_tolerance: grainpack_core::tolerance::METRIC_CONTACT_REL }
+        Af3dSpec {
+            params: Af3dParams::default(),
+            contact_tolerance: grainpack_core::tolerance::METRIC_CONTACT_REL,
+            compact: None,
+        }
     }
 }
 
@@ -54,12 +63,25 @@ pub(crate) fn parse_af3d(s: &mut Section<'_>, cx: &MethodContext<'_>, p: &mut Pr
             *field = b;
         }
     }
-    if s.bool(p, "compact") == Some(true) {
-        p.push(
-            s.key("compact"),
-            "compaction after the 3D advancing front is not implemented yet; \
-             use algorithm = \"xprotosphere\" for a jammed packing",
-        );
+    let compact = s.bool(p, "compact") == Some(true);
+    let mut cp = CompactParams::default();
+    let relax_key = s.key("relax");
+    if let Some(mut r) = s.table(p, "relax") {
+        if !compact {
+            p.push(relax_key, "applies to compaction only: set compact = true or remove [method.relax]");
+        }
+        let mut reach = 0.0;
+        super::method::parse_relax(&mut r, p, &mut cp.relax, &mut reach);
+        r.finish(p);
+    }
+    if compact {
+        for e in cp.problems("method") {
+            match e {
+                grainpack_core::CoreError::InvalidParameter { key, message } => p.push(key, message),
+                other => p.push(s.key("compact"), other.to_string()),
+            }
+        }
+        spec.compact = Some(cp);
     }
     if let Some(x) = super::method::fraction(s, p, "contact_tolerance", false) {
         spec.contact_tolerance = x;

@@ -281,11 +281,11 @@ fn malformed_scenarios_name_file_key_and_problem() {
         (m2("[method]\nalgorithm = \"protosphere\""), none, "method.algorithm", "unknown algorithm `protosphere`; did you mean `xprotosphere`?"),
         (
             format!(
-                "dimension = 3\n[domain]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1.0\n{RADII}\n{METHOD}compact = true\n"
+                "dimension = 3\n[domain]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1.0\n{RADII}\n{METHOD}[method.relax]\nsteps = 10\n"
             ),
             none,
-            "method.compact",
-            "compaction after the 3D advancing front is not implemented yet",
+            "method.relax",
+            "applies to compaction only: set compact = true or remove [method.relax]",
         ),
         (
             m2("[method]\nalgorithm = \"advancing-front\"\nols_trigger = { porosity = 0.2, sides = 2 }"),
@@ -647,7 +647,7 @@ fn af3d_keys_parse_into_the_cores_parameters() {
 }
 
 #[test]
-fn af3d_refuses_compact_and_2d_only_keys_with_one_message_each() {
+fn af3d_reads_compact_and_refuses_2d_only_keys_with_one_message_each() {
     let msg = |method: &str| {
         af3d_scenario(method)
             .unwrap_err()
@@ -656,9 +656,18 @@ fn af3d_refuses_compact_and_2d_only_keys_with_one_message_each() {
             .map(|p| format!("{}: {}", p.key, p.message))
             .collect::<Vec<_>>()
     };
-    let compact = msg("compact = true");
-    assert_eq!(compact.len(), 1, "{compact:?}");
-    assert!(compact[0].starts_with("method.compact: compaction after the 3D advancing front is not implemented"));
+    // compact = true with its relaxation settings, checked by the core's ranges
+    let compact_of = |method: &str| {
+        let sc = af3d_scenario(method).unwrap();
+        let MethodSpec::AdvancingFront3(spec) = &sc.method else { panic!("expected the 3D front") };
+        spec.compact
+    };
+    let cp = compact_of("compact = true\n[method.relax]\nsteps = 500\ndamping = 0.1").expect("compaction on");
+    assert_eq!((cp.relax.steps, cp.relax.damping), (500, 0.1));
+    let bad_relax = msg("compact = true\n[method.relax]\ndamping = 1.5\nstepz = 3");
+    assert_eq!(bad_relax.len(), 2, "{bad_relax:?}");
+    assert!(bad_relax.iter().any(|m| m.starts_with("method.relax.damping:")), "{bad_relax:?}");
+    assert!(bad_relax.iter().any(|m| m.starts_with("method.relax.stepz:")), "{bad_relax:?}");
     let variant = msg("variant = \"AFMesh\"");
     assert_eq!(variant.len(), 1, "{variant:?}");
     assert!(variant[0].contains("2D advancing front"), "{variant:?}");
@@ -667,5 +676,5 @@ fn af3d_refuses_compact_and_2d_only_keys_with_one_message_each() {
     assert!(bad[0].starts_with("method.ranking:") && bad[0].contains("df"), "{bad:?}");
     assert!(bad[1].starts_with("method.max_queue_size:"), "{bad:?}");
     // compact = false is the default and accepted
-    assert!(af3d_scenario("compact = false").is_ok());
+    assert!(compact_of("compact = false").is_none());
 }

@@ -1,0 +1,81 @@
+//! The compaction's settings ([`CompactParams`]) and its tuning constants.
+
+use crate::dem::DemParams;
+use crate::error::CoreError;
+use serde::Serialize;
+
+/// Solid fraction the packer's spheres are shrunk to aim at by default: above what the
+/// growth reaches before jamming in a container, so that the compaction ends at jamming
+/// (the spheres the jam cannot hold go, by radius strata, see [`super::removal`]).
+pub const AIM_DEFAULT: f64 = 0.68;
+/// Radius growth of one growth stage (relative): larger than any shrink [`shrink_for`]
+/// gives from a front's solid fraction, so the spheres reach their drawn radii in one
+/// stage. Growing in small stages, each relaxed, jammed at the same solid fraction
+/// (docs/af3d.md) for more steps.
+pub(crate) const GROW_STEP: f64 = 0.1;
+/// Steps of a growth stage's relaxation (it stops earlier once every overlap is below
+/// [`STAGE_STOP`]): the settling that follows finishes the work.
+pub(crate) const STAGE_STEPS: u32 = 300;
+/// A growth stage's relaxation stops once every overlap is below this (relative to `r_i + r_j`).
+pub(crate) const STAGE_STOP: f64 = 1e-3;
+/// The settling relaxations stop once the largest overlap is below this (relative).
+pub(crate) const FINAL_STOP: f64 = 1e-5;
+/// A settling relaxation that stalls (see [`crate::dem::STALL_GAIN`]) above this largest
+/// overlap is jammed: this many times its mean overlap per sphere is the share of spheres
+/// removed (an overlap of `ε` on each of a sphere's contacts is a volume excess of about
+/// the sum of its relative overlaps).
+pub(crate) const REMOVE_PER_OVERLAP: f64 = 1.0;
+/// Smallest share of the spheres one removal takes.
+pub(crate) const REMOVE_SHARE_MIN: f64 = 1e-4;
+/// Largest share of the spheres one removal takes.
+pub(crate) const REMOVE_SHARE_MAX: f64 = 0.05;
+/// Settling relaxations at most (each up to `relax.steps` steps).
+pub(crate) const SETTLE_MAX: u32 = 30;
+/// Once the settling's largest overlap is below this, the packing unloads (below).
+pub(crate) const UNLOAD_FROM: f64 = 1e-3;
+/// The unload shrinks every radius by this times the mean overlap per sphere...
+pub(crate) const UNLOAD_FACTOR: f64 = 4.0;
+/// ...and by at most this (relative): the residual pressure of a packing at jamming, which
+/// relaxations would take thousands of steps to clear, goes at once.
+pub const UNLOAD_MAX: f64 = 2e-4;
+
+/// Settings of a compaction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CompactParams {
+    /// Solid fraction the shrunken packing is aimed at ([`shrink_for`]).
+    pub aim: f64,
+    /// The relaxation of every stage (FIRE, mesh walls, neighbour lists: [`crate::dem`]).
+    pub relax: DemParams,
+}
+
+impl Default for CompactParams {
+    fn default() -> Self {
+        CompactParams { aim: AIM_DEFAULT, relax: DemParams::default() }
+    }
+}
+
+impl CompactParams {
+    /// Every problem with these settings, keys named under `prefix` (the scenario's
+    /// `method`); empty when they are usable.
+    pub fn problems(&self, prefix: &str) -> Vec<CoreError> {
+        let mut out = self.relax.problems(&format!("{prefix}.relax"));
+        let a = self.aim;
+        if !(a > 0.0 && a < 1.0) {
+            out.push(CoreError::param(format!("{prefix}.compact_aim"), format!("must lie in (0, 1), found {a}")));
+        }
+        out
+    }
+}
+
+/// The factor the packer's radii are multiplied by so that, grown back to the drawn radii,
+/// a packing of solid fraction `front` reaches `aim`: `(front / aim)^(1/D)`, at most 1.
+///
+/// ```
+/// use grainpack_core::compact::shrink_for;
+/// let s = shrink_for(0.6, 0.66, 3);
+/// assert!((0.6 / s.powi(3) - 0.66).abs() < 1e-12);
+/// assert_eq!(shrink_for(0.6, 0.5, 3), 1.0);
+/// ```
+pub fn shrink_for(front: f64, aim: f64, dimension: u8) -> f64 {
+    (front / aim).powf(1.0 / f64::from(dimension)).min(1.0)
+}
