@@ -113,6 +113,12 @@ ROWS = [
     row("af3d", "af3d-box side 2.8", "next/af3d-box", ["domain.max=[2.8, 2.8, 2.8]"]),
     row("af3d", "af3d-bunny-million", "next/af3d-bunny-million", [], "target <= 40 s, <= 600 B/sphere, >= 0.57",
         slow=True),
+    # the 3D front with compaction (issue 30's targets in the reference column)
+    row("af3dc", "af3d-box compact", "next/af3d-box", ["method.compact=true"],
+        "xps-box-3d 0.6218 in 25 s user; spheropack 0.6174; target >= 0.62 in 3 s"),
+    row("af3dc", "af3d-bunny-A", "next/af3d-bunny-A", [],
+        "xps-bunny-A 0.3341 in 1,010 s; paper 0.31 in 384.5 s; target <= 0.340, BHD <= 3.5e-3 in 150 s",
+        slow=True),
 ] + [
     row("mesh", m, None, slow=True, text=SWEEP)
     for m in ("bunny.obj", "armadillo.obj", "bunny_xprotosphere.obj", "penguin.obj", "spot.obj",
@@ -191,6 +197,11 @@ def cells(r, m, wall, user, peak):
         chi = get(m, "psd.chi2_over_noise")
         return [f"{n:,}", f"{dens:.4f}", sci(ov), f"{chi:.2f}", f"{wall:,.2f} ({user:,.2f})", f"{peak / 1024:.0f}",
                 f"{peak * 1024 / n:.0f}", r["ref"]]
+    if t == "af3dc":
+        mean = get(m, "overlap.mean_rel")
+        start = get(m, "compaction.solid_fraction_start")
+        return [f"{n:,}", f"{dens:.4f} ({start:.4f})", f"{por:.4f}", sci(mean), sci(bhd), f"{wall:,.2f} ({user:,.2f})",
+                f"{peak / 1024:.0f}", r["ref"]]
     if t == "xps":
         return [f"{n:,}", f"{por:.4f}", sci(ov), sci(bhd), f"{wall:,.0f} ({user:,.0f})", f"{peak / 1024:.0f}",
                 r["ref"]]

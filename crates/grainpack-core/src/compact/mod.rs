@@ -41,7 +41,7 @@ pub use stats::CompactStats;
 
 use params::{
     FINAL_STOP, GROW_STEP, REMOVE_PER_OVERLAP, REMOVE_SHARE_MAX, REMOVE_SHARE_MIN, SETTLE_MAX, STAGE_STEPS, STAGE_STOP,
-    UNLOAD_FACTOR, UNLOAD_FROM,
+    SWAP_EASED, SWAP_TRIES, UNLOAD_FACTOR, UNLOAD_FROM,
 };
 use removal::{retain_unmarked, strata_to_remove};
 
@@ -49,6 +49,7 @@ use crate::dem::{DemParams, RelaxStats, Relaxation, EXACT_TAIL_STEPS};
 use crate::field::Field;
 use crate::metrics::solid_fraction;
 use crate::progress::Progress;
+use crate::xps::swap::swap_sweep;
 use crate::xps::{push_inside, remove_overlapping, RemovalPolicy, FINAL_OVERLAP_MAX};
 use crate::Rng;
 use std::time::Instant;
@@ -176,6 +177,18 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
             }
             // stopped short of its step budget with overlaps left: stalled, jammed
             if st.steps < dem.steps {
+                // first the compressed spheres trade radii with smaller neighbours where that
+                // lowers the overlap energy (the radii's multiset kept); only if that does not
+                // unjam the packing do spheres go
+                let sw = swap_sweep(&self.centers, &mut self.drawn, self.field, SWAP_TRIES, rng);
+                self.stats.swapped += u64::from(sw.swapped);
+                let after = self.relax(dem, 0, true, progress);
+                let eased =
+                    after.max_overlap_end <= UNLOAD_FROM || after.mean_overlap_end < SWAP_EASED * st.mean_overlap_end;
+                st = after;
+                if eased || progress.cancelled() {
+                    continue;
+                }
                 self.stats.jams += 1;
                 self.remove((REMOVE_PER_OVERLAP * st.mean_overlap_end).clamp(REMOVE_SHARE_MIN, REMOVE_SHARE_MAX), rng);
             }

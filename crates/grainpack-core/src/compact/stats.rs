@@ -17,6 +17,8 @@ pub struct CompactStats {
     pub steps: u64,
     /// Times the growth met jamming.
     pub jams: u32,
+    /// Radius swaps made at jamming.
+    pub swapped: u64,
     /// Spheres removed at jamming (by radius strata).
     pub removed: u64,
     /// Spheres the strict clean-up found across the wall (and moved inside), and those it
