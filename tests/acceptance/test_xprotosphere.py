@@ -84,9 +84,11 @@ algorithm = "xprotosphere"
     return path
 
 
-def test_open_mesh_is_refused_with_the_defect(binary, shared, tmp_path):
+def test_open_mesh_is_refused_where_the_scenario_says_so(binary, shared, tmp_path):
+    """An open mesh packs by default (tests/acceptance/test_meshes.py); `allow_open = false`
+    refuses it with the defect."""
     scen = mesh_scenario(tmp_path / "suzanne.toml", shared / "data" / "meshes" / "suzanne.obj", 0.02, 0.03)
-    p = run_grainpack(binary, scen, tmp_path / "out", check=False)
+    p = run_grainpack(binary, scen, tmp_path / "out", "domain.allow_open=false", check=False)
     assert p.returncode == 2, p.stderr
     assert "suzanne.obj" in p.stderr and "not closed" in p.stderr and "allow_open" in p.stderr, p.stderr
     assert "Traceback" not in p.stderr and "panicked" not in p.stderr
@@ -104,17 +106,21 @@ MESHES = sorted(p.name for p in (SHARED / "data" / "meshes").glob("*") if p.suff
 
 
 @pytest.mark.parametrize("name", MESHES or ["(no ../shared)"])
-def test_every_mesh_packs_or_is_refused_with_its_defect(binary, shared, tmp_path, name):
-    """Large spheres, two short rounds: every mesh loads, and either packs inside (by the
-    checker) or is refused with exit code 2 and a message naming the file and the defect.
-    A mesh refused because its parts overlap packs once the scenario accepts that."""
+def test_every_mesh_is_refused_with_its_defect_where_the_scenario_says_so(binary, shared, tmp_path, name):
+    """Large spheres, two short rounds: every mesh loads; with `allow_open = false` and
+    `allow_self_intersection = false` it either packs inside (by the checker) or is refused
+    with exit code 2 and a message naming the file and the defect. A mesh refused because
+    its parts overlap packs with `allow_self_intersection = true` as before (every surface a
+    wall, the overlap outside). By default every mesh packs: tests/acceptance/test_meshes.py."""
     mesh = shared / "data" / "meshes" / name
     scen = mesh_scenario(tmp_path / "mesh.toml", mesh, 0.03, 0.04, "insertions = 2\nrelax = { steps = 100 }")
-    p = run_grainpack(binary, scen, tmp_path / "out", check=False)
+    strict = ["domain.allow_open=false", "domain.allow_self_intersection=false"]
+    p = run_grainpack(binary, scen, tmp_path / "out", *strict, check=False)
     assert "Traceback" not in p.stderr and "panicked" not in p.stderr, p.stderr
     if p.returncode == 0:
         metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
         assert metrics["n"] > 0 and metrics["mesh"]["self_intersecting_pairs"] == 0
+        assert metrics["mesh"]["defects"] == [] and "warning" not in p.stderr
         v = verify(shared, scen, tmp_path / "out" / "particles.csv")
         assert v["containment"]["worst_rel"] <= OUTSIDE_MAX, v["containment"]
         return
@@ -126,6 +132,7 @@ def test_every_mesh_packs_or_is_refused_with_its_defect(binary, shared, tmp_path
         q = run_grainpack(binary, scen, tmp_path / "allowed", "domain.allow_self_intersection=true")
         metrics = json.loads((tmp_path / "allowed" / "metrics.json").read_text())
         assert metrics["n"] > 0 and metrics["mesh"]["self_intersecting_pairs"] > 0
+        assert metrics["mesh"]["inside_test"] == "ray_parity"
         # grainpack's own exact test (the checker's closest-face sign calls spheres beside
         # a buried surface outside)
         assert metrics["containment_worst_rel"] <= 1e-6, q.stderr

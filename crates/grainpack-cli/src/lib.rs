@@ -134,6 +134,10 @@ fn run(
     }
     let finished = result?;
     let output = &finished.output;
+    if let Some(mesh) = output.metrics.mesh.as_ref().filter(|m| !m.defects.is_empty()) {
+        // one line, whether quiet or not: the packing is not of the mesh as written
+        eprintln!("grainpack: warning: {}: domain.file: {}", scen.display_file(), mesh.defects.join("; "));
+    }
     if !quiet {
         let m = &output.metrics;
         eprintln!(

@@ -16,7 +16,7 @@ mod winding;
 
 pub use box3::Box3;
 pub use cylinder3::Cylinder3;
-pub use mesh_sdf::{MeshSdf, SdfBuildStats};
+pub use mesh_sdf::{InsideTest, MeshSdf, SdfBuildStats, HOLE_MARGIN_CELLS};
 pub use self_intersection::{triangles_cross, SelfIntersections};
 pub use sphere3::Sphere3;
 pub use triangle::{closest_point_on_triangle, TriangleFeature};

@@ -319,11 +319,19 @@ fn open_mesh_is_refused_unless_allowed() {
 #[test]
 fn open_mesh_field_uses_the_winding_number() {
     let mut m = icosphere(1.0, 1);
-    m.triangles.pop();
+    let popped = m.triangles.pop().unwrap();
     m.check_and_repair(true).unwrap();
     let sdf = MeshSdf::build(m, 16, 0.3, false);
-    assert!(sdf.signed_distance([0.0, 0.0, 0.0]) > 0.5);
+    // inside, though the surface that closes the hole (three cells away) is nearer than
+    // the triangles
+    let d0 = sdf.signed_distance([0.0, 0.0, 0.0]);
+    assert!(d0 > 0.3 && d0 < 0.9, "{d0}");
     assert!(sdf.signed_distance([1.5, 0.0, 0.0]) < 0.0);
+    assert!(sdf.stats.hole_nodes > 0);
+    // just inside the hole's centre: not inside (the hole's closing surface is a wall)
+    let c: [f64; 3] =
+        std::array::from_fn(|a| popped.iter().map(|&i| sdf.mesh().vertices[i as usize][a]).sum::<f64>() / 3.0);
+    assert!(sdf.signed_distance(scale(c, 0.9)) <= 0.0);
 }
 
 #[test]

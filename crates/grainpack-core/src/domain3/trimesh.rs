@@ -65,6 +65,11 @@ pub struct MeshReport {
     pub nonmanifold_edges: usize,
     /// Enclosed volume after the repairs (positive).
     pub volume: f64,
+    /// The defects the mesh was packed with (holes, crossing parts), one sentence each;
+    /// empty for a clean closed mesh.
+    pub defects: Vec<String>,
+    /// How the inside was decided ([`crate::domain3::InsideTest`], in snake case).
+    pub inside_test: String,
 }
 
 impl TriMesh {

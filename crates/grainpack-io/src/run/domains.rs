@@ -7,7 +7,7 @@ use crate::metrics::SdfMetrics;
 use crate::readers::mesh::{apply_fit_scale, read_mesh};
 use crate::scenario::{DomainSpec, MethodSpec, Scenario, XpsSpec};
 use grainpack_core::domain::{Box2, Circle, Domain2, Outline, PolygonDomain};
-use grainpack_core::domain3::{Box3, Cylinder3, Domain3, MeshDefect, MeshReport, MeshSdf, Sphere3};
+use grainpack_core::domain3::{Box3, Cylinder3, Domain3, InsideTest, MeshDefect, MeshReport, MeshSdf, Sphere3};
 use grainpack_core::psd::Psd;
 use grainpack_core::{Aabb2, DVec2};
 use std::path::Path;
@@ -182,6 +182,49 @@ pub fn build_domain_3d(scenario: &Scenario, spec: &XpsSpec, psd: &Psd) -> Result
     }
 }
 
+/// How the inside of a checked mesh is decided, with its defects named in `report`: a
+/// clean closed mesh (or one whose crossing parts the scenario allows as they are) by ray
+/// parity; a closed mesh whose parts cross as the union of the parts (signed crossings);
+/// an open mesh by the generalized winding number, its holes closed.
+fn inside_test(report: &mut MeshReport, allow_open: Option<bool>, allow_crossing: Option<bool>) -> InsideTest {
+    let mut defects = Vec::new();
+    let test = if !report.closed {
+        defects.push(format!(
+            "the mesh is not closed ({} boundary and {} non-manifold edges): packed where its generalized winding \
+             number is at least 1/2, its holes closed{}",
+            report.boundary_edges,
+            report.nonmanifold_edges,
+            if allow_open == Some(true) { "" } else { " (set allow_open = false to refuse it)" }
+        ));
+        InsideTest::GeneralizedWinding
+    } else if report.self_intersecting_pairs > 0 && allow_crossing != Some(true) {
+        InsideTest::SignedCrossings
+    } else {
+        InsideTest::RayParity
+    };
+    if report.self_intersecting_pairs > 0 {
+        defects.push(format!(
+            "{} pairs of triangles cross: {}",
+            report.self_intersecting_pairs,
+            match test {
+                InsideTest::RayParity => "every surface, buried ones too, is a wall, and the overlap of the parts is outside",
+                _ if allow_crossing.is_none() => {
+                    "packed as the union of its parts, every surface a wall (set allow_self_intersection = false to refuse it)"
+                }
+                _ => "packed as the union of its parts, every surface a wall",
+            }
+        ));
+    }
+    report.defects = defects;
+    report.inside_test = match test {
+        InsideTest::RayParity => "ray_parity",
+        InsideTest::SignedCrossings => "signed_crossings",
+        InsideTest::GeneralizedWinding => "generalized_winding",
+    }
+    .to_string();
+    test
+}
+
 /// A mesh container: read, fitted, checked and repaired, with its signed distance field.
 fn build_mesh(scenario: &Scenario, spec: &XpsSpec, psd: &Psd) -> Result<Built3, GrainpackError> {
     let file = scenario.display_file();
@@ -192,19 +235,20 @@ fn build_mesh(scenario: &Scenario, spec: &XpsSpec, psd: &Psd) -> Result<Built3, 
     let loaded = read_mesh(path).map_err(bad)?;
     let mut mesh = loaded.mesh;
     apply_fit_scale(&mut mesh, *fit, *scale).map_err(bad)?;
-    let mut report = mesh.check_and_repair(*allow_open).map_err(|e| bad(e.to_string()))?;
+    let mut report = mesh.check_and_repair(allow_open.unwrap_or(true)).map_err(|e| bad(e.to_string()))?;
     report.welded_vertices = loaded.welded;
     let crossing = mesh.self_intersections();
     report.self_intersecting_pairs = crossing.pairs;
-    if let (Some(at), false) = (crossing.at, *allow_self_intersection) {
+    if let (Some(at), Some(false)) = (crossing.at, *allow_self_intersection) {
         return Err(bad(MeshDefect::SelfIntersecting { pairs: crossing.pairs, at }.to_string()));
     }
+    let test = inside_test(&mut report, *allow_open, *allow_self_intersection);
     let (lo, hi) = mesh.bounds();
     let ext = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
     let cells = resolution(spec, ext, psd.r_min(), SDF_CELL_PER_RMIN_3D, SDF_CELLS_3D);
     let band = SDF_BAND_PER_RMAX * psd.r_max() + ext / cells as f64;
-    let mut sdf = MeshSdf::build(mesh, cells, band, report.closed);
-    sdf.set_wall_lists(report.self_intersecting_pairs == 0);
+    let mut sdf = MeshSdf::build_with(mesh, cells, band, test);
+    sdf.set_wall_lists(test != InsideTest::RayParity || report.self_intersecting_pairs == 0);
     if sdf.max_distance() < psd.r_min() {
         return Err(bad(format!(
             "the mesh is too thin for the smallest radius {} (its deepest point is {:.3e} from the surface)",

@@ -22,9 +22,17 @@ pub enum DomainSpec {
     Image { file: PathBuf, solid: Solid, pixel_size: f64, raw: Option<RawLayout> },
     /// The inside of a triangle mesh (3D). `fit` scales the mesh uniformly about its origin
     /// so that the longest side of its bounding box equals `fit`; `scale` multiplies
-    /// coordinates; at most one of them is set. `allow_open` accepts meshes with holes,
-    /// `allow_self_intersection` meshes whose parts overlap.
-    Mesh { file: PathBuf, fit: Option<f64>, scale: Option<f64>, allow_open: bool, allow_self_intersection: bool },
+    /// coordinates; at most one of them is set. `allow_open` and `allow_self_intersection`
+    /// as the scenario sets them (`None`: not set): `false` refuses meshes with holes or
+    /// whose parts overlap, `true` packs them as documented; unset packs them (holes closed
+    /// by the winding number, the union of the parts) with the defects named.
+    Mesh {
+        file: PathBuf,
+        fit: Option<f64>,
+        scale: Option<f64>,
+        allow_open: Option<bool>,
+        allow_self_intersection: Option<bool>,
+    },
 }
 
 /// Where a polygon's outline comes from.
@@ -487,13 +495,7 @@ fn parse_mesh(s: &mut Section<'_>, cx: &DomainContext<'_>, p: &mut Problems) -> 
     if !(fit_ok && scale_ok) {
         return None;
     }
-    Some(DomainSpec::Mesh {
-        file: file?,
-        fit,
-        scale,
-        allow_open: allow_open.unwrap_or(false),
-        allow_self_intersection: allow_self_intersection.unwrap_or(false),
-    })
+    Some(DomainSpec::Mesh { file: file?, fit, scale, allow_open, allow_self_intersection })
 }
 
 /// The lower-cased extension of a path given as text.

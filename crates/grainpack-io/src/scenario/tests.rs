@@ -116,7 +116,7 @@ fn shared_scenarios_carry_their_values() {
     match &bunny.domain.spec {
         DomainSpec::Mesh { file, fit, scale, allow_open, .. } => {
             assert!(file.ends_with("bunny_xprotosphere.obj") && file.is_file());
-            assert_eq!((*fit, *scale, *allow_open), (Some(1.0), None, false));
+            assert_eq!((*fit, *scale, *allow_open), (Some(1.0), None, None));
         }
         other => panic!("{other:?}"),
     }
@@ -572,7 +572,10 @@ fn files_resolve_from_the_scenario_folder() {
     match &sc.domain.spec {
         DomainSpec::Mesh { file, fit, scale, allow_open, allow_self_intersection } => {
             assert_eq!(fs::canonicalize(file).unwrap(), fs::canonicalize(dir.path().join("shape.obj")).unwrap());
-            assert_eq!((*fit, *scale, *allow_open, *allow_self_intersection), (None, Some(2.0), true, true));
+            assert_eq!(
+                (*fit, *scale, *allow_open, *allow_self_intersection),
+                (None, Some(2.0), Some(true), Some(true))
+            );
         }
         other => panic!("{other:?}"),
     }

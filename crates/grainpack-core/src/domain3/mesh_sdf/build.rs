@@ -61,8 +61,10 @@ impl MeshSdf {
         (dist, tri)
     }
 
-    /// Inside flags by the parity of crossings of the ray along +x through each row.
-    pub(super) fn parity_sign(&self) -> Vec<bool> {
+    /// Inside flags by the crossings of the ray along +x through each row: their parity,
+    /// or (`signed`) their count signed by the way the triangle faces, the winding number
+    /// of a closed oriented mesh, at least 1.
+    pub(super) fn parity_sign(&self, signed: bool) -> Vec<bool> {
         let [nx, ny, nz] = self.n;
         let dy = RAY_NUDGE[0] * self.h;
         let dz = RAY_NUDGE[1] * self.h;
@@ -79,7 +81,7 @@ impl MeshSdf {
             .into_par_iter()
             .map(|k| {
                 let z = self.origin[2] + k as f64 * self.h + dz;
-                let mut hits: Vec<Vec<f64>> = vec![Vec::new(); ny];
+                let mut hits: Vec<Vec<(f64, i32)>> = vec![Vec::new(); ny];
                 for &t in &per_k[k] {
                     let (a, b, c) = self.tri_verts(t);
                     let Some((j0, j1)) = self.range(1, a[1].min(b[1]).min(c[1]) - dy, a[1].max(b[1]).max(c[1]) - dy)
@@ -88,27 +90,63 @@ impl MeshSdf {
                     };
                     for (j, row) in hits.iter_mut().enumerate().take(j1 + 1).skip(j0) {
                         let y = self.origin[1] + j as f64 * self.h + dy;
-                        if let Some(x) = ray_x_crossing(y, z, a, b, c) {
-                            row.push(x);
+                        if let Some((x, exits)) = ray_x_crossing(y, z, a, b, c) {
+                            row.push((x, if exits { -1 } else { 1 }));
                         }
                     }
                 }
                 let mut inside = vec![false; nx * ny];
                 for (j, row) in hits.iter_mut().enumerate() {
-                    row.sort_by(f64::total_cmp);
-                    let mut m = 0;
+                    row.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    let (mut m, mut w) = (0, 0i32);
                     for i in 0..nx {
                         let x = self.origin[0] + i as f64 * self.h;
-                        while m < row.len() && row[m] < x {
+                        while m < row.len() && row[m].0 < x {
+                            w += row[m].1;
                             m += 1;
                         }
-                        inside[j * nx + i] = m % 2 == 1;
+                        inside[j * nx + i] = if signed { w >= 1 } else { m % 2 == 1 };
                     }
                 }
                 inside
             })
             .collect();
         slabs.concat()
+    }
+
+    /// Per node the distance (less [`HOLE_MARGIN_CELLS`]) to the surfaces that close the
+    /// mesh's holes: the places where the sign changes between two neighbouring nodes with
+    /// no triangle between them (their distances add up to more than the cell); empty
+    /// where there is none.
+    pub(super) fn hole_walls(&self, dist: &[f32], inside: &[bool]) -> Vec<f32> {
+        let [nx, ny, nz] = self.n;
+        let stride = [1, nx, nx * ny];
+        let limit = self.h * (1.0 + HOLE_EXPLAINED_SLACK);
+        let mut src = vec![false; nx * ny * nz];
+        let mut any = false;
+        for k in 0..nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let id = self.idx(i, j, k);
+                    for (a, &at) in [i, j, k].iter().enumerate() {
+                        if at + 1 >= self.n[a] {
+                            continue;
+                        }
+                        let nb = id + stride[a];
+                        if inside[id] != inside[nb] && (dist[id] as f64 + dist[nb] as f64) > limit {
+                            src[id] = true;
+                            src[nb] = true;
+                            any = true;
+                        }
+                    }
+                }
+            }
+        }
+        if !any {
+            return Vec::new();
+        }
+        let h = self.h;
+        crate::spatial::edt3(&src, self.n).iter().map(|&e| ((e as f64 - HOLE_MARGIN_CELLS) * h) as f32).collect()
     }
 
     /// Inside flags by the generalized winding number (open meshes; O(nodes x triangles)).
@@ -150,8 +188,9 @@ pub(super) fn z_ordered(mut mesh: TriMesh) -> TriMesh {
     mesh
 }
 
-/// `x` where the line `{y, z}` along x crosses triangle `(a, b, c)`, if it does.
-pub(super) fn ray_x_crossing(y: f64, z: f64, a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Option<f64> {
+/// `x` where the line `{y, z}` along x crosses triangle `(a, b, c)`, if it does, and
+/// whether the triangle faces +x there (a ray along +x leaves an outward mesh through it).
+pub(super) fn ray_x_crossing(y: f64, z: f64, a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Option<(f64, bool)> {
     // barycentric coordinates in the yz projection
     let e = |p: [f64; 3], q: [f64; 3]| (q[1] - p[1]) * (z - p[2]) - (q[2] - p[2]) * (y - p[1]);
     let w0 = e(b, c);
@@ -163,7 +202,7 @@ pub(super) fn ray_x_crossing(y: f64, z: f64, a: [f64; 3], b: [f64; 3], c: [f64; 
         return None;
     }
     let s = w0 + w1 + w2;
-    Some((w0 * a[0] + w1 * b[0] + w2 * c[0]) / s)
+    Some(((w0 * a[0] + w1 * b[0] + w2 * c[0]) / s, pos))
 }
 
 /// The angle-weighted pseudo-normals of a mesh: per face, per face its three edges', and

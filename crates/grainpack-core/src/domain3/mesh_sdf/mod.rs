@@ -14,8 +14,11 @@
 //! 2. far field: a two-pass 3x3x3 chamfer propagation of the band distances (about 2% error,
 //!    only used where the surface is farther than the band, i.e. farther than any particle
 //!    radius needs);
-//! 3. sign: closed meshes by the parity of ray crossings along grid rows (x lines, nudged
-//!    off vertices and edges); open meshes (`allow_open`) by the generalized winding number.
+//! 3. sign ([`InsideTest`]): closed meshes by the parity of ray crossings along grid rows
+//!    (x lines, nudged off vertices and edges); closed meshes whose parts overlap by the
+//!    signed count of those crossings (their winding number: the union of the parts); open
+//!    meshes by the generalized winding number, with the surfaces that close their holes
+//!    (where the winding number crosses 1/2 away from every triangle) as walls too.
 
 use super::{add, cross, dot, norm, normalized, scale, sub, winding_number, Domain3, TriMesh, TriangleFeature};
 mod build;
@@ -35,6 +38,14 @@ pub const MIN_BAND_CELLS: f64 = 2.0;
 /// Within this many cells of the surface a query is signed by the closest feature's
 /// pseudo-normal, beyond by the interpolated node signs.
 pub const PSEUDO_SIGN_CELLS: f64 = 0.5;
+/// Two neighbouring nodes of opposite signs whose distances from the triangles add up to
+/// more than `(1 + HOLE_EXPLAINED_SLACK)` cells have no triangle between them: the sign
+/// changed across a hole.
+const HOLE_EXPLAINED_SLACK: f64 = 1e-3;
+/// A hole's closing surface is taken this many cells nearer than the nodes where the sign
+/// changes across it: they are within a cell diagonal of it, and the interpolation of the
+/// distance between nodes errs by up to half a diagonal more.
+pub const HOLE_MARGIN_CELLS: f64 = 3.0;
 /// Ray nudges of the parity sign test, in cells (irrational-looking so that a ray meets
 /// no vertex or edge of a mesh built on a lattice).
 const RAY_NUDGE: [f64; 2] = [1.234_567_1e-4, 7.654_321_3e-5];
@@ -49,9 +60,26 @@ pub struct SdfBuildStats {
     pub time_band_s: f64,
     pub time_far_s: f64,
     pub time_sign_s: f64,
+    /// Nodes at the surfaces that close the mesh's holes (0 for a closed mesh).
+    pub hole_nodes: usize,
 }
 
-/// Signed distance field of a closed (or, with `allow_open`, open) triangle mesh.
+/// How a mesh's field tells inside from outside.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InsideTest {
+    /// Parity of ray crossings, and the closest feature's pseudo-normal at the surface: a
+    /// closed mesh (where its parts overlap, the overlap counts as outside).
+    RayParity,
+    /// Signed count of ray crossings, the winding number of a closed oriented mesh, at
+    /// least one: the union of the parts of a closed mesh whose parts overlap.
+    SignedCrossings,
+    /// Generalized winding number at least 1/2, the holes' closing surfaces as walls: an
+    /// open mesh (whatever its parts do).
+    GeneralizedWinding,
+}
+
+/// Signed distance field of a triangle mesh, closed or not.
 pub struct MeshSdf {
     mesh: TriMesh,
     origin: [f64; 3],
@@ -64,6 +92,9 @@ pub struct MeshSdf {
     edge_n: Vec<[[f64; 3]; 3]>,
     vert_n: Vec<[f64; 3]>,
     closed: bool,
+    /// Per node the distance to the surfaces that close the mesh's holes, less
+    /// [`HOLE_MARGIN_CELLS`]; empty where no sign change needs one.
+    hole: Vec<f32>,
     /// Whether [`Domain3::pieces_within`] offers triangles (see [`MeshSdf::set_wall_lists`]).
     wall_lists: bool,
     volume: f64,
@@ -92,6 +123,13 @@ impl MeshSdf {
     /// closest triangles are kept exactly (clamped to 2-8 cells). `closed` selects the sign
     /// test (parity for closed meshes, winding number otherwise).
     pub fn build(mesh: TriMesh, cells: usize, band: f64, closed: bool) -> MeshSdf {
+        let test = if closed { InsideTest::RayParity } else { InsideTest::GeneralizedWinding };
+        MeshSdf::build_with(mesh, cells, band, test)
+    }
+
+    /// As [`MeshSdf::build`], with the sign decided by `test`.
+    pub fn build_with(mesh: TriMesh, cells: usize, band: f64, test: InsideTest) -> MeshSdf {
+        let closed = test == InsideTest::RayParity;
         let volume = mesh.signed_volume().abs();
         let mesh = z_ordered(mesh);
         let (lo, hi) = mesh.bounds();
@@ -129,6 +167,7 @@ impl MeshSdf {
             edge_n,
             vert_n,
             closed,
+            hole: Vec::new(),
             wall_lists: closed,
             max_distance: 0.0,
             bucket: 0.0,
@@ -145,9 +184,21 @@ impl MeshSdf {
         chamfer(&mut dist, n, h);
         f.stats.time_far_s = t1.elapsed().as_secs_f64();
         let t2 = std::time::Instant::now();
-        let inside = if closed { f.parity_sign() } else { f.winding_sign() };
+        let inside = match test {
+            InsideTest::RayParity => f.parity_sign(false),
+            InsideTest::SignedCrossings => f.parity_sign(true),
+            InsideTest::GeneralizedWinding => f.winding_sign(),
+        };
+        if test == InsideTest::GeneralizedWinding {
+            f.hole = f.hole_walls(&dist, &inside);
+            f.stats.hole_nodes = f.hole.iter().filter(|&&d| d <= 0.0).count();
+        }
         f.stats.time_sign_s = t2.elapsed().as_secs_f64();
-        f.sd = dist.iter().zip(&inside).map(|(&d, &i)| if i { d } else { -d }).collect();
+        f.sd = if f.hole.is_empty() {
+            dist.iter().zip(&inside).map(|(&d, &i)| if i { d } else { -d }).collect()
+        } else {
+            dist.iter().zip(&inside).zip(&f.hole).map(|((&d, &i), &w)| if i { d.min(w) } else { -d }).collect()
+        };
         f.max_distance = f.sd.iter().copied().fold(0.0f32, f32::max) as f64;
         f.tri = tri;
         f.build_buckets(2.0 * h);
@@ -336,17 +387,37 @@ impl MeshSdf {
         let (d2, t, q, f) = best;
         let d = d2.sqrt();
         let v = sub(p, q);
-        let sign = if d <= signed_within { self.pseudo_sign(t, f, v) } else { 1.0 };
+        let sign = if d > signed_within {
+            1.0
+        } else if self.closed {
+            self.pseudo_sign(t, f, v)
+        } else {
+            // crossing parts or holes: the pseudo-normals of buried surfaces contradict
+            // the winding number, which signs the nodes
+            self.node_sign(p)
+        };
         let g = if d > 1e-12 * self.h { scale(v, sign / d) } else { scale(self.face_n[t as usize], -1.0) };
         (sign * d, g)
     }
 
     /// Offer (or not) the mesh's triangles to the relaxation's wall lists, which sign by the
-    /// closest feature's pseudo-normal at any distance. On by default for closed meshes;
-    /// a mesh whose parts overlap is signed by ray parity instead, which the pseudo-normals
-    /// of buried surfaces contradict, so it is packed with the grid queries.
+    /// closest feature's pseudo-normal at any distance (ray parity), or by the nodes' signs
+    /// (winding number). On by default for closed meshes; a mesh whose parts overlap and
+    /// that is signed by ray parity, which the pseudo-normals of buried surfaces
+    /// contradict, is packed with the grid queries, and so is a mesh whose holes need
+    /// closing surfaces (they are no triangles, and the lists hold triangles only).
     pub fn set_wall_lists(&mut self, on: bool) {
-        self.wall_lists = on && self.closed;
+        self.wall_lists = on && self.hole.is_empty();
+    }
+
+    /// The sign of the interpolated node distances at `p` (1 inside, -1 outside).
+    #[inline]
+    fn node_sign(&self, p: [f64; 3]) -> f64 {
+        if self.trilinear(p).0 >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        }
     }
 
     /// The signed distance and gradient, exact wherever the surface is within the reach of
@@ -372,7 +443,7 @@ impl MeshSdf {
                     -1.0
                 };
                 let g = if d > 1e-12 * self.h { scale(v, sign / d) } else { scale(self.face_n[t as usize], -1.0) };
-                (sign * d, g)
+                self.capped_by_holes(p, (sign * d, g))
             }
             None => (dg, gg),
         }
@@ -412,6 +483,26 @@ impl MeshSdf {
 
     /// Trilinear interpolation of the node distances and their gradient.
     fn trilinear(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
+        self.trilinear_of(&self.sd, p)
+    }
+
+    /// `(d, g)` from the triangles, or the holes' closing surfaces where they are nearer
+    /// (inside points only: they bound the inside, not the outside).
+    #[inline]
+    fn capped_by_holes(&self, p: [f64; 3], dg: (f64, [f64; 3])) -> (f64, [f64; 3]) {
+        if self.hole.is_empty() || dg.0 <= 0.0 {
+            return dg;
+        }
+        let (w, g) = self.trilinear_of(&self.hole, p);
+        if w < dg.0 {
+            (w, g)
+        } else {
+            dg
+        }
+    }
+
+    /// Trilinear interpolation of the node values `grid` and their gradient.
+    fn trilinear_of(&self, grid: &[f32], p: [f64; 3]) -> (f64, [f64; 3]) {
         let mut c = [0usize; 3];
         let mut f = [0.0; 3];
         for a in 0..3 {
@@ -419,7 +510,7 @@ impl MeshSdf {
             c[a] = x.floor() as usize;
             f[a] = x - c[a] as f64;
         }
-        let v = |di: usize, dj: usize, dk: usize| self.sd[self.idx(c[0] + di, c[1] + dj, c[2] + dk)] as f64;
+        let v = |di: usize, dj: usize, dk: usize| grid[self.idx(c[0] + di, c[1] + dj, c[2] + dk)] as f64;
         let (c000, c100, c010, c110) = (v(0, 0, 0), v(1, 0, 0), v(0, 1, 0), v(1, 1, 0));
         let (c001, c101, c011, c111) = (v(0, 0, 1), v(1, 0, 1), v(0, 1, 1), v(1, 1, 1));
         let (fx, fy, fz) = (f[0], f[1], f[2]);
@@ -525,7 +616,7 @@ impl Domain3 for MeshSdf {
             -1.0
         };
         let g = if d > 1e-12 * self.h { scale(v, sign / d) } else { scale(self.face_n[best_t as usize], -1.0) };
-        (sign * d, g)
+        self.capped_by_holes(p, (sign * d, g))
     }
 
     fn exact_distance_gradient(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
