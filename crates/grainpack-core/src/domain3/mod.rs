@@ -1,6 +1,7 @@
 //! 3D containers for sphere packing (XProtoSphere): boxes, spheres and cylinders as exact
 //! signed-distance functions, and closed triangle meshes through a discrete signed distance
-//! field with closest triangles (the paper's `D_Ω`, [`MeshSdf`]).
+//! field with closest triangles (the paper's `D_Ω`, [`MeshSdf`]), and the solid phase of 3D images
+//! ([`VoxelVolume`]).
 //!
 //! Convention as for [`crate::domain::Domain2`]: the signed distance is positive inside,
 //! zero on the boundary, negative outside; its gradient points inward at the boundary.
@@ -12,6 +13,7 @@ mod self_intersection;
 mod sphere3;
 mod triangle;
 mod trimesh;
+mod volume;
 mod winding;
 
 pub use box3::Box3;
@@ -21,6 +23,7 @@ pub use self_intersection::{triangles_cross, SelfIntersections};
 pub use sphere3::Sphere3;
 pub use triangle::{closest_point_on_triangle, TriangleFeature};
 pub use trimesh::{MeshDefect, MeshReport, TriMesh};
+pub use volume::VoxelVolume;
 pub use winding::winding_number;
 
 /// Step of the central differences of the default [`Domain3::distance_gradient`], relative

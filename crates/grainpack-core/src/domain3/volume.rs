@@ -1,0 +1,174 @@
+//! The solid phase of a 3D image (a micro-CT volume) as a container: the signed distance at
+//! every voxel centre from the exact Euclidean distance transform ([`crate::spatial::edt3`])
+//! of the other phase, moved half a voxel so that the surface lies halfway between solid and
+//! pore voxel centres (as the 2D images' contours do), and interpolated trilinearly between
+//! the centres. Everything outside the image is pore: a solid voxel on the image's side is
+//! bounded by its face there.
+
+use super::{norm, normalized, sub, Domain3};
+use crate::CoreError;
+
+/// A voxel image's solid phase.
+pub struct VoxelVolume {
+    /// Voxels along x, y, z, with a border of one pore voxel on every side.
+    n: [usize; 3],
+    voxel: f64,
+    /// Centre of padded voxel (0, 0, 0).
+    origin: [f64; 3],
+    /// Signed distance (voxel units, positive in the solid) at each padded voxel centre.
+    sd: Vec<f32>,
+    solid_voxels: usize,
+    max_distance: f64,
+}
+
+impl VoxelVolume {
+    /// The solid phase of the `n[0] x n[1] x n[2]` flags `solid` (x fastest); voxel
+    /// `(i, j, k)` covers `[i, i + 1] x [j, j + 1] x [k, k + 1] * voxel`. Refused without a
+    /// solid voxel or with a voxel size that is not positive.
+    pub fn new(solid: &[bool], n: [usize; 3], voxel: f64) -> Result<VoxelVolume, CoreError> {
+        if !(voxel.is_finite() && voxel > 0.0) {
+            return Err(CoreError::param("domain.voxel_size", "must be a positive number"));
+        }
+        assert_eq!(solid.len(), n[0] * n[1] * n[2], "VoxelVolume: flags and shape");
+        let solid_voxels = solid.iter().filter(|&&s| s).count();
+        if solid_voxels == 0 {
+            return Err(CoreError::param("domain", "the volume has no solid voxel"));
+        }
+        let p = [n[0] + 2, n[1] + 2, n[2] + 2];
+        let mut padded = vec![false; p[0] * p[1] * p[2]];
+        for k in 0..n[2] {
+            for j in 0..n[1] {
+                let src = (k * n[1] + j) * n[0];
+                let dst = ((k + 1) * p[1] + j + 1) * p[0] + 1;
+                padded[dst..dst + n[0]].copy_from_slice(&solid[src..src + n[0]]);
+            }
+        }
+        // distance of solid centres to the nearest pore centre, then of pore centres to
+        // the nearest solid one, half a voxel less: the surface halfway between them
+        let pore: Vec<bool> = padded.iter().map(|s| !s).collect();
+        let mut sd = crate::spatial::edt3(&pore, p);
+        drop(pore);
+        let to_solid = crate::spatial::edt3(&padded, p);
+        for ((d, &s), &e) in sd.iter_mut().zip(&padded).zip(&to_solid) {
+            *d = if s { *d - 0.5 } else { 0.5 - e };
+        }
+        let max_distance = sd.iter().copied().fold(0.0f32, f32::max) as f64 * voxel;
+        Ok(VoxelVolume { n: p, voxel, origin: [-0.5 * voxel; 3], sd, solid_voxels, max_distance })
+    }
+
+    /// Largest distance from the surface inside the solid (the radius of the largest ball
+    /// centred on a voxel centre).
+    pub fn max_distance(&self) -> f64 {
+        self.max_distance
+    }
+
+    fn at(&self, i: usize, j: usize, k: usize) -> f64 {
+        self.sd[(k * self.n[1] + j) * self.n[0] + i] as f64
+    }
+}
+
+impl Domain3 for VoxelVolume {
+    fn signed_distance(&self, p: [f64; 3]) -> f64 {
+        self.distance_gradient(p).0
+    }
+
+    fn distance_gradient(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
+        let mut c = [0usize; 3];
+        let mut f = [0.0; 3];
+        let mut off = [0.0; 3];
+        for a in 0..3 {
+            let x = (p[a] - self.origin[a]) / self.voxel;
+            let top = (self.n[a] - 1) as f64;
+            let xc = x.clamp(0.0, top - 1e-9);
+            off[a] = (x - x.clamp(0.0, top)) * self.voxel;
+            c[a] = xc.floor() as usize;
+            f[a] = xc - c[a] as f64;
+        }
+        let v = |di: usize, dj: usize, dk: usize| self.at(c[0] + di, c[1] + dj, c[2] + dk);
+        let l = |a: f64, b: f64, t: f64| a + (b - a) * t;
+        let (c000, c100, c010, c110) = (v(0, 0, 0), v(1, 0, 0), v(0, 1, 0), v(1, 1, 0));
+        let (c001, c101, c011, c111) = (v(0, 0, 1), v(1, 0, 1), v(0, 1, 1), v(1, 1, 1));
+        let (x00, x10) = (l(c000, c100, f[0]), l(c010, c110, f[0]));
+        let (x01, x11) = (l(c001, c101, f[0]), l(c011, c111, f[0]));
+        let (y0, y1) = (l(x00, x10, f[1]), l(x01, x11, f[1]));
+        let d = l(y0, y1, f[2]) * self.voxel;
+        let gx = l(l(c100 - c000, c110 - c010, f[1]), l(c101 - c001, c111 - c011, f[1]), f[2]);
+        let g = normalized([gx, l(x10 - x00, x11 - x01, f[2]), y1 - y0]);
+        let out = norm(off);
+        if out > 0.0 {
+            // beyond the padded grid: pore, farther by the distance to it
+            return (d.min(0.0) - out, normalized(sub([0.0; 3], off)));
+        }
+        (d, g)
+    }
+
+    fn bounding_box(&self) -> ([f64; 3], [f64; 3]) {
+        let hi = [0, 1, 2].map(|a| (self.n[a] - 2) as f64 * self.voxel);
+        ([0.0; 3], hi)
+    }
+
+    fn volume(&self) -> f64 {
+        self.solid_voxels as f64 * self.voxel.powi(3)
+    }
+
+    fn kind(&self) -> &'static str {
+        "volume"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ball of `radius` voxels in a `size^3` image.
+    fn ball(size: usize, radius: f64) -> (Vec<bool>, [usize; 3]) {
+        let c = size as f64 / 2.0;
+        let flags = (0..size * size * size)
+            .map(|id| {
+                let q = [id % size, (id / size) % size, id / (size * size)].map(|x| x as f64 + 0.5 - c);
+                (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt() <= radius
+            })
+            .collect();
+        (flags, [size; 3])
+    }
+
+    #[test]
+    fn a_voxel_ball_is_about_a_ball() {
+        let (flags, n) = ball(24, 8.0);
+        let v = VoxelVolume::new(&flags, n, 0.5).unwrap();
+        let c = [6.0; 3];
+        // centre: about the radius (8 voxels of 0.5) deep; the interpolation between the
+        // centres cuts the peak of the distance there (by up to a voxel's half-diagonal)
+        let d = v.signed_distance(c);
+        assert!(d > 3.0 && d < 4.25, "{d}");
+        // the surface within a voxel of the ball's sphere, the gradient inward
+        for dir in [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.577, 0.577, 0.577]] {
+            let p = [c[0] + 4.0 * dir[0], c[1] + 4.0 * dir[1], c[2] + 4.0 * dir[2]];
+            let (d, g) = v.distance_gradient(p);
+            assert!(d.abs() < 0.5, "{d} at {p:?}");
+            assert!(g[0] * dir[0] + g[1] * dir[1] + g[2] * dir[2] < -0.8, "{g:?}");
+        }
+        assert!(v.signed_distance([-1.0, 6.0, 6.0]) < -1.0);
+        assert!(v.signed_distance([100.0, 6.0, 6.0]) < -85.0);
+    }
+
+    #[test]
+    fn a_flat_face_is_halfway_between_voxel_centres() {
+        // solid where x < 4 in an 8 x 3 x 3 image: the face at x = 4 (and the image's sides)
+        let n = [8, 3, 3];
+        let flags: Vec<bool> = (0..72).map(|id| id % 8 < 4).collect();
+        let v = VoxelVolume::new(&flags, n, 1.0).unwrap();
+        assert!(v.signed_distance([4.0, 1.5, 1.5]).abs() < 1e-6);
+        assert!((v.signed_distance([3.25, 1.5, 1.5]) - 0.75).abs() < 1e-6);
+        assert!((v.signed_distance([4.5, 1.5, 1.5]) + 0.5).abs() < 1e-6);
+        // the image's side is a face too
+        assert!(v.signed_distance([2.0, 0.0, 1.5]).abs() < 1e-6);
+        assert_eq!(v.volume(), 36.0);
+    }
+
+    #[test]
+    fn no_solid_is_refused() {
+        assert!(VoxelVolume::new(&[false; 8], [2, 2, 2], 1.0).is_err());
+        assert!(VoxelVolume::new(&[true; 8], [2, 2, 2], 0.0).is_err());
+    }
+}
