@@ -4,8 +4,9 @@ winding number (verify.py's --winding test: 42 points of every sphere's surface 
 number at least 1/2, the inside of the union of the parts and of a mesh with small holes)
 and no overlap (verify.py); a mesh with defects names them in metrics.json and on stderr.
 
-Kept to a couple of minutes on two cores: a few hundred spheres a mesh here; the figures at
-about 5,000 spheres come from scripts/bench_meshes.py. The winding test needs libigl
+Kept short: a few hundred spheres a mesh and four XProtoSphere rounds here (the horse's
+97k triangles make it the slowest, tens of seconds); the figures at about 5,000 spheres come
+from scripts/bench_meshes.py. The winding test needs libigl
 (`pip install libigl`): without it these tests skip (fail in strict mode).
 """
 import importlib.util
@@ -18,7 +19,7 @@ import pytest
 from conftest import SHARED, STRICT, run_grainpack, verify
 
 #: spheres a mesh (about): small, for the time
-SPHERES = 400
+SPHERES = 300
 #: largest overlap, relative to the smaller radius (XProtoSphere relaxes to within about 1e-6)
 OVERLAP_MAX_REL = 1e-4
 MEAN_OVERLAP_MAX = 1e-5
@@ -28,7 +29,7 @@ WINDING_MIN = 0.5
 
 MESHES = sorted(p for p in (SHARED / "data" / "meshes").glob("*") if p.suffix in (".obj", ".stl", ".ply"))
 ALGORITHMS = {
-    "xprotosphere": 'algorithm = "xprotosphere"',
+    "xprotosphere": 'algorithm = "xprotosphere"\ninsertions = 4\nrelax = { steps = 200 }',
     "advancing-front": 'algorithm = "advancing-front"',
 }
 

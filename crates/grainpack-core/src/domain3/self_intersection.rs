@@ -4,8 +4,9 @@
 //! head) has no single inside: the overlap has winding number 2, the ray-parity test calls
 //! it outside, and the surfaces buried in the other part still bound the distance field, so
 //! a sphere beside one is inside by the winding number but outside by the closest face's
-//! normal (the test `trimesh` and `verify.py` use). Such a mesh is refused unless the
-//! scenario accepts it (`domain.allow_self_intersection`).
+//! normal (the test `trimesh` and `verify.py` use). Such a mesh is packed as the union of
+//! its parts ([`super::InsideTest::SignedCrossings`]), refused where the scenario sets
+//! `domain.allow_self_intersection = false`.
 //!
 //! Written here rather than taken from a crate: parry's triangle-triangle test would need
 //! its `Triangle` and `Isometry` types around every pair, and what is wanted is only whether

@@ -1,7 +1,7 @@
 //! Generalized winding number (Jacobson et al., 2013): the sum of the signed solid angles
 //! of the triangles seen from a point, over 4π. About 1 inside a closed outward mesh, 0
 //! outside, and a smooth in-between value near holes, which makes it the inside test of
-//! meshes that are not closed (`domain.allow_open`).
+//! meshes that are not closed ([`super::InsideTest::GeneralizedWinding`]).
 
 use super::{cross, dot, norm, sub};
 
