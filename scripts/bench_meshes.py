@@ -9,13 +9,14 @@ memory from /usr/bin/time. Needs libigl and trimesh in the Python that runs it.
 """
 import json
 import math
+import os
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-SHARED = ROOT.parent / "shared"
+SHARED = Path(os.environ.get("GRAINPACK_SHARED", ROOT.parent / "shared"))
 sys.path.insert(0, str(SHARED / "tools"))
 import trimesh  # noqa: E402
 import verify as V  # noqa: E402
