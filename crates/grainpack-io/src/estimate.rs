@@ -126,6 +126,7 @@ pub fn estimate(scenario: &Scenario) -> Option<Estimate> {
 fn domain_measure(spec: &DomainSpec, file: Option<&Path>) -> Option<(f64, &'static str)> {
     Some(match spec {
         DomainSpec::Box { min, max } => (min.iter().zip(max).map(|(a, b)| b - a).product(), "box"),
+        DomainSpec::Periodic { min, max } => (min.iter().zip(max).map(|(a, b)| b - a).product(), "periodic"),
         DomainSpec::Circle { radius, .. } => (PI * radius * radius, "circle"),
         DomainSpec::Sphere { radius, .. } => (4.0 / 3.0 * PI * radius.powi(3), "sphere"),
         DomainSpec::Cylinder { radius, height, .. } => (PI * radius * radius * height, "cylinder"),

@@ -2,7 +2,7 @@
 
 use super::relaxation::{Relaxation, SUM_CHUNK};
 use crate::field::Field;
-use crate::vector::{axpy, dot, sub};
+use crate::vector::{axpy, dot};
 use rayon::prelude::*;
 
 impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
@@ -22,7 +22,7 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
         let mut touching = false;
         for &j in self.list.neighbors(i) {
             let j = j as usize;
-            let dij = sub(&self.x[j], &xi);
+            let dij = self.cell.delta(&self.x[j], &xi);
             let s = ri + self.radii[j];
             let kj = self.stiff[j];
             let d2 = dot(&dij, &dij);

@@ -2,7 +2,8 @@
 //! with `|x_i - x_j| < r_i + r_j + skin`, sorted, found through the multi-level sphere grid.
 
 use crate::spatial::sphere_index::SphereIndex;
-use crate::vector::{dot, norm, sub};
+use crate::spatial::Periodicity;
+use crate::vector::{dot, sub};
 use rayon::prelude::*;
 
 /// Particles per task of a build (fixed: the list does not depend on the thread count).
@@ -17,10 +18,18 @@ pub struct NeighborList {
 impl NeighborList {
     /// Build the list of spheres `x` with `radii` for the given `skin`.
     pub fn build<const D: usize>(x: &[[f64; D]], radii: &[f64], skin: f64) -> Self {
+        Self::build_in(x, radii, skin, &Periodicity::open())
+    }
+
+    /// [`NeighborList::build`] in `cell`: in a periodic cell, pairs across the faces by the
+    /// minimum image (`x` about inside the cell).
+    pub fn build_in<const D: usize>(x: &[[f64; D]], radii: &[f64], skin: f64, cell: &Periodicity<D>) -> Self {
         if x.is_empty() {
             return NeighborList { start: vec![0], ids: Vec::new() };
         }
-        let index = SphereIndex::<D>::around(x, radii);
+        let r_max = radii.iter().copied().fold(0.0, f64::max);
+        let index = SphereIndex::<D>::around_in(x, radii, cell, r_max + skin);
+        let periodic = cell.is_periodic();
         // rows gathered per fixed chunk into one buffer each (a list is rebuilt every few
         // dozen steps, and one allocation per particle showed in the relaxation's time)
         let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..x.len().div_ceil(BUILD_CHUNK))
@@ -49,6 +58,13 @@ impl NeighborList {
                         true
                     });
                     ids[from..].sort_unstable();
+                    if periodic {
+                        // (a sphere and its image both within reach: only in a cell
+                        // narrower than twice the reach)
+                        let mut row = ids.split_off(from);
+                        row.dedup();
+                        ids.extend_from_slice(&row);
+                    }
                     len.push((ids.len() - from) as u32);
                 }
                 (len, ids)
@@ -69,6 +85,11 @@ impl NeighborList {
     /// Mean over the particles `x` (with `radii`, the ones the list was built for) of
     /// their relative overlaps, `Σ_pairs δ / (r_i + r_j) / n`, each pair counted once.
     pub fn mean_overlap<const D: usize>(&self, x: &[[f64; D]], radii: &[f64]) -> f64 {
+        self.mean_overlap_in(x, radii, &Periodicity::open())
+    }
+
+    /// [`NeighborList::mean_overlap`] in `cell` (by the minimum image).
+    pub fn mean_overlap_in<const D: usize>(&self, x: &[[f64; D]], radii: &[f64], cell: &Periodicity<D>) -> f64 {
         if x.is_empty() {
             return 0.0;
         }
@@ -80,7 +101,7 @@ impl NeighborList {
                     let j = j as usize;
                     if j > i {
                         let t = radii[i] + radii[j];
-                        s += ((t - norm(&sub(&x[j], &x[i]))) / t).max(0.0);
+                        s += ((t - cell.distance(&x[j], &x[i])) / t).max(0.0);
                     }
                 }
                 s

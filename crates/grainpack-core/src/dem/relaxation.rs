@@ -9,6 +9,7 @@ use super::stats::RelaxStats;
 use super::walls::{WallLists, WALL_KEEP_REL, WALL_MARGIN_REL};
 use crate::field::Field;
 use crate::progress::Progress;
+use crate::spatial::Periodicity;
 use crate::vector::{axpy, dot, norm, sub};
 use rayon::prelude::*;
 
@@ -50,6 +51,8 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     pub(super) mass: Vec<f64>,
     pub(super) stiff: Vec<f64>,
     pub(super) field: &'a F,
+    /// How space wraps (the field's): pairs by the minimum image in a periodic cell.
+    pub(super) cell: Periodicity<D>,
     pub(super) params: DemParams,
     pub(super) dt: f64,
     pub(super) list: NeighborList,
@@ -113,7 +116,10 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         let mass: Vec<f64> = stiff.iter().map(|k| k * r_ref * r_ref / params.stiffness).collect();
         let dt = DT_FACTOR * r_ref / params.stiffness.sqrt();
         let skin = SKIN_REL * r_ref;
-        let list = NeighborList::build(&x, radii, skin);
+        let cell = field.periodicity();
+        let mut x = x;
+        cell.wrap_all(&mut x);
+        let list = NeighborList::build_in(&x, radii, skin, &cell);
         let n = x.len();
         let wall_margin = WALL_MARGIN_REL * r_ref;
         let mut r = Relaxation {
@@ -135,6 +141,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             mass,
             stiff,
             field,
+            cell,
             params,
             dt,
             list,
@@ -176,7 +183,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                     if j <= i {
                         continue;
                     }
-                    let d = norm(&sub(&self.x[j], &self.x[i]));
+                    let d = self.cell.distance(&self.x[j], &self.x[i]);
                     let pen = self.radii[i] + self.radii[j] - d;
                     if pen > 0.0 {
                         e += 0.5 * self.pair_k(i, j) * pen * pen;
@@ -207,7 +214,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                         continue;
                     }
                     let s = self.radii[i] + self.radii[j];
-                    let dij = sub(&self.x[j], &self.x[i]);
+                    let dij = self.cell.delta(&self.x[j], &self.x[i]);
                     // (no branch on touching: a pair apart has a negative overlap, which the
                     // maximum, from 0, ignores)
                     m = m.max((s - dot(&dij, &dij).sqrt()) / s);
@@ -219,7 +226,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
 
     /// Mean relative overlap per particle, `Σ_pairs δ / (r_i + r_j) / n`.
     pub fn mean_overlap(&self) -> f64 {
-        self.list.mean_overlap(&self.x, self.radii)
+        self.list.mean_overlap_in(&self.x, self.radii, &self.cell)
     }
 
     /// One step: forces (Eq. 7), damped accelerations (Eq. 8), advance, boundary (Eq. 9).
@@ -286,7 +293,10 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                 self.walls = WallLists::default();
             }
             self.list_age = 0;
-            self.list = NeighborList::build(&self.x, self.radii, self.skin);
+            // (in a periodic cell the positions go back inside it with each list: the
+            // moves since are measured from there)
+            self.cell.wrap_all(&mut self.x);
+            self.list = NeighborList::build_in(&self.x, self.radii, self.skin, &self.cell);
             self.x_at_build.clone_from(&self.x);
             self.refresh_walls();
             self.rebuilds += 1;

@@ -8,15 +8,18 @@
 mod discrete2;
 mod domain3;
 mod offset;
+mod periodic;
 
 pub use discrete2::DiscreteField2;
 pub use domain3::Field3;
 pub use offset::offset_distance;
+pub use periodic::PeriodicField;
 
 #[cfg(doc)]
 use crate::domain::Domain2;
 #[cfg(doc)]
 use crate::domain3::Domain3;
+use crate::spatial::Periodicity;
 
 /// A container in dimension `D`.
 pub trait Field<const D: usize>: Sync {
@@ -70,6 +73,11 @@ pub trait Field<const D: usize>: Sync {
     }
     /// A box `(min, max)` that contains the container.
     fn bounds(&self) -> ([f64; D], [f64; D]);
+    /// How space wraps: open for every walled container, the cell for a
+    /// [`PeriodicField`].
+    fn periodicity(&self) -> Periodicity<D> {
+        Periodicity::open()
+    }
     /// Area (2D) or volume (3D).
     fn measure(&self) -> f64;
 }

@@ -1,6 +1,7 @@
 //! Distribution of contact normal directions.
 
 use crate::geometry::{angle_of, DVec2};
+use crate::spatial::Periodicity;
 
 /// Histogram of contact directions over `[0, 360)` degrees.
 ///
@@ -26,13 +27,24 @@ use crate::geometry::{angle_of, DVec2};
 /// assert_eq!(contact_angle_histogram_2d(&c, &[(0, 1)], 4), vec![0, 1, 0, 1]);
 /// ```
 pub fn contact_angle_histogram_2d(centers: &[[f64; 2]], contacts: &[(u32, u32)], bins: usize) -> Vec<u64> {
+    contact_angle_histogram_2d_in(centers, contacts, bins, &Periodicity::open())
+}
+
+/// [`contact_angle_histogram_2d`] in `cell` (directions across a periodic cell's faces by
+/// the minimum image).
+pub fn contact_angle_histogram_2d_in(
+    centers: &[[f64; 2]],
+    contacts: &[(u32, u32)],
+    bins: usize,
+    cell: &Periodicity<2>,
+) -> Vec<u64> {
     let mut h = vec![0u64; bins];
     if bins == 0 {
         return h;
     }
     let bin = |deg: f64| ((deg / 360.0 * bins as f64).floor() as usize).min(bins - 1);
     for &(i, j) in contacts {
-        let v = DVec2::from(centers[j as usize]) - DVec2::from(centers[i as usize]);
+        let v = DVec2::from(cell.delta(&centers[j as usize], &centers[i as usize]));
         if v == DVec2::ZERO {
             continue;
         }

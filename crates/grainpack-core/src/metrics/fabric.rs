@@ -1,7 +1,8 @@
 //! The fabric tensor of the contact normals.
 
 use super::eigen::symmetric_eigenvalues;
-use crate::vector::{norm, sub};
+use crate::spatial::Periodicity;
+use crate::vector::norm;
 
 /// Fabric tensor `phi_ab = (1/M) sum_c n_a n_b` of a packing, `n` the unit vector from the
 /// first to the second particle of each of the `M` contacts (the sign is irrelevant).
@@ -25,9 +26,18 @@ use crate::vector::{norm, sub};
 /// assert!((t[0][0] - 2.0 / 3.0).abs() < 1e-15 && (t[1][1] - 1.0 / 3.0).abs() < 1e-15 && t[0][1] == 0.0);
 /// ```
 pub fn fabric_tensor<const D: usize>(centers: &[[f64; D]], contacts: &[(u32, u32)]) -> [[f64; D]; D] {
+    fabric_tensor_in(centers, contacts, &Periodicity::open())
+}
+
+/// [`fabric_tensor`] in `cell` (normals across a periodic cell's faces by the minimum image).
+pub fn fabric_tensor_in<const D: usize>(
+    centers: &[[f64; D]],
+    contacts: &[(u32, u32)],
+    cell: &Periodicity<D>,
+) -> [[f64; D]; D] {
     let mut phi = [[0.0; D]; D];
     for &(i, j) in contacts {
-        let v = sub(&centers[j as usize], &centers[i as usize]);
+        let v = cell.delta(&centers[j as usize], &centers[i as usize]);
         let l = norm(&v);
         if l == 0.0 {
             continue;
@@ -63,6 +73,15 @@ pub fn fabric_tensor<const D: usize>(centers: &[[f64; D]], contacts: &[(u32, u32
 /// ```
 pub fn fabric_eigenvalues<const D: usize>(centers: &[[f64; D]], contacts: &[(u32, u32)]) -> [f64; D] {
     symmetric_eigenvalues(fabric_tensor(centers, contacts))
+}
+
+/// [`fabric_eigenvalues`] in `cell`.
+pub fn fabric_eigenvalues_in<const D: usize>(
+    centers: &[[f64; D]],
+    contacts: &[(u32, u32)],
+    cell: &Periodicity<D>,
+) -> [f64; D] {
+    symmetric_eigenvalues(fabric_tensor_in(centers, contacts, cell))
 }
 
 #[cfg(test)]

@@ -13,6 +13,9 @@
 //! * [`overlap_stats`]: overlapping pairs and relative overlaps;
 //! * [`solid_fraction`]: the share of the container the particles fill.
 //!
+//! Each has an `_in` form that takes a [`crate::spatial::Periodicity`]: in a periodic cell,
+//! pairs across its faces by the minimum image.
+//!
 //! Particle ids are indices into the input arrays, as `u32`. The `metrics.json` record a
 //! run writes from these is `grainpack_io::metrics::Metrics`.
 
@@ -23,9 +26,9 @@ mod fabric;
 mod overlap;
 mod pairs;
 
-pub use angles::contact_angle_histogram_2d;
+pub use angles::{contact_angle_histogram_2d, contact_angle_histogram_2d_in};
 pub use density::solid_fraction;
 pub use eigen::symmetric_eigenvalues;
-pub use fabric::{fabric_eigenvalues, fabric_tensor};
-pub use overlap::{overlap_stats, OverlapStats};
-pub use pairs::{contacts, coordination};
+pub use fabric::{fabric_eigenvalues, fabric_eigenvalues_in, fabric_tensor, fabric_tensor_in};
+pub use overlap::{overlap_stats, overlap_stats_in, OverlapStats};
+pub use pairs::{contacts, contacts_in, coordination};

@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use super::pairs::for_each_close_pair;
+use crate::spatial::Periodicity;
 
 /// Overlap statistics of a packing, as `verify.py` reports them.
 ///
@@ -44,6 +45,11 @@ pub struct OverlapStats {
 /// assert!((s.mean_rel - 0.1 / 3.0).abs() < 1e-15 && s.mean_rel_over_overlapping == s.max_rel);
 /// ```
 pub fn overlap_stats<const D: usize>(centers: &[[f64; D]], radii: &[f64]) -> OverlapStats {
+    overlap_stats_in(centers, radii, &Periodicity::open())
+}
+
+/// [`overlap_stats`] in `cell` (pairs across a periodic cell's faces too).
+pub fn overlap_stats_in<const D: usize>(centers: &[[f64; D]], radii: &[f64], cell: &Periodicity<D>) -> OverlapStats {
     let n = centers.len();
     if n == 0 {
         return OverlapStats::default();
@@ -53,7 +59,7 @@ pub fn overlap_stats<const D: usize>(centers: &[[f64; D]], radii: &[f64]) -> Ove
     let mut sum_all = 0.0;
     let mut sum_counted = 0.0;
     // rel = 0: exactly the pairs with gap < 0, the only ones with a positive overlap
-    for_each_close_pair(centers, radii, 0.0, |_, _, d, sum_r| {
+    for_each_close_pair(centers, radii, 0.0, cell, |_, _, d, sum_r| {
         let gap = d - sum_r;
         let rel = (-gap / sum_r).max(0.0);
         sum_all += rel;

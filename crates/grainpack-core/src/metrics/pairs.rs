@@ -1,6 +1,8 @@
 //! The contact graph: pairs whose gap is below a fraction of their summed radii.
 
 use crate::dem::NeighborList;
+use crate::spatial::Periodicity;
+#[cfg(test)]
 use crate::vector::{norm, sub};
 
 /// Extra reach of the candidate search, relative to the largest radius: the neighbour list
@@ -22,6 +24,7 @@ pub(crate) fn for_each_close_pair<const D: usize>(
     centers: &[[f64; D]],
     radii: &[f64],
     rel: f64,
+    cell: &Periodicity<D>,
     mut f: impl FnMut(u32, u32, f64, f64),
 ) {
     assert_eq!(centers.len(), radii.len(), "one radius per centre");
@@ -35,12 +38,12 @@ pub(crate) fn for_each_close_pair<const D: usize>(
     let r_max = radii.iter().copied().fold(0.0, f64::max);
     assert!(r_max > 0.0, "the largest radius must be positive");
     let skin = (2.0 * rel.max(0.0) + CANDIDATE_MARGIN_REL) * r_max;
-    let list = NeighborList::build(centers, radii, skin);
+    let list = NeighborList::build_in(centers, radii, skin, cell);
     for i in 0..n {
         // the list's rows are sorted: the pairs come in ascending (i, j) order
         for &j in list.neighbors(i).iter().filter(|&&j| j as usize > i) {
             let s = radii[i] + radii[j as usize];
-            let d = norm(&sub(&centers[i], &centers[j as usize]));
+            let d = cell.distance(&centers[i], &centers[j as usize]);
             if d - s < rel * s {
                 f(i as u32, j, d, s);
             }
@@ -74,8 +77,18 @@ pub(crate) fn for_each_close_pair<const D: usize>(
 /// assert_eq!(contacts(&s, &[1.0, 1.0], 0.05), vec![(0, 1)]);
 /// ```
 pub fn contacts<const D: usize>(centers: &[[f64; D]], radii: &[f64], rel: f64) -> Vec<(u32, u32)> {
+    contacts_in(centers, radii, rel, &Periodicity::open())
+}
+
+/// [`contacts`] in `cell`: in a periodic cell, pairs across its faces by the minimum image.
+pub fn contacts_in<const D: usize>(
+    centers: &[[f64; D]],
+    radii: &[f64],
+    rel: f64,
+    cell: &Periodicity<D>,
+) -> Vec<(u32, u32)> {
     let mut out = Vec::new();
-    for_each_close_pair(centers, radii, rel, |i, j, _, _| out.push((i, j)));
+    for_each_close_pair(centers, radii, rel, cell, |i, j, _, _| out.push((i, j)));
     out
 }
 

@@ -1,12 +1,15 @@
 //! Spatial indexes for neighbour search: the hash grid of the 2D advancing front
 //! ([`HashGrid2`]) and the multi-level sphere grid of XProtoSphere, the relaxation's
 //! neighbour lists and the metrics ([`SphereIndex`], any dimension), and the Z-order
-//! keys that sort spheres and triangles for the caches ([`morton`]).
+//! keys that sort spheres and triangles for the caches ([`morton`]), and the periodic cell
+//! they all wrap by ([`Periodicity`]).
 
 pub mod hash_grid;
 mod morton;
+pub mod periodicity;
 pub mod sphere_index;
 
 pub use hash_grid::HashGrid2;
 pub use morton::morton;
+pub use periodicity::Periodicity;
 pub use sphere_index::{GrowingGrid, Item, SphereIndex};

@@ -8,6 +8,7 @@
 //! The index is built once per insertion round (O(n)); the union `Ω ∪ spheres` the walk
 //! sees is `min(D_Ω, nearest sphere surface)`, so adding spheres never touches `D_Ω`.
 
+use super::Periodicity;
 use crate::vector::{norm, scale, sub};
 use rayon::prelude::*;
 
@@ -70,6 +71,60 @@ impl<const D: usize> SphereIndex<D> {
     /// Index the spheres `centers`/`radii` (radii in `[r_min, r_max]`) over the box
     /// `[lo, hi]` (positions outside are clamped into the border cells).
     pub fn build(lo: [f64; D], hi: [f64; D], r_min: f64, r_max: f64, centers: &[[f64; D]], radii: &[f64]) -> Self {
+        Self::build_with(lo, hi, r_min, r_max, centers, radii, &[])
+    }
+
+    /// [`SphereIndex::around`] in `cell`: in a periodic cell, every sphere whose centre is
+    /// within `reach + r_max` of a face is indexed a second time across it (with its image
+    /// centre and its own id), so that queries from points in the cell within `reach` find
+    /// their neighbours across the faces with the centres to measure from.
+    pub fn around_in(centers: &[[f64; D]], radii: &[f64], cell: &Periodicity<D>, reach: f64) -> Self {
+        match cell.bounds() {
+            None => Self::around(centers, radii),
+            Some((lo, hi)) => {
+                let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
+                let r_max = radii.iter().copied().fold(0.0, f64::max);
+                Self::build_in(lo, hi, r_min, r_max, centers, radii, cell, reach)
+            }
+        }
+    }
+
+    /// [`SphereIndex::build`] in `cell` (see [`SphereIndex::around_in`]; the box is the
+    /// cell's, widened by the images' margin, when periodic).
+    #[allow(clippy::too_many_arguments)]
+    pub fn build_in(
+        lo: [f64; D],
+        hi: [f64; D],
+        r_min: f64,
+        r_max: f64,
+        centers: &[[f64; D]],
+        radii: &[f64],
+        cell: &Periodicity<D>,
+        reach: f64,
+    ) -> Self {
+        if !cell.is_periodic() {
+            return Self::build(lo, hi, r_min, r_max, centers, radii);
+        }
+        let margin = reach + r_max;
+        let mut ghosts = Vec::new();
+        for (i, (c, &r)) in centers.iter().zip(radii).enumerate() {
+            cell.for_each_image(c, margin, |q| ghosts.push(Item { c: q, r, id: i as u32 }));
+        }
+        let lo = std::array::from_fn(|a| lo[a] - margin);
+        let hi = std::array::from_fn(|a| hi[a] + margin);
+        Self::build_with(lo, hi, r_min, r_max, centers, radii, &ghosts)
+    }
+
+    /// [`SphereIndex::build`] with extra items (periodic images) after the spheres.
+    fn build_with(
+        lo: [f64; D],
+        hi: [f64; D],
+        r_min: f64,
+        r_max: f64,
+        centers: &[[f64; D]],
+        radii: &[f64],
+        ghosts: &[Item<D>],
+    ) -> Self {
         let bounds = class_bounds(r_min.max(f64::MIN_POSITIVE), r_max.max(r_min));
         let mut classes: Vec<Class<D>> = bounds
             .iter()
@@ -98,7 +153,14 @@ impl<const D: usize> SphereIndex<D> {
         for cl in &classes {
             counts.push(vec![0u32; cl.n.iter().product::<usize>() + 1]);
         }
-        for &(k, flat) in &keys {
+        let ghost_keys: Vec<(u32, u32)> = ghosts
+            .iter()
+            .map(|g| {
+                let k = bounds.iter().position(|&b| g.r <= b).unwrap_or(bounds.len() - 1);
+                (k as u32, Self::flat(&classes[k], &lo, &g.c) as u32)
+            })
+            .collect();
+        for &(k, flat) in keys.iter().chain(&ghost_keys) {
             counts[k as usize][flat as usize + 1] += 1;
         }
         for (cl, mut cnt) in classes.iter_mut().zip(counts) {
@@ -113,6 +175,11 @@ impl<const D: usize> SphereIndex<D> {
         for (i, &(k, flat)) in keys.iter().enumerate() {
             let slot = &mut fill[k as usize][flat as usize];
             classes[k as usize].items[*slot as usize] = Item { c: centers[i], r: radii[i], id: i as u32 };
+            *slot += 1;
+        }
+        for (g, &(k, flat)) in ghosts.iter().zip(&ghost_keys) {
+            let slot = &mut fill[k as usize][flat as usize];
+            classes[k as usize].items[*slot as usize] = *g;
             *slot += 1;
         }
         SphereIndex { lo, classes }
@@ -217,12 +284,19 @@ impl<const D: usize> SphereIndex<D> {
 pub struct GrowingGrid<const D: usize> {
     cell: f64,
     map: rustc_hash::FxHashMap<[i64; D], Vec<u32>>,
+    /// In a periodic cell the spheres are inserted inside it and queries look across the
+    /// faces too (callers measure by the minimum image).
+    wrap: Periodicity<D>,
 }
 
 impl<const D: usize> GrowingGrid<D> {
     /// An empty grid with cells of side `cell`.
     pub fn new(cell: f64) -> Self {
-        GrowingGrid { cell, map: Default::default() }
+        GrowingGrid { cell, map: Default::default(), wrap: Periodicity::open() }
+    }
+    /// [`GrowingGrid::new`] in `wrap` (open space or a periodic cell).
+    pub fn new_in(cell: f64, wrap: &Periodicity<D>) -> Self {
+        GrowingGrid { cell, map: Default::default(), wrap: *wrap }
     }
     fn key(&self, p: &[f64; D]) -> [i64; D] {
         std::array::from_fn(|a| (p[a] / self.cell).floor() as i64)
@@ -235,6 +309,19 @@ impl<const D: usize> GrowingGrid<D> {
     /// Ids of every sphere whose centre may lie within `dist` of `p`; stops when `f`
     /// returns false.
     pub fn for_each_near(&self, p: &[f64; D], dist: f64, mut f: impl FnMut(u32) -> bool) {
+        if !self.scan(p, dist, &mut f) || !self.wrap.is_periodic() {
+            return;
+        }
+        let mut go = true;
+        self.wrap.for_each_image(p, dist, |q| {
+            if go {
+                go = self.scan(&q, dist, &mut f);
+            }
+        });
+    }
+
+    /// [`GrowingGrid::for_each_near`] without the images; false when `f` stopped it.
+    fn scan(&self, p: &[f64; D], dist: f64, f: &mut impl FnMut(u32) -> bool) -> bool {
         let lo: [i64; D] = std::array::from_fn(|a| ((p[a] - dist) / self.cell).floor() as i64);
         let hi: [i64; D] = std::array::from_fn(|a| ((p[a] + dist) / self.cell).floor() as i64);
         let mut cur = lo;
@@ -242,7 +329,7 @@ impl<const D: usize> GrowingGrid<D> {
             if let Some(v) = self.map.get(&cur) {
                 for &id in v {
                     if !f(id) {
-                        return;
+                        return false;
                     }
                 }
             }
@@ -259,5 +346,6 @@ impl<const D: usize> GrowingGrid<D> {
                 break;
             }
         }
+        true
     }
 }

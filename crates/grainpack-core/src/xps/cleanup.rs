@@ -4,13 +4,14 @@
 //! the strict clean-up that makes containment and the overlap bound invariants of the
 //! result, so that a packing handed to a DEM code starts without stored elastic energy.
 
-use super::measure::mean_overlap;
+use super::measure::mean_overlap_in;
 use super::relax::relax_with;
 use super::rounds::Run;
 use crate::dem::{NeighborList, EXACT_TAIL_STEPS, WALL_PROJECTIONS};
 use crate::field::Field;
 use crate::progress::Progress;
-use crate::vector::{ball_measure, norm, sub};
+use crate::spatial::Periodicity;
+use crate::vector::ball_measure;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -68,8 +69,14 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             if st.max_overlap_end <= FINAL_OVERLAP_MAX || pass + 1 == FINAL_PASSES || progress.cancelled() {
                 break;
             }
-            let (shrunk, removed) =
-                relieve_worst(&mut self.centers, &mut self.radii, &mut start, FINAL_OVERLAP_MAX, FINAL_REMOVE_SHARE);
+            let (shrunk, removed) = relieve_worst(
+                &mut self.centers,
+                &mut self.radii,
+                &mut start,
+                FINAL_OVERLAP_MAX,
+                FINAL_REMOVE_SHARE,
+                &self.field.periodicity(),
+            );
             self.stats.final_shrunk += shrunk;
             self.stats.removed_overlapping += removed;
         }
@@ -81,7 +88,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
     /// gives up a few times their mean (at most [`UNLOAD_MAX`], never below the
     /// distribution's `r_min`), and a last relaxation lets the packing settle unloaded.
     fn unload(&mut self, dem: &crate::dem::DemParams, progress: &dyn Progress) {
-        let mean = mean_overlap(&self.centers, &self.radii);
+        let mean = mean_overlap_in(&self.centers, &self.radii, &self.field.periodicity());
         self.stats.mean_overlap_before_unload = mean;
         if mean > UNLOAD_ABOVE && !progress.cancelled() {
             let u = (UNLOAD_FACTOR * mean).min(UNLOAD_MAX);
@@ -103,11 +110,12 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             self.stats.outside_after_relax = outside;
             self.stats.outside_removed = gone;
         }
-        let (c2, r2, removed, worst) = remove_overlapping(
+        let (c2, r2, removed, worst) = remove_overlapping_in(
             std::mem::take(&mut self.centers),
             std::mem::take(&mut self.radii),
             FINAL_OVERLAP_MAX,
             RemovalPolicy::Smaller,
+            &self.field.periodicity(),
         );
         self.centers = c2;
         self.radii = r2;
@@ -128,9 +136,10 @@ pub(crate) fn relieve_worst<const D: usize>(
     start: &mut Vec<(f64, f64)>,
     max_rel: f64,
     share: f64,
+    cell: &Periodicity<D>,
 ) -> (u32, u32) {
     let (cs, rs): (&[[f64; D]], &[f64]) = (centers, radii);
-    let pairs = overlapping_pairs(cs, rs, max_rel);
+    let pairs = overlapping_pairs(cs, rs, max_rel, cell);
     // each sphere's relative shrink: the largest of its pairs'
     let mut need = vec![0.0f64; rs.len()];
     for &(rel, i, j) in &pairs {
@@ -188,7 +197,8 @@ pub(crate) fn regrow<const D: usize, F: Field<D>>(
     if centers.is_empty() || room.is_nan() || room <= 0.0 {
         return (0, before, before);
     }
-    let list = NeighborList::build(centers, radii, 2.0 * room);
+    let cell = field.periodicity();
+    let list = NeighborList::build_in(centers, radii, 2.0 * room, &cell);
     let wall: Vec<f64> = centers.par_iter().zip(&*radii).map(|(c, &r)| field.sdf_within(c, r + room).0).collect();
     let start = radii.to_vec();
     for _ in 0..REGROW_ITERATIONS {
@@ -199,7 +209,7 @@ pub(crate) fn regrow<const D: usize, F: Field<D>>(
                 let mut g = (caps[i] - r[i]).min(wall[i] - r[i]);
                 for &j in list.neighbors(i) {
                     let j = j as usize;
-                    g = g.min(0.5 * (norm(&sub(&centers[i], &centers[j])) - r[i] - r[j]));
+                    g = g.min(0.5 * (cell.distance(&centers[i], &centers[j]) - r[i] - r[j]));
                 }
                 g.max(0.0) * REGROW_SHARE
             })
@@ -218,18 +228,19 @@ pub(crate) fn overlapping_pairs<const D: usize>(
     centers: &[[f64; D]],
     radii: &[f64],
     max_rel: f64,
+    cell: &Periodicity<D>,
 ) -> Vec<(f64, u32, u32)> {
     if centers.is_empty() {
         return Vec::new();
     }
-    let list = NeighborList::build(centers, radii, 0.0);
+    let list = NeighborList::build_in(centers, radii, 0.0, cell);
     let mut pairs: Vec<(f64, u32, u32)> = (0..centers.len())
         .into_par_iter()
         .flat_map_iter(|i| {
             let list = &list;
             list.neighbors(i).iter().filter(move |&&j| (j as usize) > i).filter_map(move |&j| {
                 let s = radii[i] + radii[j as usize];
-                let rel = (s - norm(&sub(&centers[i], &centers[j as usize]))) / s;
+                let rel = (s - cell.distance(&centers[i], &centers[j as usize])) / s;
                 (rel > max_rel).then_some((rel, i as u32, j))
             })
         })
@@ -269,6 +280,17 @@ pub fn remove_overlapping<const D: usize>(
     remove_worst(centers, radii, max_rel, policy, usize::MAX)
 }
 
+/// [`remove_overlapping`] in `cell` (pairs across a periodic cell's faces too).
+pub fn remove_overlapping_in<const D: usize>(
+    centers: Vec<[f64; D]>,
+    radii: Vec<f64>,
+    max_rel: f64,
+    policy: RemovalPolicy,
+    cell: &Periodicity<D>,
+) -> (Vec<[f64; D]>, Vec<f64>, u32, f64) {
+    remove_worst_in(centers, radii, max_rel, policy, usize::MAX, cell)
+}
+
 /// [`remove_overlapping`] removing at most `most` spheres (those of the worst pairs).
 pub fn remove_worst<const D: usize>(
     centers: Vec<[f64; D]>,
@@ -277,7 +299,19 @@ pub fn remove_worst<const D: usize>(
     policy: RemovalPolicy,
     most: usize,
 ) -> (Vec<[f64; D]>, Vec<f64>, u32, f64) {
-    let pairs = overlapping_pairs(&centers, &radii, max_rel);
+    remove_worst_in(centers, radii, max_rel, policy, most, &Periodicity::open())
+}
+
+/// [`remove_worst`] in `cell` (pairs across a periodic cell's faces too).
+pub fn remove_worst_in<const D: usize>(
+    centers: Vec<[f64; D]>,
+    radii: Vec<f64>,
+    max_rel: f64,
+    policy: RemovalPolicy,
+    most: usize,
+    cell: &Periodicity<D>,
+) -> (Vec<[f64; D]>, Vec<f64>, u32, f64) {
+    let pairs = overlapping_pairs(&centers, &radii, max_rel, cell);
     let worst = pairs.first().map_or(0.0, |p| p.0);
     let mut gone = vec![false; centers.len()];
     let mut removed = 0;

@@ -8,7 +8,7 @@
 //! ones where that lowers the overlap energy ([`super::swap`], which keeps the radii's
 //! multiset).
 
-use super::cleanup::{remove_worst, RemovalPolicy};
+use super::cleanup::{remove_worst_in, RemovalPolicy};
 use super::relax::relax_with;
 use super::rounds::Run;
 #[cfg(doc)]
@@ -71,12 +71,13 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
     fn drop_worst(&mut self, max_rel: f64, share: f64) -> u32 {
         self.swap();
         let most = ((share * self.radii.len() as f64).ceil() as usize).max(1);
-        let (c, r, removed, _) = remove_worst(
+        let (c, r, removed, _) = remove_worst_in(
             std::mem::take(&mut self.centers),
             std::mem::take(&mut self.radii),
             max_rel,
             RemovalPolicy::Smaller,
             most,
+            &self.field.periodicity(),
         );
         self.centers = c;
         self.radii = r;

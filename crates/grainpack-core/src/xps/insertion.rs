@@ -11,7 +11,7 @@
 
 use crate::field::Field;
 use crate::spatial::sphere_index::GrowingGrid;
-use crate::vector::{norm, sub};
+use crate::spatial::Periodicity;
 
 /// A converged prototype.
 #[derive(Debug, Clone, Copy)]
@@ -84,8 +84,18 @@ pub fn select<const D: usize>(
     rule: &InsertionRule,
     mut quotas: Option<Quotas<'_>>,
 ) -> Vec<([f64; D], f64)> {
+    select_in(cands, rule, quotas.take(), &Periodicity::open())
+}
+
+/// [`select`] in `cell` (overlaps across a periodic cell's faces too).
+pub fn select_in<const D: usize>(
+    cands: &mut [Candidate<D>],
+    rule: &InsertionRule,
+    mut quotas: Option<Quotas<'_>>,
+    cell: &Periodicity<D>,
+) -> Vec<([f64; D], f64)> {
     cands.sort_by(|a, b| b.r.total_cmp(&a.r).then(a.id.cmp(&b.id)));
-    let mut index = GrowingGrid::<D>::new(2.0 * rule.r_min);
+    let mut index = GrowingGrid::<D>::new_in(2.0 * rule.r_min, cell);
     let mut centers: Vec<[f64; D]> = Vec::new();
     let mut radii: Vec<f64> = Vec::new();
     for c in cands.iter() {
@@ -98,7 +108,7 @@ pub fn select<const D: usize>(
         let allowed = rule.overlap_tolerance * r;
         let mut ok = true;
         index.for_each_near(&c.p, r + rule.r_max, |j| {
-            let d = norm(&sub(&c.p, &centers[j as usize]));
+            let d = cell.distance(&c.p, &centers[j as usize]);
             let depth = r + radii[j as usize] - d;
             if depth > allowed {
                 ok = false;

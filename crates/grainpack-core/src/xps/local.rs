@@ -12,7 +12,7 @@ use crate::dem::{DemParams, RelaxStats, Relaxation, EXACT_TAIL_STEPS};
 use crate::field::Field;
 use crate::progress::Progress;
 use crate::spatial::SphereIndex;
-use crate::vector::{dot, norm, sub};
+use crate::vector::{dot, sub};
 use rayon::prelude::*;
 
 /// A round that inserted at most this share of the spheres relaxes locally.
@@ -53,7 +53,8 @@ pub(crate) fn relax_round<const D: usize, F: Field<D>>(
     }
     let r_max = radii.iter().copied().fold(0.0, f64::max);
     let (reach, shell) = (reach_rel * r_max, LOCAL_SHELL_REL * r_max);
-    let index = SphereIndex::<D>::around(centers, radii);
+    let cell = field.periodicity();
+    let index = SphereIndex::<D>::around_in(centers, radii, &cell, reach.max(2.0 * r_max + shell));
     let cs: &[[f64; D]] = centers;
     // free: within `reach` (centre to centre) of a fresh sphere; held: every other sphere
     // a free one could touch after moving `shell`
@@ -81,7 +82,7 @@ pub(crate) fn relax_round<const D: usize, F: Field<D>>(
     let mut farthest = 0.0f64;
     for (k, &i) in ids.iter().enumerate() {
         if free[i] {
-            farthest = farthest.max(norm(&sub(&r.x[k], &centers[i])));
+            farthest = farthest.max(cell.distance(&r.x[k], &centers[i]));
             centers[i] = r.x[k];
         }
     }

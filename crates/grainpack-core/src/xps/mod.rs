@@ -28,8 +28,11 @@ pub mod targets;
 #[cfg(test)]
 mod tests;
 
-pub use cleanup::{push_inside, remove_overlapping, remove_worst, RemovalPolicy, CONTAINMENT_SLACK, FINAL_OVERLAP_MAX};
-pub use measure::{mean_overlap, solid_fraction};
+pub use cleanup::{
+    push_inside, remove_overlapping, remove_overlapping_in, remove_worst, remove_worst_in, RemovalPolicy,
+    CONTAINMENT_SLACK, FINAL_OVERLAP_MAX,
+};
+pub use measure::{mean_overlap, mean_overlap_in, solid_fraction};
 pub use params::{validate, XpsParams, INFLATE_DEFAULT, INFLATE_MAX, RELAX_STOP_OVERLAP};
 pub use stats::XpsStats;
 

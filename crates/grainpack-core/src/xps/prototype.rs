@@ -103,11 +103,17 @@ impl<const D: usize, F: Field<D>> WalkContext<'_, D, F> {
             p = axpy(&p, target - d0, &g0);
         }
         let mut lr = 1.0f64;
+        let cell = self.field.periodicity();
         for t in 0..MAX_ITERATIONS {
             let (r, g) = self.distance(&p, reach, proto.offset_spacing, shrink);
             // outside the container, or inside a (shrunk) sphere: given up
             if r <= 0.0 {
                 return None;
+            }
+            // in a periodic cell (no wall to walk towards) a prototype with nothing within
+            // its reach fits where it is, at its target
+            if cell.is_periodic() && r >= target && g.iter().all(|&c| c == 0.0) {
+                return Some((p, target));
             }
             if (target - r).abs() < target * self.radius_tolerance {
                 // the offset field never exceeds the real distance, so the sphere fits
@@ -128,7 +134,7 @@ impl<const D: usize, F: Field<D>> WalkContext<'_, D, F> {
             // a step longer than the free radius could jump over a surface: it is shortened
             // to the free radius (the reference code skips it, which stalls walks that start
             // near a wall)
-            p = axpy(&p, step.clamp(-r, r), &g);
+            p = cell.wrap(&axpy(&p, step.clamp(-r, r), &g));
         }
         None
     }

@@ -18,7 +18,7 @@ use super::inflation::InflateLimits;
 use super::insertion::{self, Candidate, InsertionRule};
 use super::local::relax_round;
 use super::prototype::{self, Prototype, WalkContext};
-use super::{remove_overlapping, solid_fraction, targets, RemovalPolicy, XpsPacking, XpsParams, XpsStats};
+use super::{remove_overlapping_in, solid_fraction, targets, RemovalPolicy, XpsPacking, XpsParams, XpsStats};
 use super::{validate, CONTAINMENT_SLACK};
 use crate::dem::DemParams;
 use crate::field::Field;
@@ -145,6 +145,8 @@ pub(crate) fn pack_with<const D: usize, F: Field<D>>(
     if params.relax.is_some() && !partial {
         partial = run.refill(rng, progress);
     }
+    // (in a periodic cell every centre is written inside it)
+    field.periodicity().wrap_all(&mut run.centers);
     Ok(XpsPacking { centers: run.centers, radii: run.radii, partial, stats: run.stats })
 }
 
@@ -310,11 +312,12 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             if st.max_overlap_end <= WITHDRAW_ABOVE || progress.cancelled() {
                 break;
             }
-            let (c2, r2, w, _) = remove_overlapping(
+            let (c2, r2, w, _) = remove_overlapping_in(
                 std::mem::take(&mut self.centers),
                 std::mem::take(&mut self.radii),
                 WITHDRAW_ABOVE,
                 RemovalPolicy::Newest { from: before },
+                &field.periodicity(),
             );
             (self.centers, self.radii) = (c2, r2);
             withdrawn += w as usize;
@@ -397,8 +400,10 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
     /// One insertion (Algorithm 3 lines 4-19) with overlap `xi` (relative to the new
     /// sphere's radius), at most `cap` spheres. Returns how many were inserted.
     pub(super) fn insert(&mut self, round: u32, xi: f64, cap: Option<u64>, rng: &mut Rng) -> usize {
-        // 1. prototypes (sequential draws, cell order)
+        // 1. prototypes (sequential draws, cell order); in a periodic cell no offset field
+        // (there is no wall for its levels to follow)
         let t0 = Instant::now();
+        let cell = self.field.periodicity();
         let protos: Vec<Prototype<D>> = self
             .grid
             .cells
@@ -407,7 +412,7 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
                 let c = self.grid.cell_lo(id as usize);
                 let p: [f64; D] = std::array::from_fn(|a| c[a] + rng.random::<f64>() * self.grid.cell);
                 let target = self.targets.sample(rng) * self.scale;
-                let offset_spacing = if round == 0 {
+                let offset_spacing = if round == 0 && !cell.is_periodic() {
                     let rho = self.params.oddf.0 + (self.params.oddf.1 - self.params.oddf.0) * rng.random::<f64>();
                     Some(rho * self.grid.d_max)
                 } else {
@@ -418,7 +423,17 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             .collect();
         // 2. walks (parallel, per prototype) against Ω ∪ spheres
         let (r_min, r_max) = (self.r_min * self.scale, self.r_max * self.scale);
-        let index = SphereIndex::<D>::build(self.grid.lo, self.grid.hi, r_min, r_max, &self.centers, &self.radii);
+        let reach = prototype::SEARCH_REACH_REL * r_max;
+        let index = SphereIndex::<D>::build_in(
+            self.grid.lo,
+            self.grid.hi,
+            r_min,
+            r_max,
+            &self.centers,
+            &self.radii,
+            &cell,
+            reach,
+        );
         let ctx = WalkContext {
             field: self.field,
             index: &index,
@@ -445,14 +460,14 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
             containment_slack: CONTAINMENT_SLACK,
         };
         let mut cands = insertion::admissible(std::mem::take(&mut cands), &rule, self.field);
-        let greedy = insertion::select(&mut cands, &rule, None).len() as u64;
+        let greedy = insertion::select_in(&mut cands, &rule, None, &cell).len() as u64;
         let cap = cap.map_or(greedy, |c| c.min(greedy));
         let targets = &self.targets;
         let scale = self.scale;
         let bin = |r: f64| targets.bin_of(r / scale);
         let accepted = match targets.quotas(targets.count() + cap) {
-            Some(left) => insertion::select(&mut cands, &rule, Some(insertion::Quotas { bin: &bin, left })),
-            None => insertion::select(&mut cands, &rule, None).into_iter().take(cap as usize).collect(),
+            Some(left) => insertion::select_in(&mut cands, &rule, Some(insertion::Quotas { bin: &bin, left }), &cell),
+            None => insertion::select_in(&mut cands, &rule, None, &cell).into_iter().take(cap as usize).collect(),
         };
         for (c, r) in &accepted {
             self.centers.push(*c);

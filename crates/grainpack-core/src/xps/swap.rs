@@ -16,7 +16,7 @@
 
 use crate::field::Field;
 use crate::spatial::sphere_index::{GrowingGrid, SphereIndex};
-use crate::vector::{norm, sub};
+use crate::spatial::Periodicity;
 use crate::Rng;
 use rand::{Rng as _, SeedableRng};
 use rayon::prelude::*;
@@ -45,6 +45,8 @@ struct Neighbourhood<'a, const D: usize> {
     r_max: f64,
     /// Signed distance of each centre to the wall (positive inside).
     wall: Vec<f64>,
+    /// How space wraps (pairs by the minimum image in a periodic cell).
+    cell: Periodicity<D>,
 }
 
 /// A sphere's contacts: `(k, r_k, distance)` of each sphere it overlaps.
@@ -57,7 +59,7 @@ impl<const D: usize> Neighbourhood<'_, D> {
         out.clear();
         let c = &self.centers[i];
         let mut offer = |k: usize, ck: &[f64; D]| {
-            let d = norm(&sub(c, ck));
+            let d = self.cell.distance(c, ck);
             if d < r + radii[k] {
                 out.push((k, radii[k], d));
             }
@@ -129,11 +131,13 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
         return stats;
     }
     let r_max = radii.iter().copied().fold(0.0, f64::max);
+    let cell = field.periodicity();
     let mut hood = Neighbourhood {
         centers,
-        index: SphereIndex::<D>::around(centers, radii),
+        index: SphereIndex::<D>::around_in(centers, radii, &cell, r_max),
         grown: vec![false; n],
-        grown_grid: GrowingGrid::new(2.0 * r_max),
+        grown_grid: GrowingGrid::new_in(2.0 * r_max, &cell),
+        cell,
         r_max,
         wall: centers.par_iter().map(|c| field.sdf(c).0).collect(),
     };

@@ -16,6 +16,7 @@ use crate::field::{DiscreteField2, Field, Field3};
 use crate::progress::NoProgress;
 use crate::psd::{Basis, Psd, PsdSpec, RadiusDistribution};
 use crate::spatial::sphere_index::SphereIndex;
+use crate::spatial::Periodicity;
 use crate::vector::{norm, sub};
 use crate::{rng_from_seed, DVec2};
 use rand::Rng as _;
@@ -392,7 +393,7 @@ fn relief_shrinks_within_the_budget_or_removes_the_smaller() {
     let mut c = vec![[0.0, 0.0, 0.0], [0.0, 0.0, 2.0 * (1.0 - 0.004)]];
     let mut r = vec![1.0, 1.0];
     let mut start: Vec<(f64, f64)> = r.iter().map(|&r| (0.99 * r, r)).collect();
-    let (shrunk, removed) = relieve_worst(&mut c, &mut r, &mut start, 1e-4, 0.5);
+    let (shrunk, removed) = relieve_worst(&mut c, &mut r, &mut start, 1e-4, 0.5, &Periodicity::open());
     assert_eq!((shrunk, removed), (2, 0));
     assert!(r[0] + r[1] < norm(&sub(&c[0], &c[1])), "still overlapping: {r:?}");
     assert!(r.iter().zip(&start).all(|(r, s)| *r >= s.0));
@@ -400,7 +401,7 @@ fn relief_shrinks_within_the_budget_or_removes_the_smaller() {
     let mut c = vec![[0.0, 0.0, 0.0], [0.0, 0.0, 1.5 * (1.0 - 0.03)]];
     let mut r = vec![1.0, 0.5];
     let mut start: Vec<(f64, f64)> = r.iter().map(|&r| (0.99 * r, r)).collect();
-    let (shrunk, removed) = relieve_worst(&mut c, &mut r, &mut start, 1e-4, 0.5);
+    let (shrunk, removed) = relieve_worst(&mut c, &mut r, &mut start, 1e-4, 0.5, &Periodicity::open());
     assert_eq!((shrunk, removed, r.clone(), start.len()), (0, 1, vec![1.0], 1));
 
     let mut rng = rng_from_seed(7);
@@ -414,7 +415,7 @@ fn relief_shrinks_within_the_budget_or_removes_the_smaller() {
         start.iter_mut().enumerate().for_each(|(k, s)| s.1 = k as f64);
         let tags_before = start.clone();
         let (c0, r0) = (c.clone(), r.clone());
-        let (_, removed) = relieve_worst(&mut c, &mut r, &mut start, 1e-4, 1.0);
+        let (_, removed) = relieve_worst(&mut c, &mut r, &mut start, 1e-4, 1.0, &Periodicity::open());
         let kept: Vec<usize> = start.iter().map(|s| s.1 as usize).collect();
         assert_eq!(kept.len() + removed as usize, n);
         let mut at = vec![usize::MAX; n];

@@ -7,6 +7,7 @@ use crate::readers::mesh::{apply_fit_scale, read_mesh};
 use crate::scenario::DomainSpec;
 use grainpack_core::metrics;
 use grainpack_core::psd::{fidelity, Psd};
+use grainpack_core::spatial::Periodicity;
 use std::path::Path;
 use std::time::Instant;
 
@@ -23,7 +24,26 @@ pub enum Container<'a> {
     Measure(f64),
 }
 
+/// The periodic cell of a `periodic` domain in dimension `D` (open space for every other
+/// container, and for a cell of another dimension).
+pub fn periodicity_of<const D: usize>(spec: &DomainSpec) -> Periodicity<D> {
+    match spec {
+        DomainSpec::Periodic { min, max } if min.len() == D && max.len() == D => {
+            Periodicity::cell(std::array::from_fn(|a| min[a]), std::array::from_fn(|a| max[a])).unwrap_or_default()
+        }
+        _ => Periodicity::open(),
+    }
+}
+
 impl Container<'_> {
+    /// How space wraps in the container (a `periodic` domain's cell, else open).
+    pub fn periodicity<const D: usize>(&self) -> Periodicity<D> {
+        match self {
+            Container::Domain { spec, .. } => periodicity_of(spec),
+            Container::Measure(_) => Periodicity::open(),
+        }
+    }
+
     /// The `domain` section of the container: its type and area (2D) or volume (3D).
     pub fn describe(&self, dimension: u8) -> Result<DomainMetrics, GrainpackError> {
         let (kind, m) = match self {
@@ -45,7 +65,9 @@ fn domain_measure(spec: &DomainSpec, file: &Path) -> Result<f64, GrainpackError>
     use std::f64::consts::PI;
     let name = file.display().to_string();
     Ok(match spec {
-        DomainSpec::Box { min, max } => min.iter().zip(max).map(|(a, b)| b - a).product(),
+        DomainSpec::Box { min, max } | DomainSpec::Periodic { min, max } => {
+            min.iter().zip(max).map(|(a, b)| b - a).product()
+        }
         DomainSpec::Circle { radius, .. } => PI * radius * radius,
         DomainSpec::Sphere { radius, .. } => 4.0 / 3.0 * PI * radius.powi(3),
         DomainSpec::Cylinder { radius, height, .. } => PI * radius * radius * height,
@@ -69,6 +91,7 @@ pub(crate) fn common<const D: usize>(
     domain: DomainMetrics,
     target: Option<&Psd>,
     contact_threshold: f64,
+    cell: &Periodicity<D>,
 ) -> (Metrics, Vec<u32>) {
     let n = radii.len();
     let (z, per) = metrics::coordination(n, contacts);
@@ -76,7 +99,13 @@ pub(crate) fn common<const D: usize>(
     let density = metrics::solid_fraction::<D>(radii, measure);
     let contact_angles = (D == 2).then(|| {
         let c2: Vec<[f64; 2]> = centers.iter().map(|c| [c[0], c[1]]).collect();
-        let counts = metrics::contact_angle_histogram_2d(&c2, contacts, CONTACT_ANGLE_BINS);
+        let lens = cell.lengths();
+        let cell2 = match cell.bounds() {
+            Some((lo, _)) => Periodicity::cell([lo[0], lo[1]], [lo[0] + lens[0], lo[1] + lens[1]]).ok(),
+            None => None,
+        }
+        .unwrap_or_default();
+        let counts = metrics::contact_angle_histogram_2d_in(&c2, contacts, CONTACT_ANGLE_BINS, &cell2);
         ContactAngles { bin_width_deg: 360.0 / CONTACT_ANGLE_BINS as f64, counts }
     });
     let m = Metrics {
@@ -89,9 +118,9 @@ pub(crate) fn common<const D: usize>(
         coordination: z,
         contact_threshold,
         contacts: contacts.len(),
-        fabric_eigenvalues: metrics::fabric_eigenvalues(centers, contacts).to_vec(),
+        fabric_eigenvalues: metrics::fabric_eigenvalues_in(centers, contacts, cell).to_vec(),
         contact_angles,
-        overlap: metrics::overlap_stats(centers, radii),
+        overlap: metrics::overlap_stats_in(centers, radii, cell),
         psd: target.and_then(|p| fidelity(p, radii)),
         radius: RadiusSummary::of(radii),
         ..Metrics::default()
@@ -173,13 +202,15 @@ pub fn measure_with_contacts(
     let (mut m, contacts, per) = match dimension {
         2 => {
             let c: Vec<[f64; 2]> = centers.iter().map(|c| [c[0], c[1]]).collect();
-            let contacts = metrics::contacts(&c, radii, contact_tolerance);
-            let (m, per) = common(&c, radii, &contacts, domain, target, contact_tolerance);
+            let cell = container.periodicity::<2>();
+            let contacts = metrics::contacts_in(&c, radii, contact_tolerance, &cell);
+            let (m, per) = common(&c, radii, &contacts, domain, target, contact_tolerance, &cell);
             (m, contacts, per)
         }
         3 => {
-            let contacts = metrics::contacts(centers, radii, contact_tolerance);
-            let (m, per) = common(centers, radii, &contacts, domain, target, contact_tolerance);
+            let cell = container.periodicity::<3>();
+            let contacts = metrics::contacts_in(centers, radii, contact_tolerance, &cell);
+            let (m, per) = common(centers, radii, &contacts, domain, target, contact_tolerance, &cell);
             (m, contacts, per)
         }
         d => return Err(bad(format!("dimension {d}: particles are disks (2) or spheres (3)"))),

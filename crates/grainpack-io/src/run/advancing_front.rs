@@ -271,7 +271,8 @@ fn measure_af(
     contact_rel: f64,
 ) -> RunOutput {
     let mut a = assemble(parts, contact_rel);
-    let (mut m, per) = measure::common(&a.centers, &a.radii, &a.contacts, domain, Some(psd), contact_rel);
+    let (mut m, per) =
+        measure::common(&a.centers, &a.radii, &a.contacts, domain, Some(psd), contact_rel, &Default::default());
     fill_counters(&mut a.section, &a.stats, &a.radii, psd, m.radius.mean);
     m.name = Some(scenario.name.clone());
     m.seed = Some(scenario.seed);

@@ -45,7 +45,8 @@ pub fn run_advancing_front3d(
         volume: Some(field.measure()),
         components: None,
     };
-    let (common, per) = measure::common(&centers, &radii, &contacts, domain, Some(psd), spec.contact_tolerance);
+    let (common, per) =
+        measure::common(&centers, &radii, &contacts, domain, Some(psd), spec.contact_tolerance, &Default::default());
     let worst_out = worst_containment(&field, &centers, &radii);
     let times = Times {
         total: t_total.elapsed().as_secs_f64(),

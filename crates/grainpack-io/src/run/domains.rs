@@ -41,6 +41,7 @@ pub fn build_domain_2d(scenario: &Scenario) -> Result<Box<dyn Domain2>, Grainpac
             Ok(Box::new(Circle::new(DVec2::new(center[0], center[1]), *radius).map_err(core)?))
         }
         DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => Ok(Box::new(build_polygon_domain(scenario)?)),
+        DomainSpec::Periodic { .. } => Err(periodic_refused(&file)),
         other => Err(GrainpackError::unsupported(
             &file,
             "domain.type",
@@ -50,6 +51,17 @@ pub fn build_domain_2d(scenario: &Scenario) -> Result<Box<dyn Domain2>, Grainpac
             ),
         )),
     }
+}
+
+/// The message for a periodic cell given to a packer that has no periodic form (the
+/// advancing front, 2D and 3D; XProtoSphere packs periodic cells).
+fn periodic_refused(file: &str) -> GrainpackError {
+    GrainpackError::unsupported(
+        file,
+        "domain.type",
+        "a periodic cell is packed by method.algorithm = \"xprotosphere\"; the advancing front has no periodic form yet"
+            .to_string(),
+    )
 }
 
 /// The smallest radius any 2D packer of the scenario may place (BS and densification
@@ -174,6 +186,7 @@ pub fn build_domain_3d(scenario: &Scenario, spec: &XpsSpec, psd: &Psd) -> Result
             Ok(plain(Box::new(Cylinder3::new(*center, *radius, *height).map_err(core)?)))
         }
         DomainSpec::Mesh { .. } => build_mesh(scenario, spec, psd),
+        DomainSpec::Periodic { .. } => Err(periodic_refused(&file)),
         other => Err(GrainpackError::unsupported(
             &file,
             "domain.type",

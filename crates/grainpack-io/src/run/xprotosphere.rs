@@ -7,9 +7,9 @@ use super::domains::{build_domain_2d, build_domain_3d, resolution_2d};
 use super::RunOutput;
 use crate::error::GrainpackError;
 use crate::metrics::{measure, DomainMetrics, Metrics, SdfMetrics, Times, XpsTimes};
-use crate::scenario::{Scenario, XpsSpec};
+use crate::scenario::{DomainSpec, Scenario, XpsSpec};
 use grainpack_core::domain3::MeshReport;
-use grainpack_core::field::{DiscreteField2, Field, Field3};
+use grainpack_core::field::{DiscreteField2, Field, Field3, PeriodicField};
 use grainpack_core::metrics;
 use grainpack_core::progress::Progress;
 use grainpack_core::psd::Psd;
@@ -45,6 +45,12 @@ pub fn run_xprotosphere(
         volume: (!flat).then_some(m),
         components: None,
     };
+    if let DomainSpec::Periodic { min, max } = &scenario.domain.spec {
+        return match scenario.dimension {
+            3 => run_periodic::<3>(scenario, spec, psd, progress, (min, max), t_total),
+            _ => run_periodic::<2>(scenario, spec, psd, progress, (min, max), t_total),
+        };
+    }
     match scenario.dimension {
         3 => {
             let t_setup = Instant::now();
@@ -83,6 +89,40 @@ pub fn run_xprotosphere(
     }
 }
 
+/// XProtoSphere in a periodic cell `[min, max)` (no walls: pairs across the faces by the
+/// minimum image, every centre written inside the cell).
+fn run_periodic<const D: usize>(
+    scenario: &Scenario,
+    spec: &XpsSpec,
+    psd: &Psd,
+    progress: &dyn Progress,
+    (min, max): (&[f64], &[f64]),
+    t_total: Instant,
+) -> Result<RunOutput, GrainpackError> {
+    let file = scenario.display_file();
+    let core = |e| GrainpackError::core(&file, e);
+    let t_setup = Instant::now();
+    let field =
+        PeriodicField::<D>::new(std::array::from_fn(|a| min[a]), std::array::from_fn(|a| max[a])).map_err(core)?;
+    let m = field.measure();
+    let setup = Setup {
+        domain: DomainMetrics {
+            kind: "periodic".into(),
+            area: (D == 2).then_some(m),
+            volume: (D == 3).then_some(m),
+            components: None,
+        },
+        mesh: None,
+        sdf: None,
+        seconds: t_setup.elapsed().as_secs_f64(),
+    };
+    let mut rng = rng_from_seed(scenario.seed);
+    let t_pack = Instant::now();
+    let packing = xps::pack::<D, _>(&field, psd, &spec.params, &mut rng, progress).map_err(core)?;
+    let pack_s = t_pack.elapsed().as_secs_f64();
+    Ok(measure_xps(scenario, spec, psd, &field, packing, setup, (t_total, pack_s)))
+}
+
 /// Worst containment against the exact field, relative to the radius (exact wherever the
 /// wall is within 2 r, which covers every sphere that could cross it).
 pub(super) fn worst_containment<const D: usize, F: Field<D>>(field: &F, centers: &[[f64; D]], radii: &[f64]) -> f64 {
@@ -104,9 +144,10 @@ fn measure_xps<const D: usize, F: Field<D>>(
     (t_total, pack_s): (Instant, f64),
 ) -> RunOutput {
     let t_metrics = Instant::now();
-    let contacts = metrics::contacts(&p.centers, &p.radii, spec.contact_tolerance);
+    let cell = field.periodicity();
+    let contacts = metrics::contacts_in(&p.centers, &p.radii, spec.contact_tolerance, &cell);
     let (common, per) =
-        measure::common(&p.centers, &p.radii, &contacts, setup.domain, Some(psd), spec.contact_tolerance);
+        measure::common(&p.centers, &p.radii, &contacts, setup.domain, Some(psd), spec.contact_tolerance, &cell);
     let worst_out = worst_containment(field, &p.centers, &p.radii);
     let metrics_s = t_metrics.elapsed().as_secs_f64();
     let st = &p.stats;

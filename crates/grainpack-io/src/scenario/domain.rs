@@ -10,6 +10,9 @@ use toml::Value;
 pub enum DomainSpec {
     /// An axis-aligned box; `min` and `max` have `dimension` coordinates each.
     Box { min: Vec<f64>, max: Vec<f64> },
+    /// A periodic cell `[min, max)` (2D or 3D): no walls, particles touch across opposite
+    /// faces (minimum image), every centre written inside the cell.
+    Periodic { min: Vec<f64>, max: Vec<f64> },
     /// A disk (2D).
     Circle { center: [f64; 2], radius: f64 },
     /// A ball (3D).
@@ -95,13 +98,14 @@ impl RawDtype {
 }
 
 /// The domain type names a scenario may use.
-pub const DOMAIN_TYPES: [&str; 7] = ["box", "circle", "sphere", "cylinder", "polygon", "image", "mesh"];
+pub const DOMAIN_TYPES: [&str; 8] = ["box", "periodic", "circle", "sphere", "cylinder", "polygon", "image", "mesh"];
 
 impl DomainSpec {
     /// The `type` name in a scenario.
     pub fn type_name(&self) -> &'static str {
         match self {
             DomainSpec::Box { .. } => "box",
+            DomainSpec::Periodic { .. } => "periodic",
             DomainSpec::Circle { .. } => "circle",
             DomainSpec::Sphere { .. } => "sphere",
             DomainSpec::Cylinder { .. } => "cylinder",
@@ -114,7 +118,7 @@ impl DomainSpec {
     /// 2 or 3.
     pub fn dimension(&self) -> u8 {
         match self {
-            DomainSpec::Box { min, .. } => min.len() as u8,
+            DomainSpec::Box { min, .. } | DomainSpec::Periodic { min, .. } => min.len() as u8,
             DomainSpec::Circle { .. } | DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => 2,
             DomainSpec::Sphere { .. } | DomainSpec::Cylinder { .. } | DomainSpec::Mesh { .. } => 3,
         }
@@ -157,7 +161,7 @@ pub(crate) fn parse(
         }
         Some(t) => {
             let native = match t {
-                "box" => None,
+                "box" | "periodic" => None,
                 "circle" | "polygon" | "image" => Some(2),
                 _ => Some(3),
             };
@@ -168,6 +172,10 @@ pub(crate) fn parse(
             }
             match t {
                 "box" => parse_box(&mut s, cx, p),
+                "periodic" => parse_box(&mut s, cx, p).map(|b| match b {
+                    DomainSpec::Box { min, max } => DomainSpec::Periodic { min, max },
+                    other => other,
+                }),
                 "circle" => parse_round::<2>(&mut s, p).map(|(center, radius)| DomainSpec::Circle { center, radius }),
                 "sphere" => parse_round::<3>(&mut s, p).map(|(center, radius)| DomainSpec::Sphere { center, radius }),
                 "cylinder" => parse_cylinder(&mut s, p),
@@ -553,7 +561,9 @@ pub(crate) fn check_file(
 /// others (polygon files, images, meshes) are checked by the packer.
 fn seed_inside(spec: &DomainSpec, pt: &[f64]) -> bool {
     match spec {
-        DomainSpec::Box { min, max } => pt.iter().zip(min.iter().zip(max)).all(|(x, (lo, hi))| x >= lo && x <= hi),
+        DomainSpec::Box { min, max } | DomainSpec::Periodic { min, max } => {
+            pt.iter().zip(min.iter().zip(max)).all(|(x, (lo, hi))| x >= lo && x <= hi)
+        }
         DomainSpec::Circle { center, radius } => dist2(pt, center) <= radius * radius,
         DomainSpec::Sphere { center, radius } => dist2(pt, center) <= radius * radius,
         DomainSpec::Cylinder { center, radius, height } => {
