@@ -164,3 +164,27 @@ proptest! {
         check(&p2, lo2, hi2, &psd2);
     }
 }
+
+/// The 3D advancing front in a periodic cell: no overlap by the minimum image, every
+/// centre in the cell, contacts across the faces.
+#[test]
+fn the_3d_front_packs_a_cell() {
+    use grainpack_core::pack3d::{self, Af3dParams};
+    let psd = uniform(0.04, 0.08, 3);
+    let (lo, hi) = ([0.0; 3], [0.9, 1.0, 0.8]);
+    let field = PeriodicField::<3>::new(lo, hi).unwrap();
+    let p = pack3d::pack(&field, &psd, &Af3dParams::default(), &mut rng_from_seed(2), &NoProgress).unwrap();
+    let cell = Periodicity::cell(lo, hi).unwrap();
+    for c in &p.centers {
+        assert!((0..3).all(|a| c[a] >= lo[a] && c[a] < hi[a]), "centre {c:?} outside the cell");
+    }
+    for (i, j) in brute(&p.centers, &p.radii, &cell, 0.0) {
+        let (i, j) = (i as usize, j as usize);
+        let s = p.radii[i] + p.radii[j];
+        assert!(cell.distance(&p.centers[i], &p.centers[j]) >= s * (1.0 - 1e-9), "pair {i} {j} overlaps");
+    }
+    let fraction = xps::solid_fraction::<3>(&p.radii, 0.72);
+    assert!(fraction > 0.55, "solid fraction {fraction}");
+    let z = 2.0 * contacts_in(&p.centers, &p.radii, 0.05, &cell).len() as f64 / p.centers.len() as f64;
+    assert!(z > 5.0, "coordination {z}");
+}

@@ -5,13 +5,13 @@ use super::grid::SphereGrid;
 use super::overlap::{clear_of, inside, nb_sort, touching};
 use super::params::{Af3dParams, Ranking3};
 use super::stats::{Af3dPacking, Af3dStats};
-use super::vec3::sub;
 use super::wall::wall_points;
 use super::Field;
 use crate::error::CoreError;
 use crate::progress::Progress;
 use crate::psd::Psd;
 use crate::psd::RadiusQueues;
+use crate::spatial::Periodicity;
 use crate::tolerance::OVERLAP_REL;
 use crate::Rng;
 use std::collections::VecDeque;
@@ -74,8 +74,12 @@ pub(super) struct Front<'a, F: Field<3> + ?Sized> {
     pub stats: Af3dStats,
     epoch: u64,
     head: HeadCache,
-    /// Neighbours `[x, y, z, r, wall distance bound]`.
+    /// Neighbours `[x, y, z, r, wall distance bound]` (in a periodic cell, at their images
+    /// nearest the sphere they were gathered around).
     pub nb: Vec<[f64; 5]>,
+    /// How space wraps (the field's): in a periodic cell the neighbours across the faces
+    /// are gathered at their images and every centre is placed inside the cell.
+    pub cell: Periodicity<3>,
 }
 
 impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
@@ -99,12 +103,14 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
             epoch: 0,
             head: HeadCache { front: u32::MAX, epoch: u64::MAX, fail_r: f64::INFINITY, room: None },
             nb: Vec::new(),
+            cell: field.periodicity(),
         }
     }
 
     /// Place sphere `(p, r)` and make it a front; `lower` bounds its centre's distance to
     /// the wall from below (`f64::NEG_INFINITY` when nothing is known).
     pub fn insert(&mut self, p: [f64; 3], r: f64, lower: f64) -> u32 {
+        let p = self.cell.wrap(&p);
         let id = self.spheres.len() as u32;
         self.spheres.push([p[0], p[1], p[2], r]);
         let reach = self.wall_reach;
@@ -121,14 +127,22 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         let mut nb = std::mem::take(&mut self.nb);
         nb.clear();
         let (spheres, wall) = (&self.spheres, &self.wall);
-        self.grid.for_each_near(p, r + gap + self.r_max, |id| {
-            let s = spheres[id as usize];
-            let lim = r + s[3] + gap;
-            let d = [s[0] - p[0], s[1] - p[1], s[2] - p[2]];
-            if id != skip && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < lim * lim {
-                nb.push([s[0], s[1], s[2], s[3], wall[id as usize]]);
-            }
-        });
+        let reach = r + gap + self.r_max;
+        // from `p` and, in a periodic cell, from its images across the faces: a sphere
+        // near an image `q` is one across the faces, gathered at `s + (p - q)`
+        let mut from = |q: &[f64; 3]| {
+            let shift = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+            self.grid.for_each_near(q, reach, |id| {
+                let s = spheres[id as usize];
+                let lim = r + s[3] + gap;
+                let d = [s[0] - q[0], s[1] - q[1], s[2] - q[2]];
+                if id != skip && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < lim * lim {
+                    nb.push([s[0] + shift[0], s[1] + shift[1], s[2] + shift[2], s[3], wall[id as usize]]);
+                }
+            });
+        };
+        from(p);
+        self.cell.for_each_image(p, reach, |q| from(&q));
         self.nb = nb;
     }
 
@@ -158,8 +172,9 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         self.gather(&c0, s0[3], 2.0 * r + self.eps, cur);
         nb_sort(&mut self.nb, &c0);
         let (field, eps, seed, nb) = (self.field, self.eps, self.seed, &self.nb);
+        let cell = self.cell;
         let key = |p: &[f64; 3]| {
-            let d = sub(p, &seed);
+            let d = cell.delta(p, &seed);
             d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
         };
         let (mut tried, mut blocker) = (0u64, 0usize);

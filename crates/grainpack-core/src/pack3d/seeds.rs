@@ -160,12 +160,17 @@ impl<F: Field<3> + ?Sized> Front<'_, F> {
         let r = self.r_min;
         let spheres = &self.spheres;
         let mut clear = true;
-        self.grid.for_each_near(p, r + self.r_max, |id| {
-            let s = spheres[id as usize];
-            let lim = s[3] + r;
-            let d = [s[0] - p[0], s[1] - p[1], s[2] - p[2]];
-            clear &= d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= lim * lim;
-        });
+        let mut from = |q: &[f64; 3]| {
+            self.grid.for_each_near(q, r + self.r_max, |id| {
+                let s = spheres[id as usize];
+                let lim = s[3] + r;
+                let d = [s[0] - q[0], s[1] - q[1], s[2] - q[2]];
+                clear &= d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= lim * lim;
+            });
+        };
+        from(p);
+        // (and across a periodic cell's faces)
+        self.cell.for_each_image(p, r + self.r_max, |q| from(&q));
         clear && self.inside(p, r)
     }
 

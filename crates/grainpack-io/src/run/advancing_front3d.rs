@@ -6,9 +6,11 @@ use super::domains::build_domain_3d;
 use super::xprotosphere::worst_containment;
 use super::RunOutput;
 use crate::error::GrainpackError;
+use crate::metrics::SdfMetrics;
 use crate::metrics::{measure, DomainMetrics, Metrics, Times};
-use crate::scenario::{Af3dSpec, Scenario, XpsSpec};
-use grainpack_core::field::{Field, Field3};
+use crate::scenario::{Af3dSpec, DomainSpec, Scenario, XpsSpec};
+use grainpack_core::domain3::MeshReport;
+use grainpack_core::field::{Field, Field3, PeriodicField};
 use grainpack_core::metrics;
 use grainpack_core::pack3d::{self, Af3dPacking};
 use grainpack_core::progress::Progress;
@@ -26,31 +28,60 @@ pub fn run_advancing_front3d(
     let t_total = Instant::now();
     let file = scenario.display_file();
     let t_setup = Instant::now();
+    if let DomainSpec::Periodic { min, max } = &scenario.domain.spec {
+        let cell = PeriodicField::<3>::new([min[0], min[1], min[2]], [max[0], max[1], max[2]])
+            .map_err(|e| GrainpackError::core(&file, e))?;
+        let setup = Setup { kind: "periodic", mesh: None, sdf: None, seconds: t_setup.elapsed().as_secs_f64() };
+        return pack_and_measure(scenario, spec, psd, &cell, setup, progress, t_total);
+    }
     // the mesh field's resolution follows the same automatic rule as XProtoSphere's
     let built = build_domain_3d(scenario, &XpsSpec::default(), psd)?;
     let field = Field3(built.domain.as_ref());
-    let setup_s = t_setup.elapsed().as_secs_f64();
+    let setup = Setup {
+        kind: built.domain.kind(),
+        mesh: built.mesh_report.clone(),
+        sdf: built.sdf_stats.clone(),
+        seconds: t_setup.elapsed().as_secs_f64(),
+    };
+    pack_and_measure(scenario, spec, psd, &field, setup, progress, t_total)
+}
+
+/// What the container's building reported.
+struct Setup {
+    kind: &'static str,
+    mesh: Option<MeshReport>,
+    sdf: Option<SdfMetrics>,
+    seconds: f64,
+}
+
+/// Pack `field` and measure the packing (by the minimum image in a periodic cell).
+fn pack_and_measure<F: Field<3>>(
+    scenario: &Scenario,
+    spec: &Af3dSpec,
+    psd: &Psd,
+    field: &F,
+    setup: Setup,
+    progress: &dyn Progress,
+    t_total: Instant,
+) -> Result<RunOutput, GrainpackError> {
+    let file = scenario.display_file();
     let mut rng = rng_from_seed(scenario.seed);
     let t_pack = Instant::now();
     let packing =
-        pack3d::pack(&field, psd, &spec.params, &mut rng, progress).map_err(|e| GrainpackError::core(&file, e))?;
+        pack3d::pack(field, psd, &spec.params, &mut rng, progress).map_err(|e| GrainpackError::core(&file, e))?;
     let pack_s = t_pack.elapsed().as_secs_f64();
 
     let t_metrics = Instant::now();
     let Af3dPacking { centers, radii, stats, partial } = packing;
-    let contacts = metrics::contacts(&centers, &radii, spec.contact_tolerance);
-    let domain = DomainMetrics {
-        kind: built.domain.kind().to_string(),
-        area: None,
-        volume: Some(field.measure()),
-        components: None,
-    };
-    let (common, per) =
-        measure::common(&centers, &radii, &contacts, domain, Some(psd), spec.contact_tolerance, &Default::default());
-    let worst_out = worst_containment(&field, &centers, &radii);
+    let cell = field.periodicity();
+    let contacts = metrics::contacts_in(&centers, &radii, spec.contact_tolerance, &cell);
+    let domain =
+        DomainMetrics { kind: setup.kind.to_string(), area: None, volume: Some(field.measure()), components: None };
+    let (common, per) = measure::common(&centers, &radii, &contacts, domain, Some(psd), spec.contact_tolerance, &cell);
+    let worst_out = worst_containment(field, &centers, &radii);
     let times = Times {
         total: t_total.elapsed().as_secs_f64(),
-        setup: Some(setup_s),
+        setup: Some(setup.seconds),
         packing: Some(pack_s),
         metrics: t_metrics.elapsed().as_secs_f64(),
         advancing_front: None,
@@ -63,8 +94,8 @@ pub fn run_advancing_front3d(
         partial,
         containment_worst_rel: Some(worst_out),
         front3d: Some(stats),
-        mesh: built.mesh_report.clone(),
-        sdf: built.sdf_stats.clone(),
+        mesh: setup.mesh,
+        sdf: setup.sdf,
         time_s: times,
         ..common
     };
