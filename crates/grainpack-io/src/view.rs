@@ -28,6 +28,9 @@ pub struct PackingView<'a> {
     pub density: f64,
     /// Bounding box of the container (`z` ignored in 2D), as `(min, max)`.
     pub bounds: ([f64; 3], [f64; 3]),
+    /// The bounds are a periodic cell (`domain.type = "periodic"`): the writers that can
+    /// carry one say so (LIGGGHTS's box and `boundary p p p`, YADE's periodic cell, VTK).
+    pub periodic: bool,
 }
 
 impl<'a> PackingView<'a> {
@@ -57,6 +60,7 @@ impl<'a> PackingView<'a> {
             polygons: None,
             density: DEFAULT_DENSITY,
             bounds: (lo, hi),
+            periodic: false,
         }
     }
 

@@ -53,13 +53,13 @@ pub fn build_domain_2d(scenario: &Scenario) -> Result<Box<dyn Domain2>, Grainpac
     }
 }
 
-/// The message for a periodic cell given to a packer that has no periodic form (the
-/// advancing front, 2D and 3D; XProtoSphere packs periodic cells).
+/// The message for a periodic cell given to a packer that has no periodic form (the 2D
+/// advancing front; XProtoSphere and the 3D front pack periodic cells).
 fn periodic_refused(file: &str) -> GrainpackError {
     GrainpackError::unsupported(
         file,
         "domain.type",
-        "a periodic cell is packed by method.algorithm = \"xprotosphere\"; the advancing front has no periodic form yet"
+        "a periodic cell is packed by method.algorithm = \"xprotosphere\" (2D, 3D) or the 3D advancing front; the 2D advancing front has no periodic form yet"
             .to_string(),
     )
 }

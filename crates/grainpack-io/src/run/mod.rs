@@ -104,6 +104,7 @@ impl RunOutput {
             polygons: self.polygons.as_deref(),
             density: 2500.0,
             bounds: self.bounds,
+            periodic: self.metrics.domain.kind == "periodic",
         }
     }
 
@@ -130,7 +131,7 @@ impl RunOutput {
     ) -> Result<RunOutput, GrainpackError> {
         let m = measure_with_contacts(dimension, &centers, &radii, container, target, contact_tolerance)?;
         let bounds = match container {
-            Container::Domain { spec: DomainSpec::Box { min, max }, .. } => {
+            Container::Domain { spec: DomainSpec::Box { min, max } | DomainSpec::Periodic { min, max }, .. } => {
                 let at = |v: &[f64], k: usize| v.get(k).copied().unwrap_or(0.0);
                 ([at(min, 0), at(min, 1), at(min, 2)], [at(max, 0), at(max, 1), at(max, 2)])
             }

@@ -69,7 +69,22 @@ pub fn write_outputs(scenario: &Scenario, out: &RunOutput, dir: &Path) -> Result
             Format::Png => writers::write_png_with(&path, &view, &picture_options(scenario, out)),
         };
         res.map_err(|e| GrainpackError::io(&path, e))?;
+        // a periodic cell: the script that reads the file with the cell beside it
+        let name = path.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let beside = match f {
+            Format::Liggghts if view.periodic => Some(dir.join(format!("{}.liggghts.in", scenario.name))),
+            Format::Yade if view.periodic => Some(dir.join(format!("{}.yade.py", scenario.name))),
+            _ => None,
+        };
         written.push(path);
+        if let Some(script) = beside {
+            let res = match f {
+                Format::Liggghts => writers::write_liggghts_script(&script, &name, &view),
+                _ => writers::write_yade_loader(&script, &name, &view),
+            };
+            res.map_err(|e| GrainpackError::io(&script, e))?;
+            written.push(script);
+        }
     }
     Ok(written)
 }

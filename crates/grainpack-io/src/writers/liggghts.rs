@@ -11,6 +11,10 @@ use std::path::Path;
 /// particles' plane), then the `Atoms` section with one line
 /// `id type diameter density x y z` per particle, ids starting at 1 (row + 1 of
 /// `particles.csv`) and type 1. `density` is written as given (mass per volume).
+///
+/// For a periodic cell (`view.periodic`) the box is the cell itself, unpadded (in 2D the
+/// slab in z as above), so that `boundary p p p` wraps at the cell's faces; the title says
+/// so, and [`write_liggghts_script`] writes the input script that reads it.
 pub fn write_liggghts(path: &Path, view: &PackingView<'_>) -> io::Result<()> {
     write_atomic(path, |w| {
         view.check_particles()?;
@@ -22,13 +26,15 @@ pub fn write_liggghts(path: &Path, view: &PackingView<'_>) -> io::Result<()> {
             return Err(invalid(format!("bounds must be finite, found {lo:?} .. {hi:?}")));
         }
         let r_max = view.r_max();
-        let pad = if r_max > 0.0 { r_max } else { 0.5 };
+        let slab = if r_max > 0.0 { r_max } else { 0.5 };
+        let pad = if view.periodic { 0.0 } else { slab };
         let (mut zlo, mut zhi) = (lo[2] - pad, hi[2] + pad);
         if view.dimension == 2 {
-            (zlo, zhi) = (-pad, pad);
+            (zlo, zhi) = (-slab, slab);
         }
         // the first line is a title that read_data skips
-        writeln!(w, "LIGGGHTS data file (atom_style sphere) written by grainpack, dimension {}", view.dimension)?;
+        let cell = if view.periodic { ", periodic cell: boundary p p p" } else { "" };
+        writeln!(w, "LIGGGHTS data file (atom_style sphere) written by grainpack, dimension {}{cell}", view.dimension)?;
         writeln!(w)?;
         writeln!(w, "{} atoms", view.len())?;
         writeln!(w, "1 atom types")?;
@@ -41,6 +47,36 @@ pub fn write_liggghts(path: &Path, view: &PackingView<'_>) -> io::Result<()> {
         writeln!(w)?;
         for (i, (c, r)) in view.centers.iter().zip(view.radii).enumerate() {
             writeln!(w, "{} 1 {} {} {} {} {}", i + 1, 2.0 * r, view.density, c[0], c[1], view.z(i))?;
+        }
+        Ok(())
+    })
+}
+
+/// Writes a LIGGGHTS input script that reads the data file `data` (a name beside the
+/// script) of a periodic cell: `atom_style sphere`, `boundary p p p` (a 2D packing with
+/// `dimension 2` and `enforce2d`, whose z is periodic as LIGGGHTS requires), Hertz contacts with the material
+/// constants of a quartz-like sand as placeholders, and `nve/sphere`; edit the material and
+/// add the run. No gravity (a periodic cell has no floor).
+pub fn write_liggghts_script(path: &Path, data: &str, view: &PackingView<'_>) -> io::Result<()> {
+    write_atomic(path, |w| {
+        let (lo, hi) = view.bounds;
+        writeln!(w, "# LIGGGHTS input for the periodic cell {lo:?} .. {hi:?} written by grainpack")?;
+        if view.dimension == 2 {
+            writeln!(w, "dimension 2")?;
+        }
+        writeln!(w, "atom_style sphere\natom_modify map array\nboundary p p p\nnewton off")?;
+        writeln!(w, "communicate single vel yes\nunits si")?;
+        writeln!(w, "read_data {data}")?;
+        let skin = 0.5 * view.r_max().max(f64::MIN_POSITIVE);
+        writeln!(w, "neighbor {skin} bin\nneigh_modify delay 0")?;
+        writeln!(w, "fix m1 all property/global youngsModulus peratomtype 5.e8")?;
+        writeln!(w, "fix m2 all property/global poissonsRatio peratomtype 0.45")?;
+        writeln!(w, "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.3")?;
+        writeln!(w, "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5")?;
+        writeln!(w, "pair_style gran model hertz tangential history\npair_coeff * *")?;
+        writeln!(w, "fix integr all nve/sphere")?;
+        if view.dimension == 2 {
+            writeln!(w, "fix twod all enforce2d")?;
         }
         Ok(())
     })

@@ -19,11 +19,11 @@ mod vtk;
 mod yade;
 
 pub use csv::{write_contacts_csv, write_particles_csv};
-pub use liggghts::write_liggghts;
+pub use liggghts::{write_liggghts, write_liggghts_script};
 pub use png::{write_png, write_png_with};
 pub use svg::{radius_colour, write_svg};
 pub use vtk::{write_vtk, VTK_POLYGON, VTK_VERTEX};
-pub use yade::write_yade;
+pub use yade::{write_yade, write_yade_loader};
 
 pub(crate) use crate::view::invalid;
 pub use crate::view::{PackingView, DEFAULT_DENSITY};

@@ -19,15 +19,27 @@ pub const VTK_POLYGON: u8 = 7;
 /// In ParaView, a Glyph filter with a sphere source scaled by `radius` (scale factor 2,
 /// since sphere glyphs have unit diameter) draws the particles at their true size.
 ///
-/// The title line reads `grainpack packing: N particles, dimension D`.
+/// The title line reads `grainpack packing: N particles, dimension D` (with `, periodic
+/// cell` for a periodic cell, whose bounds then follow as the dataset's field data
+/// `periodic_cell`: `xlo ylo zlo xhi yhi zhi`).
 pub fn write_vtk(path: &Path, view: &PackingView<'_>) -> io::Result<()> {
     write_atomic(path, |w| {
         view.check_particles()?;
         view.check_extras()?;
         let n = view.len();
         writeln!(w, "# vtk DataFile Version 3.0")?;
-        writeln!(w, "grainpack packing: {n} particles, dimension {}", view.dimension)?;
+        let (lo, hi) = view.bounds;
+        if view.periodic {
+            writeln!(w, "grainpack packing: {n} particles, dimension {}, periodic cell", view.dimension)?;
+        } else {
+            writeln!(w, "grainpack packing: {n} particles, dimension {}", view.dimension)?;
+        }
         writeln!(w, "ASCII\nDATASET UNSTRUCTURED_GRID")?;
+        if view.periodic {
+            // the cell as field data of the dataset: xlo ylo zlo xhi yhi zhi
+            writeln!(w, "FIELD FieldData 1\nperiodic_cell 1 6 double")?;
+            writeln!(w, "{} {} {} {} {} {}", lo[0], lo[1], lo[2], hi[0], hi[1], hi[2])?;
+        }
         writeln!(w, "POINTS {n} double")?;
         for i in 0..n {
             let c = view.centers[i];

@@ -19,6 +19,29 @@ pub fn write_yade(path: &Path, view: &PackingView<'_>) -> io::Result<()> {
     })
 }
 
+/// Writes a YADE script that loads the text file `text` (a name beside the script) into a
+/// periodic cell: `O.periodic = True`, the cell's size by `O.cell.setBox`, and the spheres
+/// by `ymport.text`, shifted so that the cell starts at YADE's origin (a periodic cell in
+/// YADE spans `[0, size)`). Run it with `yade NAME.yade.py` or `exec` it in a session.
+pub fn write_yade_loader(path: &Path, text: &str, view: &PackingView<'_>) -> io::Result<()> {
+    write_atomic(path, |w| {
+        let (lo, hi) = view.bounds;
+        let r_max = view.r_max().max(f64::MIN_POSITIVE);
+        // (2D: the disks lie in z = 0, in a slab two radii thick)
+        let (zlo, zhi) = if view.dimension == 2 { (-r_max, r_max) } else { (lo[2], hi[2]) };
+        writeln!(w, "# YADE loader for the periodic cell {lo:?} .. {hi:?} written by grainpack")?;
+        writeln!(w, "import os\nfrom yade import Vector3, ymport")?;
+        writeln!(w, "O.periodic = True")?;
+        writeln!(w, "O.cell.setBox({}, {}, {})", hi[0] - lo[0], hi[1] - lo[1], zhi - zlo)?;
+        // beside this script when it is run as a file, else in the working folder
+        writeln!(w, "HERE = os.path.dirname(os.path.abspath(__file__)) if '__file__' in globals() else '.'")?;
+        writeln!(w, "PATH = os.path.join(HERE, {text:?})")?;
+        writeln!(w, "PATH = PATH if os.path.exists(PATH) else {text:?}")?;
+        writeln!(w, "SPHERES = O.bodies.append(ymport.text(PATH, shift=Vector3({}, {}, {})))", -lo[0], -lo[1], -zlo)?;
+        Ok(())
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;
