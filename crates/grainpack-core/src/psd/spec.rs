@@ -26,6 +26,26 @@ pub enum RadiusDistribution {
     Sieve { diameters: Vec<f64>, passing: Vec<f64> },
 }
 
+impl RadiusDistribution {
+    /// The same distribution of `k` times the radii (`k > 0`): every radius, bound, edge
+    /// and sieve opening times `k`; a log-normal's `mu` moves by `ln k`.
+    pub fn scaled(&self, k: f64) -> Self {
+        use RadiusDistribution::*;
+        let all = |v: &[f64]| v.iter().map(|x| x * k).collect::<Vec<f64>>();
+        match self {
+            Constant { value } => Constant { value: value * k },
+            Uniform { min, max } => Uniform { min: min * k, max: max * k },
+            LogNormal { mu, sigma, min, max } => {
+                LogNormal { mu: mu + k.ln(), sigma: *sigma, min: min * k, max: max * k }
+            }
+            Normal { mean, std, min, max } => Normal { mean: mean * k, std: std * k, min: min * k, max: max * k },
+            Discrete { values, weights } => Discrete { values: all(values), weights: weights.clone() },
+            Histogram { edges, weights } => Histogram { edges: all(edges), weights: weights.clone() },
+            Sieve { diameters, passing } => Sieve { diameters: all(diameters), passing: passing.clone() },
+        }
+    }
+}
+
 /// What the weights of a distribution count.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]

@@ -28,6 +28,7 @@ pub mod advancing_front;
 pub mod advancing_front3d;
 pub mod domains;
 mod outputs;
+mod target;
 pub mod xprotosphere;
 
 pub use domains::{build_domain_2d, build_domain_3d, build_polygon_domain, Built3, LOCAL_FRAME_RADII};
@@ -178,6 +179,9 @@ fn particle_bounds(dimension: u8, centers: &[[f64; 3]], radii: &[f64]) -> ([f64;
 pub fn run_scenario(scenario: &Scenario, progress: &dyn Progress) -> Result<RunOutput, GrainpackError> {
     let file = scenario.display_file();
     crate::estimate::check_resources(scenario, None)?; // too many particles for the memory: refuse now
+    if let Some(t) = &scenario.target {
+        return target::run_to_target(scenario, t, progress);
+    }
     let psd = Psd::new(scenario.radii.clone(), scenario.dimension).map_err(|e| GrainpackError::core(&file, e))?;
     match &scenario.method {
         MethodSpec::AdvancingFront(params) => advancing_front::run_advancing_front(scenario, params, &psd, progress),

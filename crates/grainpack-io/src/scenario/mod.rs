@@ -37,6 +37,7 @@ mod output;
 pub mod overrides;
 mod radii;
 mod reader;
+pub mod target;
 
 pub use domain::{DomainSpec, PolygonSource, RawDtype, RawLayout, Solid, DOMAIN_TYPES};
 pub use error::{Problem, ScenarioError};
@@ -74,6 +75,8 @@ pub struct Scenario {
     pub output: OutputSpec,
     /// Figures a source reports for this case, free-form, never read by the packer.
     pub reference: Option<Table>,
+    /// A solid fraction to reach instead of the densest packing (`[target]`).
+    pub target: Option<target::TargetSpec>,
     /// The scenario table after overrides (as written, without defaults), for metadata.
     pub effective: Table,
 }
@@ -238,6 +241,16 @@ fn validate(table: &Table, origin: Option<&Path>, base_dir: &Path, p: &mut Probl
     };
 
     let reference = read_reference(&mut top, p);
+    let target = match top.table(p, "target") {
+        Some(s) => target::parse(s, p).map(Some),
+        None if top.table_has("target") => None,
+        None => Some(None),
+    };
+    if let (Some(Some(t)), Some(m), Some(d)) = (&target, &method, dimension) {
+        if let Some(msg) = target::check_reachable(t, m, d) {
+            p.push(format!("target.{}", t.key), msg);
+        }
+    }
 
     top.finish(p);
 
@@ -252,6 +265,7 @@ fn validate(table: &Table, origin: Option<&Path>, base_dir: &Path, p: &mut Probl
         method: method?,
         output: output?,
         reference: reference?,
+        target: target?,
         effective: table.clone(),
     })
 }
