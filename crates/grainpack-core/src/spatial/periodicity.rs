@@ -67,8 +67,8 @@ impl<const D: usize> Periodicity<D> {
     pub fn delta(&self, a: &[f64; D], b: &[f64; D]) -> [f64; D] {
         let mut d: [f64; D] = std::array::from_fn(|q| a[q] - b[q]);
         if self.periodic {
-            for q in 0..D {
-                d[q] -= self.len[q] * (d[q] * self.inv[q]).round();
+            for (q, x) in d.iter_mut().enumerate() {
+                *x -= self.len[q] * (*x * self.inv[q]).round();
             }
         }
         d

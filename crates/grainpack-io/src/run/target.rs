@@ -51,7 +51,7 @@ pub(super) fn run_to_target(
         if best.as_ref().is_none_or(|b| err < b.0) {
             best = Some((err, out, s));
         }
-        if err <= TARGET_TOLERANCE / AIM_SHARE || partial || !(natural > 0.0) {
+        if err <= TARGET_TOLERANCE / AIM_SHARE || partial || natural.is_nan() || natural <= 0.0 {
             break;
         }
         let next = (t.solid_fraction / natural).powf(1.0 / d as f64);

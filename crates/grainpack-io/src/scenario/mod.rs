@@ -241,16 +241,7 @@ fn validate(table: &Table, origin: Option<&Path>, base_dir: &Path, p: &mut Probl
     };
 
     let reference = read_reference(&mut top, p);
-    let target = match top.table(p, "target") {
-        Some(s) => target::parse(s, p).map(Some),
-        None if top.table_has("target") => None,
-        None => Some(None),
-    };
-    if let (Some(Some(t)), Some(m), Some(d)) = (&target, &method, dimension) {
-        if let Some(msg) = target::check_reachable(t, m, d) {
-            p.push(format!("target.{}", t.key), msg);
-        }
-    }
+    let target = read_target(&mut top, p, method.as_ref(), dimension);
 
     top.finish(p);
 
@@ -297,6 +288,26 @@ fn read_seed(top: &mut Section<'_>, p: &mut Problems) -> Option<u64> {
             None
         }
     }
+}
+
+/// `[target]`, or none; checked against what `method` reaches in dimension `dim`.
+fn read_target(
+    top: &mut Section<'_>,
+    p: &mut Problems,
+    method: Option<&MethodSpec>,
+    dim: Option<u8>,
+) -> Option<Option<target::TargetSpec>> {
+    let target = match top.table(p, "target") {
+        Some(s) => target::parse(s, p).map(Some),
+        None if top.table_has("target") => None,
+        None => Some(None),
+    };
+    if let (Some(Some(t)), Some(m), Some(d)) = (&target, method, dim) {
+        if let Some(msg) = target::check_reachable(t, m, d) {
+            p.push(format!("target.{}", t.key), msg);
+        }
+    }
+    target
 }
 
 /// `[reference]`: a free-form table, or none.
