@@ -20,7 +20,7 @@ from test_examples import EXAMPLES, REPO, binary  # noqa: F401  (the fixture)
 DOC = (REPO / "docs" / "scenarios.md").read_text()
 BASE = EXAMPLES / "box-2d.toml"
 XPS = ["method.algorithm=xprotosphere"]
-DOMAINS = ["box", "circle", "sphere", "cylinder", "polygon", "image", "mesh"]
+DOMAINS = ["box", "periodic", "circle", "sphere", "cylinder", "polygon", "image", "mesh"]
 RADII = ["constant", "uniform", "lognormal", "normal", "discrete", "histogram", "sieve"]
 
 #: (what, the overrides that plant it, the key or name whose message lists what is allowed)
@@ -36,6 +36,7 @@ CASES = (
         ("relax", XPS + ["method.relax.zzz=1"], "method.relax.zzz"),
         ("oddf", XPS + ["method.oddf.zzz=1"], "method.oddf.zzz"),
         ("output", ["output.zzz=1"], "output.zzz"),
+        ("target", ["target.porosity=0.3", "target.zzz=1"], "target.zzz"),
         ("domain types", ["domain.type=zzz"], "domain.type"),
         ("radii types", ["radii.type=zzz"], "radii.type"),
         ("algorithms", ["method.algorithm=zzz"], "method.algorithm"),
