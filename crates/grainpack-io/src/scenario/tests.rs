@@ -669,3 +669,30 @@ fn af3d_refuses_compact_and_2d_only_keys_with_one_message_each() {
     // compact = false is the default and accepted
     assert!(af3d_scenario("compact = false").is_ok());
 }
+
+#[test]
+fn periodic_cells_parse_as_boxes_do() {
+    let text = format!("[domain]\ntype = \"periodic\"\nmin = [0.0, 1.0]\nmax = [2.0, 3.0]\n{RADII}{METHOD}");
+    let sc = parse_scenario(&text, None, Path::new("."), &[]).unwrap();
+    assert_eq!(sc.domain.spec, DomainSpec::Periodic { min: vec![0.0, 1.0], max: vec![2.0, 3.0] });
+    assert_eq!((sc.domain.spec.type_name(), sc.domain.spec.dimension()), ("periodic", 2));
+    let bad = "[domain]\ntype = \"periodic\"\nmin = [0.0, 1.0]\nmax = [2.0, 1.0]\n";
+    let e = parse_scenario(&format!("{bad}{RADII}{METHOD}"), None, Path::new("."), &[]).unwrap_err();
+    assert!(e.to_string().contains("domain.min: min must be below max"), "{e}");
+}
+
+#[test]
+fn targets_parse_and_the_unreachable_ones_are_refused() {
+    let with = |t: &str| parse_scenario(&format!("{DOMAIN}{RADII}{METHOD}[target]\n{t}\n"), None, Path::new("."), &[]);
+    let t = with("porosity = 0.3").unwrap().target.unwrap();
+    assert!((t.solid_fraction - 0.7).abs() < 1e-15 && t.key == "porosity");
+    assert_eq!(with("solid_fraction = 0.6").unwrap().target.unwrap().solid_fraction, 0.6);
+    let message = |t: &str| with(t).unwrap_err().to_string();
+    assert!(message("porosity = 0.3\nsolid_fraction = 0.7").contains("not both"));
+    assert!(message("porosity = 1.5").contains("strictly between 0 and 1"));
+    let dense = message("porosity = 0.1");
+    assert!(dense.contains("target.porosity: 0.1 is denser than the method reaches"), "{dense}");
+    assert!(dense.contains("solid fraction 0.05 .. 0.8"), "{dense}");
+    assert!(message("porosity = 0.99").contains("looser than"));
+    assert!(message("zzz = 1").contains("target.zzz: unknown key"));
+}
