@@ -98,7 +98,7 @@ impl RawDtype {
 }
 
 /// The domain type names a scenario may use.
-pub const DOMAIN_TYPES: [&str; 8] = ["box", "periodic", "circle", "sphere", "cylinder", "polygon", "image", "mesh"];
+pub const DOMAIN_TYPES: [&str; 8] = ["box", "circle", "sphere", "cylinder", "polygon", "image", "mesh", "periodic"];
 
 impl DomainSpec {
     /// The `type` name in a scenario.
