@@ -378,27 +378,7 @@ impl Psd {
         if !(factor > 0.0 && factor.is_finite()) {
             return Err(CoreError::param("radii", format!("scale factor must be a positive number, found {factor}")));
         }
-        let f = factor;
-        let times = |v: &[f64]| v.iter().map(|x| x * f).collect::<Vec<f64>>();
-        let distribution = match &self.spec.distribution {
-            RadiusDistribution::Constant { value } => RadiusDistribution::Constant { value: value * f },
-            RadiusDistribution::Uniform { min, max } => RadiusDistribution::Uniform { min: min * f, max: max * f },
-            RadiusDistribution::LogNormal { mu, sigma, min, max } => {
-                RadiusDistribution::LogNormal { mu: mu + f.ln(), sigma: *sigma, min: min * f, max: max * f }
-            }
-            RadiusDistribution::Normal { mean, std, min, max } => {
-                RadiusDistribution::Normal { mean: mean * f, std: std * f, min: min * f, max: max * f }
-            }
-            RadiusDistribution::Discrete { values, weights } => {
-                RadiusDistribution::Discrete { values: times(values), weights: weights.clone() }
-            }
-            RadiusDistribution::Histogram { edges, weights } => {
-                RadiusDistribution::Histogram { edges: times(edges), weights: weights.clone() }
-            }
-            RadiusDistribution::Sieve { diameters, passing } => {
-                RadiusDistribution::Sieve { diameters: times(diameters), passing: passing.clone() }
-            }
-        };
+        let distribution = self.spec.distribution.scaled(factor);
         Psd::new(PsdSpec { distribution, basis: self.spec.basis }, self.dimension)
     }
 
