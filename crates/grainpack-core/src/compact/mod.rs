@@ -50,7 +50,7 @@ use crate::field::Field;
 use crate::metrics::solid_fraction;
 use crate::progress::Progress;
 use crate::xps::swap::swap_sweep;
-use crate::xps::{push_inside, remove_overlapping, RemovalPolicy, FINAL_OVERLAP_MAX};
+use crate::xps::{push_inside, remove_overlapping_in, RemovalPolicy, FINAL_OVERLAP_MAX};
 use crate::Rng;
 use std::time::Instant;
 
@@ -141,7 +141,7 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
     /// Remove `share` of the spheres by radius strata.
     fn remove(&mut self, share: f64, rng: &mut Rng) {
         let count = ((share * self.centers.len() as f64).ceil() as usize).max(1);
-        let gone = strata_to_remove(&self.centers, &self.current(), count, rng);
+        let gone = strata_to_remove(&self.centers, &self.current(), count, &self.field.periodicity(), rng);
         retain_unmarked(&mut self.centers, &gone);
         retain_unmarked(&mut self.drawn, &gone);
         self.stats.removed += gone.iter().filter(|&&g| g).count() as u64;
@@ -204,7 +204,8 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
         // the strict clean-up (the drawn radii are the radii now: the scale is 1)
         let (c, r, outside, gone) =
             push_inside(std::mem::take(&mut self.centers), std::mem::take(&mut self.drawn), self.field);
-        let (c, r, removed, _) = remove_overlapping(c, r, FINAL_OVERLAP_MAX, RemovalPolicy::Smaller);
+        let (c, r, removed, _) =
+            remove_overlapping_in(c, r, FINAL_OVERLAP_MAX, RemovalPolicy::Smaller, &self.field.periodicity());
         (self.centers, self.drawn) = (c, r);
         self.stats.pushed_inside = outside;
         self.stats.removed_cleanup = gone + removed;

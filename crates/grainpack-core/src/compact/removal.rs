@@ -6,7 +6,7 @@
 //! would take mostly small spheres), and each is one whose leaving unjams its neighbours.
 
 use crate::dem::NeighborList;
-use crate::vector::{norm, sub};
+use crate::spatial::Periodicity;
 use crate::Rng;
 use rand::Rng as _;
 
@@ -16,6 +16,7 @@ pub(crate) fn strata_to_remove<const D: usize>(
     centers: &[[f64; D]],
     radii: &[f64],
     count: usize,
+    cell: &Periodicity<D>,
     rng: &mut Rng,
 ) -> Vec<bool> {
     let n = centers.len();
@@ -24,7 +25,7 @@ pub(crate) fn strata_to_remove<const D: usize>(
     if count == 0 {
         return gone;
     }
-    let pressure = pressures(centers, radii);
+    let pressure = pressures(centers, radii, cell);
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| radii[a].total_cmp(&radii[b]).then(a.cmp(&b)));
     // one random tie-break per sphere, drawn in index order (the same whatever the threads)
@@ -49,9 +50,10 @@ pub(crate) fn retain_unmarked<T>(v: &mut Vec<T>, gone: &[bool]) {
     });
 }
 
-/// Per sphere, the sum of its relative overlaps `δ / (r_i + r_j)`.
-fn pressures<const D: usize>(centers: &[[f64; D]], radii: &[f64]) -> Vec<f64> {
-    let list = NeighborList::build(centers, radii, 0.0);
+/// Per sphere, the sum of its relative overlaps `δ / (r_i + r_j)` (by the minimum image
+/// in a periodic cell).
+fn pressures<const D: usize>(centers: &[[f64; D]], radii: &[f64], cell: &Periodicity<D>) -> Vec<f64> {
+    let list = NeighborList::build_in(centers, radii, 0.0, cell);
     (0..centers.len())
         .map(|i| {
             list.neighbors(i)
@@ -59,7 +61,7 @@ fn pressures<const D: usize>(centers: &[[f64; D]], radii: &[f64]) -> Vec<f64> {
                 .map(|&j| {
                     let j = j as usize;
                     let s = radii[i] + radii[j];
-                    ((s - norm(&sub(&centers[j], &centers[i]))) / s).max(0.0)
+                    ((s - cell.distance(&centers[j], &centers[i])) / s).max(0.0)
                 })
                 .sum()
         })
@@ -77,7 +79,7 @@ mod tests {
         let mut c: Vec<[f64; 3]> = (0..10).map(|i| [i as f64 * 100.0, 0.0, 0.0]).collect();
         c[1] = [2.5, 0.0, 0.0];
         let mut r: Vec<f64> = (1..=10).map(f64::from).collect();
-        let gone = strata_to_remove(&c, &r, 2, &mut rng_from_seed(3));
+        let gone = strata_to_remove(&c, &r, 2, &Periodicity::open(), &mut rng_from_seed(3));
         assert_eq!(gone.iter().filter(|&&g| g).count(), 2);
         retain_unmarked(&mut c, &gone);
         retain_unmarked(&mut r, &gone);
@@ -94,7 +96,7 @@ mod tests {
         let r = vec![1.0; 50];
         let run = |seed| {
             let mut c = c.clone();
-            let gone = strata_to_remove(&c, &r, 5, &mut rng_from_seed(seed));
+            let gone = strata_to_remove(&c, &r, 5, &Periodicity::open(), &mut rng_from_seed(seed));
             retain_unmarked(&mut c, &gone);
             c
         };

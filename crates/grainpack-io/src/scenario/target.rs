@@ -26,6 +26,9 @@ pub const TARGET_MIN_SOLID_FRACTION: f64 = 0.05;
 /// XProtoSphere in 2D (0.80-0.85) and 3D (0.62-0.68).
 pub const REACHABLE_AF_2D: f64 = 0.80;
 pub const REACHABLE_AF_3D: f64 = 0.56;
+/// The 3D advancing front with `compact = true`: its compaction reaches 0.615 in af3d-box
+/// and 0.659 in af3d-bunny-A (docs/af3d.md).
+pub const REACHABLE_AF_3D_COMPACT: f64 = 0.60;
 pub const REACHABLE_XPS_2D: f64 = 0.78;
 pub const REACHABLE_XPS_3D: f64 = 0.60;
 
@@ -33,6 +36,7 @@ pub const REACHABLE_XPS_3D: f64 = 0.60;
 pub fn reachable(method: &MethodSpec, dim: u8) -> f64 {
     match (method, dim) {
         (MethodSpec::AdvancingFront(_), _) => REACHABLE_AF_2D,
+        (MethodSpec::AdvancingFront3(s), _) if s.compact.is_some() => REACHABLE_AF_3D_COMPACT,
         (MethodSpec::AdvancingFront3(_), _) => REACHABLE_AF_3D,
         (MethodSpec::XProtoSphere(_), 2) => REACHABLE_XPS_2D,
         (MethodSpec::XProtoSphere(_), _) => REACHABLE_XPS_3D,
