@@ -218,17 +218,8 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
     fn sort_spatially(&mut self) {
         let (lo, _) = self.field.bounds();
         let cell = 2.0 * self.drawn.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
-        let mut keyed: Vec<(u64, usize)> = self
-            .centers
-            .iter()
-            .enumerate()
-            .map(|(i, c)| {
-                let k: [u64; D] = std::array::from_fn(|a| ((c[a] - lo[a]) / cell).max(0.0) as u64);
-                (crate::spatial::morton(k), i)
-            })
-            .collect();
-        keyed.sort_unstable();
-        self.centers = keyed.iter().map(|e| self.centers[e.1]).collect();
-        self.drawn = keyed.iter().map(|e| self.drawn[e.1]).collect();
+        let order = crate::spatial::morton_order(&self.centers, lo, cell);
+        self.centers = order.iter().map(|&i| self.centers[i]).collect();
+        self.drawn = order.iter().map(|&i| self.drawn[i]).collect();
     }
 }

@@ -26,8 +26,8 @@ pub(crate) const FINAL_STOP: f64 = 1e-5;
 /// the sum of its relative overlaps).
 pub(crate) const REMOVE_PER_OVERLAP: f64 = 1.0;
 /// Before a removal, every compressed sphere tries this many swaps of radius with a smaller
-/// neighbour ([`crate::xps::swap`]); on af3d-box 32 tries raised the jammed end from 0.6123
-/// to 0.6151 (8 tries: 0.6140) for a fifth more steps.
+/// neighbour ([`crate::xps::swap`]) (docs/af3d.md: what more tries bought in density and
+/// cost in steps).
 pub(crate) const SWAP_TRIES: u32 = 32;
 /// The swaps unjammed the packing when its mean overlap fell below this share of what it
 /// was (or its largest below [`UNLOAD_FROM`]): no sphere goes this time.
@@ -62,13 +62,14 @@ impl Default for CompactParams {
 }
 
 impl CompactParams {
-    /// Every problem with these settings, keys named under `prefix` (the scenario's
-    /// `method`); empty when they are usable.
+    /// Every problem with these settings, the relaxation's keys named under `prefix` (the
+    /// scenario's `method`) and `aim` by its field name (no scenario sets it); empty when
+    /// they are usable.
     pub fn problems(&self, prefix: &str) -> Vec<CoreError> {
         let mut out = self.relax.problems(&format!("{prefix}.relax"));
         let a = self.aim;
         if !(a > 0.0 && a < 1.0) {
-            out.push(CoreError::param(format!("{prefix}.compact_aim"), format!("must lie in (0, 1), found {a}")));
+            out.push(CoreError::param("aim", format!("must lie in (0, 1), found {a}")));
         }
         out
     }

@@ -13,6 +13,6 @@ pub mod sphere_index;
 
 pub use edt::edt3;
 pub use hash_grid::HashGrid2;
-pub use morton::morton;
+pub use morton::{morton, morton_order};
 pub use periodicity::Periodicity;
 pub use sphere_index::{GrowingGrid, Item, SphereIndex};

@@ -365,19 +365,9 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
     /// (each round by radius) they are scattered over memory, and past a few tens of
     /// thousands of spheres most of a step is cache misses.
     pub(super) fn sort_spatially(&mut self) {
-        let (lo, cell) = (self.grid.lo, self.grid.cell);
-        let mut keyed: Vec<(u64, [f64; D], f64)> = self
-            .centers
-            .iter()
-            .zip(&self.radii)
-            .map(|(c, &r)| {
-                let k: [u64; D] = std::array::from_fn(|a| ((c[a] - lo[a]) / cell).max(0.0) as u64);
-                (crate::spatial::morton(k), *c, r)
-            })
-            .collect();
-        keyed.sort_by_key(|e| e.0);
-        self.centers = keyed.iter().map(|e| e.1).collect();
-        self.radii = keyed.iter().map(|e| e.2).collect();
+        let order = crate::spatial::morton_order(&self.centers, self.grid.lo, self.grid.cell);
+        self.centers = order.iter().map(|&i| self.centers[i]).collect();
+        self.radii = order.iter().map(|&i| self.radii[i]).collect();
     }
 
     /// Count the spheres per bin of the distribution (at their drawn radii).

@@ -26,8 +26,8 @@ pub const TARGET_MIN_SOLID_FRACTION: f64 = 0.05;
 /// XProtoSphere in 2D (0.80-0.85) and 3D (0.62-0.68).
 pub const REACHABLE_AF_2D: f64 = 0.80;
 pub const REACHABLE_AF_3D: f64 = 0.56;
-/// The 3D advancing front with `compact = true`: its compaction reaches 0.615 in af3d-box
-/// and 0.659 in af3d-bunny-A (docs/af3d.md).
+/// The 3D advancing front with `compact = true`: a little below what its compaction reaches
+/// in the box and the bunny (docs/af3d.md, BENCHMARKS.md).
 pub const REACHABLE_AF_3D_COMPACT: f64 = 0.60;
 pub const REACHABLE_XPS_2D: f64 = 0.78;
 pub const REACHABLE_XPS_3D: f64 = 0.60;
