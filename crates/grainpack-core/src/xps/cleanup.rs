@@ -103,6 +103,9 @@ impl<const D: usize, F: Field<D>> Run<'_, D, F> {
     /// The strict clean-up: spheres across the wall moved inside (with relaxation), then one
     /// sphere of every pair still overlapping by more than [`FINAL_OVERLAP_MAX`] removed.
     pub(super) fn clean_up(&mut self) {
+        // the pair search sees the spheres near a face again across it only when every
+        // centre is in the cell (insertions without a relaxation leave some outside it)
+        self.field.periodicity().wrap_all(&mut self.centers);
         if self.params.relax.is_some() && !self.centers.is_empty() {
             let (c, r, outside, gone) =
                 push_inside(std::mem::take(&mut self.centers), std::mem::take(&mut self.radii), self.field);
