@@ -47,6 +47,13 @@ enum Command {
         /// Refuse (exit code 2) a scenario expected to pack more than N particles.
         #[arg(long, value_name = "N")]
         max_particles: Option<u64>,
+        /// A tiled scenario (`[parallel]`): pack its tiles on this Dask scheduler
+        /// (`tcp://host:8786`; implies engine = "dask").
+        #[arg(long, value_name = "ADDRESS")]
+        scheduler: Option<String>,
+        /// A tiled scenario: threads (local engine) or LocalCluster worker processes.
+        #[arg(long, value_name = "N")]
+        workers: Option<usize>,
     },
     /// Pictures of a finished run: packing.png (2D) or slice.png (3D), psd.png (size
     /// distribution over the target) and rose.png (contact orientations).
@@ -62,6 +69,14 @@ enum Command {
     },
     /// Print the built-in default scenario.
     DefaultScenario,
+}
+
+mod tiles;
+
+/// The command line's settings of a tiled run.
+pub(crate) struct Tiled {
+    scheduler: Option<String>,
+    workers: Option<usize>,
 }
 
 struct Bar {
@@ -91,11 +106,19 @@ fn run(
     set: &[String],
     quiet: bool,
     max_particles: Option<u64>,
+    tiled: &Tiled,
 ) -> Result<ExitCode, GrainpackError> {
     let scen = match scenario {
         Some(p) => load_scenario(p, set)?,
         None => parse_scenario(DEFAULT_SCENARIO, None, Path::new("."), set)?,
     };
+    if scen.parallel.is_none() && (tiled.scheduler.is_some() || tiled.workers.is_some()) {
+        return Err(GrainpackError::unsupported(
+            &scen.display_file(),
+            "parallel",
+            "--scheduler and --workers apply to tiled scenarios: add a [parallel] table".into(),
+        ));
+    }
     if max_particles.is_some() {
         grainpack_io::estimate::check_resources(&scen, max_particles)?;
     }
@@ -128,6 +151,13 @@ fn run(
         None
     };
     let progress = Bar { bar, cancel };
+    if scen.parallel.is_some() {
+        let r = tiles::run_tiled(&scen, scenario, set, out, tiled, &progress);
+        if let Some(b) = &progress.bar {
+            b.finish_and_clear();
+        }
+        return tiles::report(&scen, r?, quiet);
+    }
     let result = run_to_dir(&scen, out, &progress);
     if let Some(b) = &progress.bar {
         b.finish_and_clear();
@@ -176,8 +206,9 @@ where
             print!("{DEFAULT_SCENARIO}");
             ExitCode::SUCCESS
         }
-        Command::Run { scenario, out, set, quiet, max_particles } => {
-            finish(run(scenario.as_deref(), &out, &set, quiet, max_particles))
+        Command::Run { scenario, out, set, quiet, max_particles, scheduler, workers } => {
+            let tiled = Tiled { scheduler, workers };
+            finish(run(scenario.as_deref(), &out, &set, quiet, max_particles, &tiled))
         }
         Command::Report { dir, out, quiet } => finish(write_report(&dir, out.as_deref()).map(|written| {
             if !quiet {

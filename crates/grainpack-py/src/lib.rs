@@ -12,6 +12,7 @@ mod convert;
 mod errors;
 mod imported;
 mod packing;
+mod tiles;
 mod watch;
 
 use grainpack_io::estimate::check_resources;
@@ -144,6 +145,8 @@ fn report(py: Python<'_>, run_dir: PathBuf, out: Option<PathBuf>) -> PyResult<Ve
 mod _grainpack {
     use super::*;
 
+    #[pymodule_export]
+    use super::tiles::{merge as merge_tiles, pack_tile, run_tiles_local, tile_plan};
     #[pymodule_export]
     use super::{pack, report, GrainpackError, Packing};
 

@@ -141,6 +141,10 @@ pub(crate) struct AfState<'a> {
     /// (point inside, area) of each hole of the domain, by increasing area: polygons
     /// around them are not voids.
     pub(crate) domain_holes: Vec<(DVec2, f64)>,
+    /// A tile's region: centres must lie in it ([`super::tile`]); `None` for a whole run.
+    pub region: Option<super::tile::TileRegion2>,
+    /// Particles `0..fixed` are a tile's halo: fixed obstacles, never withdrawn.
+    pub fixed: u32,
 }
 
 /// Random seed placement: points that fit kept before choosing the roomiest.
@@ -192,6 +196,26 @@ impl<'a> AfState<'a> {
                 h.sort_by(|a, b| a.1.total_cmp(&b.1));
                 h
             },
+            region: None,
+            fixed: 0,
+        }
+    }
+
+    /// Whether a disk of radius `r` at `p` lies in the container (and its centre in the
+    /// tile's region).
+    #[inline]
+    pub(crate) fn fits(&self, p: DVec2, r: f64) -> bool {
+        self.region.as_ref().is_none_or(|g| g.contains(p)) && self.domain.contains_disk(p, r, self.eps)
+    }
+
+    /// How deep `p` lies in the container and the tile's region: every centre within this
+    /// distance of `p` is in both (a lower bound near the tile's faces).
+    #[inline]
+    pub(crate) fn depth(&self, p: DVec2) -> f64 {
+        let d = self.domain.signed_distance(p);
+        match &self.region {
+            Some(g) => d.min(g.depth(p)),
+            None => d,
         }
     }
 
@@ -229,11 +253,16 @@ impl<'a> AfState<'a> {
                 format!("[{}, {}] is outside the container", seed.x, seed.y),
             ));
         }
+        self.place_seeds_at(seed, psd, rng)
+    }
+
+    /// Place the two tangent seed particles at `seed` (inside the container).
+    pub(crate) fn place_seeds_at(&mut self, seed: DVec2, psd: &Psd, rng: &mut Rng) -> Result<(), CoreError> {
         const TRIES: usize = 64;
         let mut r0 = None;
         for _ in 0..TRIES {
             let r = self.queues.next(psd, rng);
-            if self.domain.contains_disk(seed, r, self.eps) {
+            if self.fits(seed, r) {
                 r0 = Some(r);
                 break;
             }
@@ -254,7 +283,7 @@ impl<'a> AfState<'a> {
             for _ in 0..TRIES {
                 let a = rng.random::<f64>() * std::f64::consts::TAU;
                 let p = seed + (r0 + r1) * DVec2::new(a.cos(), a.sin());
-                if self.domain.contains_disk(p, r1, self.eps) {
+                if self.fits(p, r1) {
                     let id = self.push_particle(p, r1);
                     self.mesh.add_seed_edge(self.first, id, &self.centers);
                     self.queues.flush();
@@ -309,14 +338,17 @@ impl<'a> AfState<'a> {
     /// A random point where a disk of radius `r` fits: uniform draws in the bounding box,
     /// keeping the roomiest of the first [`SEED_CANDIDATES`] that fit (so that the seeds
     /// do not start in a corner), or `None` after [`SEED_DRAWS`] draws without one.
-    fn random_seed_point(&self, r: f64, rng: &mut Rng) -> Option<DVec2> {
-        let bb = self.domain.bounding_box();
+    pub(crate) fn random_seed_point(&self, r: f64, rng: &mut Rng) -> Option<DVec2> {
+        let mut bb = self.domain.bounding_box();
+        if let Some(g) = &self.region {
+            bb = crate::Aabb2::new(bb.min.max(g.lo), bb.max.min(g.hi));
+        }
         let mut best: Option<(f64, DVec2)> = None;
         let mut found = 0;
         for _ in 0..SEED_DRAWS {
             let p = bb.min + DVec2::new(rng.random::<f64>(), rng.random::<f64>()) * bb.size();
             let d = self.domain.signed_distance(p);
-            if d >= r {
+            if d >= r && self.region.as_ref().is_none_or(|g| g.contains(p)) {
                 found += 1;
                 if best.is_none_or(|(bd, _)| d > bd) {
                     best = Some((d, p));
@@ -361,12 +393,12 @@ impl<'a> AfState<'a> {
         let first_c = self.centers[self.first as usize];
         // signed distances are 1-Lipschitz: a front this far from the wall has every
         // candidate (at distance rc + r_new) inside
-        let all_inside = self.domain.signed_distance(cc) >= rc + 2.0 * r_new + self.eps;
+        let all_inside = self.depth(cc) >= rc + 2.0 * r_new + self.eps;
         for &si in &partners {
             let si = si as usize;
             let (cs, rs, s) = (nb.pos[si], nb.rad[si], nb.ids[si]);
             for p in halo_intersection(cc, rc + r_new, cs, rs + r_new, self.eps).points() {
-                if !all_inside && !self.domain.contains_disk(p, r_new, self.eps) {
+                if !all_inside && !self.fits(p, r_new) {
                     has_border = true;
                     continue;
                 }
@@ -381,7 +413,7 @@ impl<'a> AfState<'a> {
             let mut pts: SmallVec<[DVec2; 4]> = SmallVec::new();
             self.wall_tangent_points(cc, rc, r_new, &mut pts);
             for &p in &pts {
-                if !self.domain.contains_disk(p, r_new, self.eps) {
+                if !self.fits(p, r_new) {
                     continue;
                 }
                 let mut contacts: SmallVec<[u32; 8]> = SmallVec::new();
@@ -421,7 +453,12 @@ impl<'a> AfState<'a> {
         if let Fit::Collides = nb.fit_prepared(p, skip, &mut contacts) {
             return None;
         }
-        let preview = if mesh_ranking {
+        let preview = if mesh_ranking && self.fixed > 0 {
+            // beside a tile's halo: the mesh sees the contacts already in it
+            let mut attached: SmallVec<[u32; 8]> = contacts.iter().copied().filter(|&c| !self.detached(c)).collect();
+            let host = self.mesh.host_and_filter(p, &mut attached, &self.centers);
+            self.mesh.preview(p, host, &attached, &self.centers)
+        } else if mesh_ranking {
             let host = self.mesh.host_and_filter(p, &mut contacts, &self.centers);
             self.mesh.preview(p, host, &contacts, &self.centers)
         } else {
@@ -463,7 +500,7 @@ impl<'a> AfState<'a> {
                 continue;
             }
             for p in halo_intersection(cc, rc + r, cs, rs + r, self.eps).points() {
-                if self.domain.contains_disk(p, r, self.eps) && !nb.collides(p, r, si, self.eps) {
+                if self.fits(p, r) && !nb.collides(p, r, si, self.eps) {
                     return true;
                 }
             }
@@ -471,9 +508,7 @@ impl<'a> AfState<'a> {
         if self.params.wall_candidates && self.domain.signed_distance(cc) < reach {
             let mut pts: SmallVec<[DVec2; 4]> = SmallVec::new();
             self.wall_tangent_points(cc, rc, r, &mut pts);
-            return pts
-                .iter()
-                .any(|&p| self.domain.contains_disk(p, r, self.eps) && !nb.collides(p, r, usize::MAX, self.eps));
+            return pts.iter().any(|&p| self.fits(p, r) && !nb.collides(p, r, usize::MAX, self.eps));
         }
         false
     }
@@ -501,6 +536,9 @@ impl<'a> AfState<'a> {
     pub(crate) fn insert_plain(&mut self, p: DVec2, r: f64, contacts: &[u32]) -> u32 {
         self.epoch += 1;
         let id = self.push_particle(p, r);
+        if self.fixed > 0 {
+            return self.insert_beside_halo(id, contacts);
+        }
         let (host, created) = self.mesh.insert_vertex(id, contacts, &self.centers, &self.radii);
         self.last_host = (host != OUTER && !created.is_empty()).then_some(host);
         self.last_created.clear();
@@ -578,7 +616,7 @@ impl<'a> AfState<'a> {
         interrupted
     }
 
-    fn finish(mut self, partial: bool) -> Packing2 {
+    pub(crate) fn finish(mut self, partial: bool) -> Packing2 {
         if self.alive.iter().any(|a| !a) {
             // particles withdrawn by OLS and never placed again: drop them, renumber the rest
             let mut map = vec![u32::MAX; self.alive.len()];
@@ -630,37 +668,48 @@ pub fn pack_advancing_front(
     let mut st = AfState::new(domain, psd, params);
     st.place_seeds(psd, rng)?;
     let expected = (domain.area() * 0.9 / psd.mean_measure()).ceil() as u64;
-    let mut interrupted = st.generate(psd, rng, progress, expected);
+    let interrupted = st.generate(psd, rng, progress, expected);
     progress.update("generation", st.centers.len() as u64, st.centers.len() as u64);
-    st.post_processing = true;
-    if !interrupted && params.boundary_strategy {
-        let t = Instant::now();
-        let lo = params.boundary_min_radius.unwrap_or(psd.r_min());
-        st.stats.boundary_insertions += st.boundary_strategy(lo) as u64;
-        st.stats.boundary_s += t.elapsed().as_secs_f64();
-        interrupted = progress.cancelled();
-    }
-    if let (false, Some(d)) = (interrupted, params.densify) {
-        let t = Instant::now();
-        st.stats.pre_densify_n = st.alive.iter().filter(|&&a| a).count() as u64;
-        st.stats.pre_densify_mean_radius =
-            st.radii.iter().zip(&st.alive).filter(|(_, &a)| a).map(|(r, _)| *r).sum::<f64>()
-                / st.stats.pre_densify_n.max(1) as f64;
-        // the thesis fills holes and the boundary down to the same Br_min (Table 6.15)
-        let lo = d.boundary_min_radius.or(params.boundary_min_radius).unwrap_or(psd.r_min());
-        // holes, then the boundary; the boundary disks close new polygons whose holes the
-        // next round fills, until a round adds nothing
-        for _ in 0..8 {
-            let h = if d.holes { st.densify_holes(lo, psd.r_max()) } else { 0 };
-            let b = st.boundary_strategy(lo);
-            st.stats.densify_hole_insertions += h as u64;
-            st.stats.densify_boundary_insertions += b as u64;
-            if h + b == 0 || progress.cancelled() {
-                break;
-            }
-        }
-        st.stats.densify_s += t.elapsed().as_secs_f64();
-        interrupted = progress.cancelled();
-    }
+    let interrupted = st.post_passes(psd, interrupted, progress);
     Ok(st.finish(interrupted))
+}
+
+impl AfState<'_> {
+    /// After generation: the boundary strategy and densification the parameters ask for.
+    /// Returns whether the run was (or is now) interrupted.
+    pub(crate) fn post_passes(&mut self, psd: &Psd, mut interrupted: bool, progress: &dyn Progress) -> bool {
+        let params = self.params;
+        let st = self;
+        st.post_processing = true;
+        if !interrupted && params.boundary_strategy {
+            let t = Instant::now();
+            let lo = params.boundary_min_radius.unwrap_or(psd.r_min());
+            st.stats.boundary_insertions += st.boundary_strategy(lo) as u64;
+            st.stats.boundary_s += t.elapsed().as_secs_f64();
+            interrupted = progress.cancelled();
+        }
+        if let (false, Some(d)) = (interrupted, params.densify) {
+            let t = Instant::now();
+            st.stats.pre_densify_n = st.alive.iter().filter(|&&a| a).count() as u64;
+            st.stats.pre_densify_mean_radius =
+                st.radii.iter().zip(&st.alive).filter(|(_, &a)| a).map(|(r, _)| *r).sum::<f64>()
+                    / st.stats.pre_densify_n.max(1) as f64;
+            // the thesis fills holes and the boundary down to the same Br_min (Table 6.15)
+            let lo = d.boundary_min_radius.or(params.boundary_min_radius).unwrap_or(psd.r_min());
+            // holes, then the boundary; the boundary disks close new polygons whose holes the
+            // next round fills, until a round adds nothing
+            for _ in 0..8 {
+                let h = if d.holes { st.densify_holes(lo, psd.r_max()) } else { 0 };
+                let b = st.boundary_strategy(lo);
+                st.stats.densify_hole_insertions += h as u64;
+                st.stats.densify_boundary_insertions += b as u64;
+                if h + b == 0 || progress.cancelled() {
+                    break;
+                }
+            }
+            st.stats.densify_s += t.elapsed().as_secs_f64();
+            interrupted = progress.cancelled();
+        }
+        interrupted
+    }
 }

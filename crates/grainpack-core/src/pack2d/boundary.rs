@@ -110,7 +110,7 @@ impl AfState<'_> {
     /// Insert `w` if it still fits (re-checked against the particles inserted since it was
     /// computed). Returns whether it went in.
     fn insert_wall_disk(&mut self, w: &WallDisk, nb: &mut Neighborhood) -> bool {
-        if !self.alive[w.a as usize] || !self.alive[w.b as usize] || !self.domain.contains_disk(w.p, w.r, self.eps) {
+        if !self.alive[w.a as usize] || !self.alive[w.b as usize] || !self.fits(w.p, w.r) {
             return false;
         }
         nb.gather(&self.grid, &self.centers, &self.radii, w.p, w.r + self.mesh_gap_cap + self.eps, self.r_max, w.a);

@@ -232,7 +232,7 @@ impl AfState<'_> {
         cands.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.2.cmp(&b.2)));
         let mut hole = None;
         for &(r, x, t) in &cands {
-            if self.domain.signed_distance(x) > 0.0 && self.disk_is_free(x, r) {
+            if self.depth(x) > 0.0 && self.disk_is_free(x, r) {
                 hole = Some(Hole { face, radius: r.min(self.r_max), tangent_radius: r, center: x, triplet: t });
                 break;
             }
@@ -284,7 +284,7 @@ impl AfState<'_> {
             for p in
                 halo_intersection(ca, self.radii[a as usize] + r, cb, self.radii[b as usize] + r, self.eps).points()
             {
-                if !self.domain.contains_disk(p, r, self.eps) {
+                if !self.fits(p, r) {
                     continue;
                 }
                 let Some(mut contacts) = self.hole_contacts(p, r, a, Some(b)) else { continue };
@@ -309,7 +309,7 @@ impl AfState<'_> {
 
     /// The tangent circle of hole `h` itself, if it is still free and inside: its contacts.
     pub(crate) fn hole_exact(&mut self, h: &Hole) -> Option<SmallVec<[u32; 8]>> {
-        if !self.hole_is_current(h) || !self.domain.contains_disk(h.center, h.tangent_radius, self.eps) {
+        if !self.hole_is_current(h) || !self.fits(h.center, h.tangent_radius) {
             return None;
         }
         let mut contacts = self.hole_contacts(h.center, h.tangent_radius, h.triplet[0], None)?;

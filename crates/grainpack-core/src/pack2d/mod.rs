@@ -10,8 +10,10 @@ mod neighborhood;
 mod outer_loop;
 pub mod params;
 mod ranking;
+pub mod tile;
 mod wall;
 
 pub use advancing_front::{pack_advancing_front, AfStats, Packing2};
 pub use components::{pack_components, ComponentResult, MIN_COMPONENT_PARTICLES};
 pub use params::{AfParams, Densify, OlsTrigger, Ranking, Variant};
+pub use tile::{pack_tile, TilePacking2, TileRegion2};

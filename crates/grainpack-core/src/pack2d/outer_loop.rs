@@ -110,7 +110,7 @@ impl AfState<'_> {
                 break;
             }
         }
-        (!set.contains(&self.first)).then_some(set)
+        (!set.contains(&self.first) && set.iter().all(|&v| v >= self.fixed)).then_some(set)
     }
 
     /// Run one OLS relocation around polygon `f`. Returns whether the new configuration
@@ -247,7 +247,7 @@ impl AfState<'_> {
         let r_big = limbo.iter().map(|&l| self.radii[l as usize]).fold(0.0, f64::max);
         let (cf, rf) = (self.centers[f as usize], self.radii[f as usize]);
         nb.gather(&self.grid, &self.centers, &self.radii, cf, rf + 2.0 * r_big + self.eps, self.r_max, f);
-        let wall = self.domain.signed_distance(cf);
+        let wall = self.depth(cf);
         let dist: SmallVec<[f64; 64]> = nb.pos.iter().map(|&c| (c - cf).length()).collect();
         for &l in limbo {
             let r = self.radii[l as usize];
@@ -260,7 +260,7 @@ impl AfState<'_> {
                     continue;
                 }
                 for p in halo_intersection(cf, rf + r, cs, rs + r, self.eps).points() {
-                    if !all_inside && !self.domain.contains_disk(p, r, self.eps) {
+                    if !all_inside && !self.fits(p, r) {
                         continue;
                     }
                     let mut contacts: SmallVec<[u32; 8]> = SmallVec::new();
@@ -283,6 +283,11 @@ impl AfState<'_> {
         self.centers[l as usize] = p;
         self.alive[l as usize] = true;
         self.grid.insert(l, p);
+        if self.fixed > 0 {
+            let attached: SmallVec<[u32; 8]> = contacts.iter().copied().filter(|&c| !self.detached(c)).collect();
+            self.mesh.insert_vertex(l, &attached, &self.centers, &self.radii);
+            return;
+        }
         self.mesh.insert_vertex(l, contacts, &self.centers, &self.radii);
     }
 }

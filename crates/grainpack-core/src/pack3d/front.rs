@@ -12,6 +12,7 @@ use crate::progress::Progress;
 use crate::psd::Psd;
 use crate::psd::RadiusQueues;
 use crate::spatial::Periodicity;
+use crate::tiles::Region;
 use crate::tolerance::OVERLAP_REL;
 use crate::Rng;
 use std::collections::VecDeque;
@@ -80,6 +81,10 @@ pub(super) struct Front<'a, F: Field<3> + ?Sized> {
     /// How space wraps (the field's): in a periodic cell the neighbours across the faces
     /// are gathered at their images and every centre is placed inside the cell.
     pub cell: Periodicity<3>,
+    /// A tile's region: centres must lie in it ([`super::tile`]); `None` for a whole run.
+    pub region: Option<Region<3>>,
+    /// Spheres `0..fixed` are a tile's halo: fixed, left out of the tile's output.
+    pub fixed: usize,
 }
 
 impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
@@ -104,6 +109,8 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
             head: HeadCache { front: u32::MAX, epoch: u64::MAX, fail_r: f64::INFINITY, room: None },
             nb: Vec::new(),
             cell: field.periodicity(),
+            region: None,
+            fixed: 0,
         }
     }
 
@@ -149,7 +156,7 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
     /// Whether a sphere `(p, r)` lies inside the container (to the tolerance).
     #[inline]
     pub fn inside(&self, p: &[f64; 3], r: f64) -> bool {
-        inside(self.field, p, r, self.eps)
+        self.region.is_none_or(|g| g.contains(p)) && inside(self.field, p, r, self.eps)
     }
 
     /// Whether `(p, r)` is inside and clear of every placed sphere (gathers around `p`).
@@ -173,6 +180,8 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         nb_sort(&mut self.nb, &c0);
         let (field, eps, seed, nb) = (self.field, self.eps, self.seed, &self.nb);
         let cell = self.cell;
+        let region = self.region;
+        let in_region = |p: &[f64; 3]| region.is_none_or(|g| g.contains(p));
         let key = |p: &[f64; 3]| {
             let d = cell.delta(p, &seed);
             d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
@@ -195,7 +204,7 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
                     tried += 1;
                     let kp = key(&p);
                     // the search placed it at distance r to r + tol from the wall
-                    if best.is_none_or(|b| kp < b.0) && clear_of(nb, &p, r, eps, &mut blocker) {
+                    if best.is_none_or(|b| kp < b.0) && in_region(&p) && clear_of(nb, &p, r, eps, &mut blocker) {
                         best = Some((kp, 0, p, r));
                     }
                 });
@@ -225,7 +234,9 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
                         // the field is 1-Lipschitz: a lower bound of the wall distance from
                         // each of the three spheres the candidate touches
                         let lower = (w0 - d0).max(sj[4] - sj[3] - r).max(sk[4] - sk[3] - r);
-                        if !(clear_of(nb, &p, r, eps, &mut blocker) && (lower >= r + eps || inside(field, &p, r, eps)))
+                        if !(in_region(&p)
+                            && clear_of(nb, &p, r, eps, &mut blocker)
+                            && (lower >= r + eps || inside(field, &p, r, eps)))
                         {
                             continue;
                         }
@@ -309,9 +320,10 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         self.stats.queue_prev = self.queues.prev.len();
         self.stats.queue_new = self.queues.newly.len();
         self.stats.queue_prev_max = self.queues.prev_max;
+        let own = &self.spheres[self.fixed..];
         Af3dPacking {
-            centers: self.spheres.iter().map(|s| [s[0], s[1], s[2]]).collect(),
-            radii: self.spheres.iter().map(|s| s[3]).collect(),
+            centers: own.iter().map(|s| [s[0], s[1], s[2]]).collect(),
+            radii: own.iter().map(|s| s[3]).collect(),
             stats: self.stats,
             partial,
         }

@@ -41,6 +41,7 @@ mod params;
 mod pilot;
 mod seeds;
 mod stats;
+mod tile;
 mod wall;
 
 // The shared geometry this module builds on, named once here.
@@ -53,3 +54,4 @@ pub use front::pack;
 pub use params::{Af3dParams, Ranking3};
 pub use pilot::{pilot_solid_fraction, PILOT_MARGIN, PILOT_SPHERES};
 pub use stats::{Af3dPacking, Af3dStats};
+pub use tile::pack_tile;

@@ -178,7 +178,11 @@ impl<F: Field<3> + ?Sized> Front<'_, F> {
     /// radius still fits, running it until it dies each time. True when cancelled.
     pub fn reseed(&mut self, psd: &Psd, rng: &mut Rng, progress: &dyn Progress) -> bool {
         let t0 = Instant::now();
-        let (lo, hi) = self.field.bounds();
+        let (mut lo, mut hi) = self.field.bounds();
+        if let Some(g) = &self.region {
+            lo = std::array::from_fn(|a| lo[a].max(g.lo[a]));
+            hi = std::array::from_fn(|a| hi[a].min(g.hi[a]));
+        }
         let h = RESEED_SPACING_REL * self.r_max;
         let n: [usize; 3] = std::array::from_fn(|a| ((hi[a] - lo[a]) / h).ceil().max(1.0) as usize);
         let mut cancelled = false;

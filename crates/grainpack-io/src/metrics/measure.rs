@@ -12,7 +12,8 @@ use std::path::Path;
 use std::time::Instant;
 
 /// Bins of the 2D contact direction histogram over `[0, 360)` degrees.
-pub(crate) const CONTACT_ANGLE_BINS: usize = 36;
+pub const CONTACT_ANGLE_BINS_2D: usize = 36;
+pub(crate) const CONTACT_ANGLE_BINS: usize = CONTACT_ANGLE_BINS_2D;
 
 /// The container of particles to measure.
 #[derive(Debug, Clone, Copy)]
@@ -61,7 +62,7 @@ impl Container<'_> {
 }
 
 /// Area (2D) or volume (3D) of a scenario's container.
-fn domain_measure(spec: &DomainSpec, file: &Path) -> Result<f64, GrainpackError> {
+pub(crate) fn domain_measure(spec: &DomainSpec, file: &Path) -> Result<f64, GrainpackError> {
     use std::f64::consts::PI;
     let name = file.display().to_string();
     Ok(match spec {

@@ -10,8 +10,9 @@ pub mod measure;
 pub mod methods;
 pub mod record;
 
-pub use measure::{measure, measure_with_contacts, Container, Measured};
+pub use measure::{measure, measure_with_contacts, Container, Measured, CONTACT_ANGLE_BINS_2D};
 pub use methods::{AdvancingFrontMetrics, DistanceFieldMetrics, SdfMetrics};
 pub use record::{
-    AdvancingFrontTimes, ComponentMetrics, ContactAngles, DomainMetrics, Metrics, RadiusSummary, Times, XpsTimes,
+    AdvancingFrontTimes, ComponentMetrics, ContactAngles, DomainMetrics, Metrics, RadiusSummary, TilesMetrics, Times,
+    XpsTimes,
 };

@@ -78,6 +78,9 @@ pub struct Metrics {
     /// The 3D advancing front with `compact = true`: the growth towards jamming.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub compaction: Option<CompactStats>,
+    /// A tiled run (`[parallel]`): the layout, the engine and what each tile did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tiles: Option<TilesMetrics>,
     /// XProtoSphere in a mesh: what the checks found and repaired.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mesh: Option<MeshReport>,
@@ -200,4 +203,29 @@ impl Metrics {
     pub fn to_json(&self) -> serde_json::Value {
         serde_json::to_value(self).unwrap_or(serde_json::Value::Null)
     }
+}
+
+/// The `tiles` section of a tiled run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct TilesMetrics {
+    /// Tiles along each axis.
+    pub layout: Vec<usize>,
+    /// Number of tiles, and of phases they packed in.
+    pub count: usize,
+    pub phases: usize,
+    /// `local` or `dask`; threads or worker processes (neither changes the packing).
+    pub engine: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub workers: Option<usize>,
+    /// The Parquet dataset folder, relative to the run folder.
+    pub dataset: String,
+    /// Particles per tile, in tile order.
+    pub particles: Vec<usize>,
+    /// Halo particles each tile packed against.
+    pub halo: Vec<usize>,
+    /// Seconds each tile took (its task's own time).
+    pub seconds: Vec<f64>,
+    /// 2D: the contact mesh's polygons by number of sides, over all tiles.
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub polygons: std::collections::BTreeMap<usize, usize>,
 }

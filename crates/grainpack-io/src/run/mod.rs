@@ -29,6 +29,7 @@ pub mod advancing_front3d;
 pub mod domains;
 mod outputs;
 mod target;
+pub mod tiles;
 pub mod xprotosphere;
 
 pub use domains::{build_domain_2d, build_domain_3d, build_polygon_domain, Built3, LOCAL_FRAME_RADII};

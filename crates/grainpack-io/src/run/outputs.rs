@@ -53,6 +53,7 @@ pub fn write_outputs(scenario: &Scenario, out: &RunOutput, dir: &Path) -> Result
             Format::Yade => dir.join(format!("{}.yade.txt", scenario.name)),
             Format::Svg => dir.join(format!("{}.svg", scenario.name)),
             Format::Png => dir.join(format!("{}.png", scenario.name)),
+            Format::Parquet => super::tiles::partition_path(dir, 0),
         };
         let res = match f {
             Format::Csv => writers::write_particles_csv(&path, &view),
@@ -67,6 +68,7 @@ pub fn write_outputs(scenario: &Scenario, out: &RunOutput, dir: &Path) -> Result
             Format::Yade => writers::write_yade(&path, &view),
             Format::Svg => writers::write_svg(&path, &view),
             Format::Png => writers::write_png_with(&path, &view, &picture_options(scenario, out)),
+            Format::Parquet => write_single_partition(&path, out),
         };
         res.map_err(|e| GrainpackError::io(&path, e))?;
         // a periodic cell: the script that reads the file with the cell beside it
@@ -87,4 +89,18 @@ pub fn write_outputs(scenario: &Scenario, out: &RunOutput, dir: &Path) -> Result
         }
     }
     Ok(written)
+}
+
+/// A run's particles as a one-partition Parquet dataset (tile 0).
+fn write_single_partition(path: &Path, out: &RunOutput) -> std::io::Result<()> {
+    if let Some(d) = path.parent() {
+        std::fs::create_dir_all(d)?;
+    }
+    let res = if out.dimension == 2 {
+        let c: Vec<[f64; 2]> = out.centers.iter().map(|c| [c[0], c[1]]).collect();
+        writers::write_tile_parquet(path, &c, &out.radii, 0)
+    } else {
+        writers::write_tile_parquet(path, &out.centers, &out.radii, 0)
+    };
+    res.map_err(std::io::Error::other)
 }

@@ -35,6 +35,7 @@ mod method;
 mod method_af3d;
 mod output;
 pub mod overrides;
+pub mod parallel;
 mod radii;
 mod reader;
 pub mod target;
@@ -44,6 +45,7 @@ pub use error::{Problem, ScenarioError};
 pub use method::{MethodSpec, XpsSpec, ALGORITHMS};
 pub use method_af3d::{Af3dSpec, AF3D_KEYS};
 pub use output::{Format, OutputSpec};
+pub use parallel::{Engine, ParallelSpec};
 pub use radii::RADII_TYPES;
 
 use error::Problems;
@@ -77,6 +79,8 @@ pub struct Scenario {
     pub reference: Option<Table>,
     /// A solid fraction to reach instead of the densest packing (`[target]`).
     pub target: Option<target::TargetSpec>,
+    /// `[parallel]`: the packing cut into tiles (absent: one run).
+    pub parallel: Option<ParallelSpec>,
     /// The scenario table after overrides (as written, without defaults), for metadata.
     pub effective: Table,
 }
@@ -242,6 +246,10 @@ fn validate(table: &Table, origin: Option<&Path>, base_dir: &Path, p: &mut Probl
 
     let reference = read_reference(&mut top, p);
     let target = read_target(&mut top, p, method.as_ref(), dimension);
+    let parallel = read_parallel(&mut top, p, method.as_ref(), domain.as_ref(), dim);
+    if let (Some(Some(_)), Some(Some(_))) = (&parallel, &target) {
+        p.push("parallel", "a tiled packing cannot aim at a [target] yet: remove one of the two tables");
+    }
 
     top.finish(p);
 
@@ -257,6 +265,7 @@ fn validate(table: &Table, origin: Option<&Path>, base_dir: &Path, p: &mut Probl
         output: output?,
         reference: reference?,
         target: target?,
+        parallel: parallel?,
         effective: table.clone(),
     })
 }
@@ -288,6 +297,43 @@ fn read_seed(top: &mut Section<'_>, p: &mut Problems) -> Option<u64> {
             None
         }
     }
+}
+
+/// `[parallel]`, or none; only the advancing front (2D, and 3D without `compact`) packs
+/// tiles, in any container but a periodic cell.
+fn read_parallel(
+    top: &mut Section<'_>,
+    p: &mut Problems,
+    method: Option<&MethodSpec>,
+    domain: Option<&DomainSpec>,
+    dim: u8,
+) -> Option<Option<ParallelSpec>> {
+    let spec = match top.table(p, "parallel") {
+        Some(s) => parallel::parse(s, dim, p)?,
+        None if top.table_has("parallel") => return None,
+        None => return Some(None),
+    };
+    match method {
+        Some(MethodSpec::AdvancingFront(_)) => {}
+        Some(MethodSpec::AdvancingFront3(s)) if s.compact.is_none() => {}
+        Some(MethodSpec::AdvancingFront3(_)) => {
+            p.push(
+                "parallel",
+                "tiles pack by the advancing front alone: method.compact = true needs the whole specimen",
+            );
+            return None;
+        }
+        Some(MethodSpec::XProtoSphere(_)) => {
+            p.push("parallel", "tiles are packed by the advancing front: set method.algorithm = \"advancing-front\"");
+            return None;
+        }
+        None => return None,
+    }
+    if let Some(DomainSpec::Periodic { .. }) = domain {
+        p.push("parallel", "a periodic cell is packed as one run: remove [parallel]");
+        return None;
+    }
+    Some(Some(spec))
 }
 
 /// `[target]`, or none; checked against what `method` reaches in dimension `dim`.

@@ -23,11 +23,13 @@ pub enum Format {
     Svg,
     /// `contacts.csv`.
     Contacts,
+    /// `particles.parquet/`: a Parquet dataset, one file per tile (tiled runs).
+    Parquet,
 }
 
 impl Format {
     /// Every format, in the order of [`Format::NAMES`].
-    pub const ALL: [Format; 8] = [
+    pub const ALL: [Format; 9] = [
         Format::Csv,
         Format::Json,
         Format::Vtk,
@@ -36,9 +38,11 @@ impl Format {
         Format::Png,
         Format::Svg,
         Format::Contacts,
+        Format::Parquet,
     ];
     /// The names as written in scenarios.
-    pub const NAMES: [&'static str; 8] = ["csv", "json", "vtk", "liggghts", "yade", "png", "svg", "contacts"];
+    pub const NAMES: [&'static str; 9] =
+        ["csv", "json", "vtk", "liggghts", "yade", "png", "svg", "contacts", "parquet"];
 
     /// The name as written in scenarios.
     pub fn name(self) -> &'static str {

@@ -13,6 +13,7 @@
 
 mod csv;
 mod liggghts;
+mod parquet;
 mod png;
 mod svg;
 mod vtk;
@@ -20,6 +21,7 @@ mod yade;
 
 pub use csv::{write_contacts_csv, write_particles_csv};
 pub use liggghts::{write_liggghts, write_liggghts_script};
+pub use parquet::{parquet_columns, read_tile_parquet, write_tile_parquet};
 pub use png::{write_png, write_png_with};
 pub use svg::{radius_colour, write_svg};
 pub use vtk::{write_vtk, VTK_POLYGON, VTK_VERTEX};

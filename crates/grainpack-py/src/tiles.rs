@@ -1,0 +1,109 @@
+//! Tiled runs from Python: the plan, one tile as a task, and the merge. The Dask engine
+//! (`grainpack.tiles`) schedules these; each runs with the GIL released.
+
+use super::{errors, source_of, Source};
+use grainpack_io::run::tiles::{merge_tiles, pack_one_tile, run_tiled_local, TilePlan};
+use grainpack_io::run::DEFAULT_SCENARIO as DEFAULT_TEXT;
+use grainpack_io::scenario::{load_scenario, parse_scenario, scenario_from_table, Scenario};
+use grainpack_io::GrainpackError as RustError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::{Path, PathBuf};
+
+fn scenario_of(source: Source, overrides: &[String], base_dir: &Path) -> Result<Scenario, RustError> {
+    Ok(match source {
+        Source::Default => parse_scenario(DEFAULT_TEXT, None, base_dir, overrides)?,
+        Source::File(path) => load_scenario(&path, overrides)?,
+        Source::Table(table) => scenario_from_table(table, None, base_dir, overrides)?,
+    })
+}
+
+fn base(base_dir: Option<PathBuf>) -> PathBuf {
+    base_dir.unwrap_or_else(|| std::env::current_dir().unwrap_or_else(|_| PathBuf::from(".")))
+}
+
+/// Run `f` on the scenario with the GIL released, errors mapped once.
+fn detached<T: Send>(
+    py: Python<'_>,
+    scenario: Option<&Bound<'_, PyAny>>,
+    overrides: Option<Vec<String>>,
+    base_dir: Option<PathBuf>,
+    f: impl FnOnce(&Scenario) -> Result<T, RustError> + Send,
+) -> PyResult<T> {
+    let source = source_of(py, scenario)?;
+    let overrides = overrides.unwrap_or_default();
+    let base_dir = base(base_dir);
+    match py.detach(|| errors::catch_panic(|| scenario_of(source, &overrides, &base_dir).and_then(|s| f(&s)))) {
+        Ok(Ok(v)) => Ok(v),
+        Ok(Err(e)) => Err(errors::to_pyerr(py, e)),
+        Err(panic) => Err(errors::internal(py, &panic)),
+    }
+}
+
+/// The tiles of a scenario with `[parallel]`: a dict with `phases` (lists of tile
+/// indices, in packing order), `tiles` (per axis), `engine`, `scheduler` and `workers`.
+#[pyfunction]
+#[pyo3(signature = (scenario=None, overrides=None, *, base_dir=None))]
+pub fn tile_plan<'py>(
+    py: Python<'py>,
+    scenario: Option<&Bound<'py, PyAny>>,
+    overrides: Option<Vec<String>>,
+    base_dir: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (plan, par) = detached(py, scenario, overrides, base_dir, |s| Ok((TilePlan::of(s)?, s.parallel.clone())))?;
+    let d = PyDict::new(py);
+    d.set_item("phases", plan.phases.clone())?;
+    d.set_item("tiles", plan.tiles.clone())?;
+    d.set_item("engine", par.as_ref().map(|p| p.engine.name()))?;
+    d.set_item("scheduler", par.as_ref().and_then(|p| p.scheduler.clone()))?;
+    d.set_item("workers", par.as_ref().and_then(|p| p.workers))?;
+    Ok(d)
+}
+
+/// Pack tile `tile` into run folder `out` (its earlier neighbours packed there); returns
+/// its particle count, or None when interrupted.
+#[pyfunction]
+#[pyo3(signature = (scenario, out, tile, overrides=None, *, base_dir=None))]
+pub fn pack_tile(
+    py: Python<'_>,
+    scenario: Option<&Bound<'_, PyAny>>,
+    out: PathBuf,
+    tile: usize,
+    overrides: Option<Vec<String>>,
+    base_dir: Option<PathBuf>,
+) -> PyResult<Option<usize>> {
+    detached(py, scenario, overrides, base_dir, |s| {
+        Ok(pack_one_tile(s, &out, tile, &grainpack_core::progress::NoProgress)?.map(|t| t.n))
+    })
+}
+
+/// Merge the tiles packed in `out` into `metrics.json` (and `particles.csv` if asked);
+/// returns the paths written.
+#[pyfunction]
+#[pyo3(signature = (scenario, out, overrides=None, *, base_dir=None, workers=None))]
+pub fn merge(
+    py: Python<'_>,
+    scenario: Option<&Bound<'_, PyAny>>,
+    out: PathBuf,
+    overrides: Option<Vec<String>>,
+    base_dir: Option<PathBuf>,
+    workers: Option<usize>,
+) -> PyResult<Vec<PathBuf>> {
+    detached(py, scenario, overrides, base_dir, |s| merge_tiles(s, &out, workers))
+}
+
+/// The local engine (threads of this process) on a tiled scenario; returns the paths.
+#[pyfunction]
+#[pyo3(signature = (scenario, out, overrides=None, *, base_dir=None, workers=None))]
+pub fn run_tiles_local(
+    py: Python<'_>,
+    scenario: Option<&Bound<'_, PyAny>>,
+    out: PathBuf,
+    overrides: Option<Vec<String>>,
+    base_dir: Option<PathBuf>,
+    workers: Option<usize>,
+) -> PyResult<Vec<PathBuf>> {
+    detached(py, scenario, overrides, base_dir, |s| {
+        run_tiled_local(s, &out, workers, &grainpack_core::progress::NoProgress)
+    })
+}
