@@ -119,6 +119,14 @@ ROWS = [
     row("af3dc", "af3d-bunny-A", "next/af3d-bunny-A", [],
         "xps-bunny-A 0.3341 in 1,010 s; paper 0.31 in 384.5 s; target <= 0.340, BHD <= 3.5e-3 in 150 s",
         slow=True),
+    # tiled runs (issue 33): one specimen in tiles on a Dask LocalCluster of worker processes
+    row("tiles", "tiles-2d 10^7 disks, 1 worker", "next/tiles-2d-hundred-million",
+        ["domain.max=[1900.0, 1900.0]", "parallel.workers=1"], "2D front 123,000 disks/s on one core", slow=True),
+    row("tiles", "tiles-2d 10^7 disks, 2 workers", "next/tiles-2d-hundred-million",
+        ["domain.max=[1900.0, 1900.0]", "parallel.workers=2"], "target: speed-up >= 1.8 over 1 worker", slow=True),
+    row("tiles", "tiles-2d-hundred-million", "next/tiles-2d-hundred-million", [],
+        "target: every process <= 4 GB; no peer packs one specimen across machines", slow=True),
+    row("tiles", "tiles-3d-ten-million", "next/tiles-3d-ten-million", [], "target: every process <= 4 GB", slow=True),
 ] + [
     row("mesh", m, None, slow=True, text=SWEEP)
     for m in ("bunny.obj", "armadillo.obj", "bunny_xprotosphere.obj", "penguin.obj", "spot.obj",
@@ -202,6 +210,10 @@ def cells(r, m, wall, user, peak):
         start = get(m, "compaction.solid_fraction_start")
         return [f"{n:,}", f"{dens:.4f} ({start:.4f})", f"{por:.4f}", sci(mean), sci(bhd), f"{wall:,.2f} ({user:,.2f})",
                 f"{peak / 1024:.0f}", r["ref"]]
+    if t == "tiles":
+        peak_proc = get(m, "tiles.peak_process_bytes", default=peak * 1024)
+        return [f"{n:,}", f"{dens:.4f}", sci(ov), f"{wall:,.0f} ({user:,.0f})", f"{n / wall:,.0f}",
+                f"{peak_proc / 2**20:,.0f}", r["ref"]]
     if t == "xps":
         return [f"{n:,}", f"{por:.4f}", sci(ov), sci(bhd), f"{wall:,.0f} ({user:,.0f})", f"{peak / 1024:.0f}",
                 r["ref"]]

@@ -61,8 +61,8 @@ __all__ = [
     "toml_value",
 ]
 
-#: Public submodules, imported on first use: the ``grainpack`` command.
-_SUBMODULES = ("cli",)
+#: Public submodules, imported on first use: the ``grainpack`` command and tiled runs.
+_SUBMODULES = ("cli", "tiles")
 
 for _cls in (Distribution, Domain, Method, Scenario):
     _cls.__module__ = __name__
@@ -79,6 +79,8 @@ def pack(
     base_dir: Union[str, "os.PathLike[str]", None] = None,
     progress: Union[bool, _progress.ProgressCallback, None] = None,
     max_particles: Optional[int] = None,
+    client: Any = None,
+    out: Union[str, "os.PathLike[str]", None] = None,
     **settings: Any,
 ) -> Packing:
     """Pack a scenario and return the packing.
@@ -121,6 +123,14 @@ def pack(
         Refuse (:class:`ScenarioError`) a scenario expected to pack more particles, as
         ``grainpack run --max-particles`` does; scenarios too large for the memory are
         always refused.
+    client : dask.distributed.Client, optional
+        A tiled scenario (one with ``[parallel]``): pack its tiles as tasks of this
+        client, into folder `out` (:func:`grainpack.tiles.pack_tiles`); a
+        :class:`grainpack.tiles.TiledRun` comes back instead of a Packing.
+    out : str or os.PathLike, optional
+        The run folder of a tiled scenario (required with `client`; every worker must
+        see it). A tiled scenario given `out` without `client` packs as its
+        ``[parallel] engine`` says.
     **settings
         More overrides as keywords, applied after `overrides`: a double underscore
         stands for the dot, so ``method__variant="AF16"`` sets ``method.variant``.
@@ -177,6 +187,12 @@ def pack(
         ...
     grainpack.ScenarioError: <inline>: radii...
     """
+    if client is not None or out is not None:
+        if out is None:
+            raise ValueError("out: a tiled run writes its tiles to a folder; give out=...")
+        from . import tiles
+
+        return tiles.pack_tiles(scenario, out, client=client, overrides=overrides, base_dir=base_dir, **settings)
     strings = override_strings(overrides, settings)
     with _progress.reporter(progress) as callback:
         packing = _pack(scenario, strings, base_dir=base_dir, progress=callback, max_particles=max_particles)

@@ -29,6 +29,8 @@ def pack(
     base_dir: Union[str, "os.PathLike[str]", None] = None,
     progress: Union[bool, Callable[[int, int, str], Any], None] = None,
     max_particles: Optional[int] = None,
+    client: Any = None,
+    out: Union[str, "os.PathLike[str]", None] = None,
     **settings: Any,
 ) -> Packing:
     """Pack a scenario (file, dict or None for the default); keyword settings override

@@ -114,3 +114,26 @@ def pack(
 
 def report(run_dir: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathLike[str]", None] = None) -> List[Path]:
     """The pictures of a finished run folder; their paths."""
+
+def tile_plan(
+    scenario: Any = None, overrides: Optional[List[str]] = None, *, base_dir: Optional[str] = None
+) -> Dict[str, Any]: ...
+def pack_tile(
+    scenario: Any, out: str, tile: int, overrides: Optional[List[str]] = None, *, base_dir: Optional[str] = None
+) -> Optional[int]: ...
+def merge_tiles(
+    scenario: Any,
+    out: str,
+    overrides: Optional[List[str]] = None,
+    *,
+    base_dir: Optional[str] = None,
+    workers: Optional[int] = None,
+) -> List[Path]: ...
+def run_tiles_local(
+    scenario: Any,
+    out: str,
+    overrides: Optional[List[str]] = None,
+    *,
+    base_dir: Optional[str] = None,
+    workers: Optional[int] = None,
+) -> List[Path]: ...

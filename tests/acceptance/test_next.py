@@ -16,7 +16,9 @@ import pytest
 
 from conftest import SHARED
 
-NEXT = sorted((SHARED / "scenarios" / "next").glob("*.toml"))
+#: Tiled scenarios (``[parallel]``) have landed: tests/acceptance/test_tiles.py runs them
+#: (their full size is a benchmark, scripts/bench.sh), so they are not started here.
+NEXT = sorted(s for s in (SHARED / "scenarios" / "next").glob("*.toml") if "[parallel]" not in s.read_text())
 #: Seconds a run of a next/ scenario may take before it counts as accepted and is stopped
 #: (a refusal comes at once: the scenario is checked before any packing).
 START_TIMEOUT_S = 30

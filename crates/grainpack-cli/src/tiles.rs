@@ -37,6 +37,7 @@ pub(crate) fn run_tiled(
         ));
     };
     let mut cmd = Command::new(python());
+    cmd.env("GRAINPACK_PARENT_PID", std::process::id().to_string());
     cmd.args(["-m", "grainpack.tiles"]).arg(file).arg("--out").arg(out);
     for s in set {
         cmd.arg("--set").arg(s);

@@ -146,7 +146,7 @@ mod _grainpack {
     use super::*;
 
     #[pymodule_export]
-    use super::tiles::{merge as merge_tiles, pack_tile, run_tiles_local, tile_plan};
+    use super::tiles::{merge_tiles, pack_tile, run_tiles_local, tile_plan};
     #[pymodule_export]
     use super::{pack, report, GrainpackError, Packing};
 

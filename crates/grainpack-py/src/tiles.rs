@@ -2,8 +2,9 @@
 //! (`grainpack.tiles`) schedules these; each runs with the GIL released.
 
 use super::{errors, source_of, Source};
-use grainpack_io::run::tiles::{merge_tiles, pack_one_tile, run_tiled_local, TilePlan};
+use grainpack_io::run::tiles::{merge_tiles as merge_run, pack_one_tile, run_tiled_local, TilePlan};
 use grainpack_io::run::DEFAULT_SCENARIO as DEFAULT_TEXT;
+use grainpack_io::scenario::Engine;
 use grainpack_io::scenario::{load_scenario, parse_scenario, scenario_from_table, Scenario};
 use grainpack_io::GrainpackError as RustError;
 use pyo3::prelude::*;
@@ -77,11 +78,11 @@ pub fn pack_tile(
     })
 }
 
-/// Merge the tiles packed in `out` into `metrics.json` (and `particles.csv` if asked);
-/// returns the paths written.
+/// Merge the tiles packed in `out` by the Dask engine into `metrics.json` (and
+/// `particles.csv` if asked); returns the paths written.
 #[pyfunction]
 #[pyo3(signature = (scenario, out, overrides=None, *, base_dir=None, workers=None))]
-pub fn merge(
+pub fn merge_tiles(
     py: Python<'_>,
     scenario: Option<&Bound<'_, PyAny>>,
     out: PathBuf,
@@ -89,7 +90,7 @@ pub fn merge(
     base_dir: Option<PathBuf>,
     workers: Option<usize>,
 ) -> PyResult<Vec<PathBuf>> {
-    detached(py, scenario, overrides, base_dir, |s| merge_tiles(s, &out, workers))
+    detached(py, scenario, overrides, base_dir, |s| merge_run(s, &out, workers, Engine::Dask))
 }
 
 /// The local engine (threads of this process) on a tiled scenario; returns the paths.

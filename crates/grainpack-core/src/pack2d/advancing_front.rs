@@ -208,6 +208,18 @@ impl<'a> AfState<'a> {
         self.region.as_ref().is_none_or(|g| g.contains(p)) && self.domain.contains_disk(p, r, self.eps)
     }
 
+    /// Whether a disk of radius `r` at `p` overlaps no particle (a tile's halo; nothing
+    /// in a whole run when the seeds go in).
+    fn clear_of_particles(&self, p: DVec2, r: f64) -> bool {
+        let half = DVec2::splat(r + self.r_max);
+        let mut clear = true;
+        self.grid.for_each_in_box(p - half, p + half, |q| {
+            let lim = r + self.radii[q as usize] - self.eps;
+            clear &= (self.centers[q as usize] - p).length_squared() >= lim * lim;
+        });
+        clear
+    }
+
     /// How deep `p` lies in the container and the tile's region: every centre within this
     /// distance of `p` is in both (a lower bound near the tile's faces).
     #[inline]
@@ -262,7 +274,7 @@ impl<'a> AfState<'a> {
         let mut r0 = None;
         for _ in 0..TRIES {
             let r = self.queues.next(psd, rng);
-            if self.fits(seed, r) {
+            if self.fits(seed, r) && self.clear_of_particles(seed, r) {
                 r0 = Some(r);
                 break;
             }
@@ -283,7 +295,7 @@ impl<'a> AfState<'a> {
             for _ in 0..TRIES {
                 let a = rng.random::<f64>() * std::f64::consts::TAU;
                 let p = seed + (r0 + r1) * DVec2::new(a.cos(), a.sin());
-                if self.fits(p, r1) {
+                if self.fits(p, r1) && self.clear_of_particles(p, r1) {
                     let id = self.push_particle(p, r1);
                     self.mesh.add_seed_edge(self.first, id, &self.centers);
                     self.queues.flush();
@@ -464,7 +476,8 @@ impl<'a> AfState<'a> {
         } else {
             InsertPreview { host: OUTER, contacts: contacts.len(), new_polygons: 0, max_sides: 0 }
         };
-        Some(Candidate { p, contacts, df: (p - first_c).length(), preview })
+        let df = self.region.as_ref().and_then(|g| g.growth_distance(p)).unwrap_or_else(|| (p - first_c).length());
+        Some(Candidate { p, contacts, df, preview })
     }
 
     /// Room for `r_min` at the head front `cur`, cached until the next insertion.

@@ -27,6 +27,11 @@ pub struct TileRegion2 {
     pub lo: DVec2,
     pub hi: DVec2,
     pub closed: [bool; 2],
+    /// The seams the tile grows from (`[axis][lower, upper]`: the coordinate of the face
+    /// of a neighbour packed before): candidates nearest them rank first, so that the
+    /// front goes on from the neighbours' surface layer by layer, as a whole run's front
+    /// goes on from its seed. All `None`: ranked by the distance to the first particle.
+    pub grow_from: [[Option<f64>; 2]; 2],
 }
 
 impl TileRegion2 {
@@ -35,6 +40,19 @@ impl TileRegion2 {
     pub fn contains(&self, p: DVec2) -> bool {
         let ok = |x: f64, lo: f64, hi: f64, c: bool| x >= lo && (x < hi || (c && x <= hi));
         ok(p.x, self.lo.x, self.hi.x, self.closed[0]) && ok(p.y, self.lo.y, self.hi.y, self.closed[1])
+    }
+
+    /// The distance of `p` to the nearest seam it grows from, if any.
+    #[inline]
+    pub fn growth_distance(&self, p: DVec2) -> Option<f64> {
+        let mut best: Option<f64> = None;
+        for (a, faces) in self.grow_from.iter().enumerate() {
+            for x in faces.iter().flatten() {
+                let d = (p[a] - x).abs();
+                best = Some(best.map_or(d, |b: f64| b.min(d)));
+            }
+        }
+        best
     }
 
     /// Distance from `p` to the region's boundary, positive inside.
@@ -112,7 +130,7 @@ impl AfState<'_> {
 
     /// Bring halo particle `h` and every detached halo particle contact-connected to it
     /// into the mesh (breadth first, each touching a vertex already there) and make them
-    /// fronts.
+    /// fronts: the tile's front resumes from the surface its neighbours left.
     fn join_group(&mut self, h: u32) {
         let mut queue = std::collections::VecDeque::from([h]);
         while let Some(x) = queue.pop_front() {
@@ -139,9 +157,9 @@ impl AfState<'_> {
         }
     }
 
-    /// Start the front from the halo: the halo particle nearest the region's centre with
-    /// a halo contact is the first, their contact the seed edge, and its group joins the
-    /// mesh. Returns false when no halo particle touches another.
+    /// Start the front from the halo (where no seed fits in the region): the halo particle
+    /// nearest the region's centre with a halo contact is the first, their contact the
+    /// seed edge. Returns false when no halo particle touches another.
     fn start_from_halo(&mut self, centre: DVec2) -> bool {
         let mut order: Vec<u32> = (0..self.fixed).collect();
         order.sort_by(|&a, &b| {
@@ -166,14 +184,16 @@ impl AfState<'_> {
 
 /// Pack one tile: disks centred in `region` of `domain`, following `psd`, grown from the
 /// fixed `halo` particles `(centre, radius)` (none: from seeds in the region, as a whole
-/// run starts). The generator and parameters play their roles as in
-/// [`super::pack_advancing_front`]; an empty tile (no disk fits in its part of the
-/// container) is not an error.
+/// run starts); the disks centred in `owned` (within `region`) are the tile's. The
+/// generator and parameters play their roles as in [`super::pack_advancing_front`]; an
+/// empty tile (no disk fits in its part of the container) is not an error.
+#[allow(clippy::too_many_arguments)] // the tile's geometry, its halo and the run's settings
 pub fn pack_tile(
     domain: &dyn Domain2,
     psd: &Psd,
     params: &AfParams,
     region: TileRegion2,
+    owned: TileRegion2,
     halo: &[(DVec2, f64)],
     rng: &mut Rng,
     progress: &dyn Progress,
@@ -191,6 +211,8 @@ pub fn pack_tile(
         st.push_fixed(c, r);
     }
     st.fixed = halo.len() as u32;
+    // a tile with a halo grows from it, on; one without starts at its centre as a whole
+    // run does
     let centre = 0.5 * (region.lo + region.hi);
     let started = st.fixed > 0 && st.start_from_halo(centre);
     if !started {
@@ -199,9 +221,8 @@ pub fn pack_tile(
         } else {
             st.random_seed_point(psd.r_min(), rng)
         };
-        // an empty tile, or two seeds that do not fit beside the halo: nothing to pack
-        if seed.is_none_or(|s| st.place_seeds_at(s, psd, rng).is_err()) {
-            st.fronts.clear();
+        if !seed.is_some_and(|s| st.place_seeds_at(s, psd, rng).is_ok()) {
+            st.fronts.clear(); // an empty tile: nothing fits
         }
     }
     let expected = (region.hi - region.lo).element_product() * 0.9 / psd.mean_measure();
@@ -209,22 +230,26 @@ pub fn pack_tile(
     let interrupted = st.post_passes(psd, interrupted, progress);
     let fixed = st.fixed as usize;
     let hole_faces = st.domain_hole_faces();
+    let kept = |v: u32| (v as usize) < fixed || (st.alive[v as usize] && owned.contains(st.centers[v as usize]));
+    // the polygons of the specimen this tile closed: every vertex kept, one of them its own
     let mut polygon_sides = BTreeMap::new();
     for (id, f) in st.mesh.faces() {
-        if f.verts.iter().any(|&v| v as usize >= fixed && st.alive[v as usize])
+        if f.verts.iter().all(|&v| kept(v))
+            && f.verts.iter().any(|&v| v as usize >= fixed)
             && hole_faces.binary_search(&id).is_err()
         {
             *polygon_sides.entry(f.sides()).or_insert(0) += 1;
         }
     }
     let p = st.finish(interrupted);
-    Ok(TilePacking2 {
-        centers: p.centers[fixed..].to_vec(),
-        radii: p.radii[fixed..].to_vec(),
-        stats: p.stats,
-        polygon_sides,
-        partial: p.partial,
-    })
+    let (mut centers, mut radii) = (Vec::new(), Vec::new());
+    for (c, r) in p.centers[fixed..].iter().zip(&p.radii[fixed..]) {
+        if owned.contains(*c) {
+            centers.push(*c);
+            radii.push(*r);
+        }
+    }
+    Ok(TilePacking2 { centers, radii, stats: p.stats, polygon_sides, partial: p.partial })
 }
 
 #[cfg(test)]
@@ -251,12 +276,23 @@ mod tests {
         let psd = Psd::new(spec, 2).unwrap();
         for v in [Variant::AFMesh, Variant::AFMeshOLSIS] {
             let params = AfParams::for_variant(v);
-            let left = TileRegion2 { lo: DVec2::ZERO, hi: DVec2::new(w / 2.0, h), closed: [false, true] };
-            let a = pack_tile(&dom, &psd, &params, left, &[], &mut rng_from_seed(1), &NoProgress).unwrap();
+            let left = TileRegion2 {
+                lo: DVec2::ZERO,
+                hi: DVec2::new(w / 2.0, h),
+                closed: [false, true],
+                grow_from: [[None; 2]; 2],
+            };
+            let wide = TileRegion2 { hi: DVec2::new(w / 2.0 + 2.4, h), ..left };
+            let a = pack_tile(&dom, &psd, &params, wide, left, &[], &mut rng_from_seed(1), &NoProgress).unwrap();
             let halo: Vec<(DVec2, f64)> =
                 a.centers.iter().zip(&a.radii).filter(|(c, _)| c.x >= w / 2.0 - 1.0).map(|(c, r)| (*c, *r)).collect();
-            let right = TileRegion2 { lo: DVec2::new(w / 2.0, 0.0), hi: DVec2::new(w, h), closed: [true, true] };
-            let b = pack_tile(&dom, &psd, &params, right, &halo, &mut rng_from_seed(2), &NoProgress).unwrap();
+            let right = TileRegion2 {
+                lo: DVec2::new(w / 2.0, 0.0),
+                hi: DVec2::new(w, h),
+                closed: [true, true],
+                grow_from: [[Some(w / 2.0), None], [None; 2]],
+            };
+            let b = pack_tile(&dom, &psd, &params, right, right, &halo, &mut rng_from_seed(2), &NoProgress).unwrap();
             assert!(a.centers.iter().all(|&c| left.contains(c)) && b.centers.iter().all(|&c| right.contains(c)));
             let c: Vec<DVec2> = a.centers.iter().chain(&b.centers).copied().collect();
             let r: Vec<f64> = a.radii.iter().chain(&b.radii).copied().collect();
@@ -278,7 +314,7 @@ mod tests {
             // a band of four largest diameters around the seam, away from the walls
             let seam = density(&c, &r, w / 2.0 - 1.6, w / 2.0 + 1.6, 3.2, h - 3.2);
             let inner = density(&c, &r, 3.2, w / 2.0 - 1.6, 3.2, h - 3.2);
-            assert!((seam - inner).abs() < 0.02, "{v:?}: seam {seam} interior {inner}");
+            assert!((seam - inner).abs() < 0.015, "{v:?}: seam {seam} interior {inner}");
         }
     }
 }

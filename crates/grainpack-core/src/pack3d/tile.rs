@@ -18,13 +18,15 @@ const SEED_DRAWS: usize = 4096;
 
 /// Pack one tile: spheres centred in `region` of `field`, following `psd`, grown from the
 /// fixed `halo` spheres `[x, y, z, r]` (none: from a seed in the region, as a whole run
-/// starts). The result holds the tile's own spheres only. An empty tile (no sphere fits in
-/// its part of the container) is not an error.
+/// starts). The result holds the tile's own spheres: those centred in `owned` (within
+/// `region`). An empty tile (no sphere fits in its part of the container) is not an error.
+#[allow(clippy::too_many_arguments)] // the tile's geometry, its halo and the run's settings
 pub fn pack_tile<F: Field<3> + ?Sized>(
     field: &F,
     psd: &Psd,
     params: &Af3dParams,
     region: Region<3>,
+    owned: Region<3>,
     halo: &[[f64; 4]],
     rng: &mut Rng,
     progress: &dyn Progress,
@@ -66,7 +68,13 @@ pub fn pack_tile<F: Field<3> + ?Sized>(
     if params.reseed && !cancelled {
         cancelled = st.reseed(psd, rng, progress);
     }
-    Ok(st.finish(cancelled))
+    let mut p = st.finish(cancelled);
+    let keep: Vec<bool> = p.centers.iter().map(|c| owned.contains(c)).collect();
+    let mut k = keep.iter();
+    p.centers.retain(|_| *k.next().unwrap_or(&false));
+    let mut k = keep.iter();
+    p.radii.retain(|_| *k.next().unwrap_or(&false));
+    Ok(p)
 }
 
 #[cfg(test)]
@@ -85,11 +93,12 @@ mod tests {
         let psd = Psd::new(spec, 3).unwrap();
         let params = Af3dParams::default();
         let left = Region { lo: [0.0; 3], hi: [0.5, 0.5, 0.5], closed: [false, true, true] };
-        let a = pack_tile(&Field3(&b), &psd, &params, left, &[], &mut rng_from_seed(1), &NoProgress).unwrap();
+        let wide = Region { hi: [0.62, 0.5, 0.5], ..left };
+        let a = pack_tile(&Field3(&b), &psd, &params, wide, left, &[], &mut rng_from_seed(1), &NoProgress).unwrap();
         let halo: Vec<[f64; 4]> =
             a.centers.iter().zip(&a.radii).filter(|(c, _)| c[0] > 0.4).map(|(c, r)| [c[0], c[1], c[2], *r]).collect();
         let right = Region { lo: [0.5, 0.0, 0.0], hi: [1.0, 0.5, 0.5], closed: [true; 3] };
-        let c = pack_tile(&Field3(&b), &psd, &params, right, &halo, &mut rng_from_seed(2), &NoProgress).unwrap();
+        let c = pack_tile(&Field3(&b), &psd, &params, right, right, &halo, &mut rng_from_seed(2), &NoProgress).unwrap();
         assert!(a.centers.iter().all(|p| left.contains(p)) && c.centers.iter().all(|p| right.contains(p)));
         let s: Vec<([f64; 3], f64)> =
             a.centers.iter().zip(&a.radii).chain(c.centers.iter().zip(&c.radii)).map(|(p, r)| (*p, *r)).collect();

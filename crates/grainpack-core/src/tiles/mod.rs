@@ -28,7 +28,7 @@
 
 mod halo;
 
-pub use halo::{halo_of, Region, HALO_WIDTH_RMAX};
+pub use halo::{halo_of, Region, BACKFILL_RMAX, HALO_WIDTH_RMAX, MIN_TILE_WIDTH_RMAX, OVERPACK_RMAX};
 
 use crate::error::CoreError;
 
@@ -116,6 +116,31 @@ impl<const D: usize> TileLayout<D> {
         Region { lo, hi, closed: self.closed_above(t) }
     }
 
+    /// Where tile `t` packs: its region grown by `overpack` across every inner face whose
+    /// neighbour packs later (along axis `a`, the tiles of even index; the particles there
+    /// are dropped, see [`OVERPACK_RMAX`]) and by `backfill` across every inner face whose
+    /// neighbour packed before (odd index; the particles there are the tile's, see
+    /// [`BACKFILL_RMAX`]). With `overpack = 0`: the centres the tile keeps.
+    pub fn packing_region(&self, t: usize, overpack: f64, backfill: f64) -> Region<D> {
+        let ix = self.index(t);
+        let mut g = self.tile_region(t);
+        for a in 0..D {
+            let m = if ix[a] % 2 == 0 { overpack } else { backfill };
+            if ix[a] > 0 {
+                g.lo[a] -= m;
+            }
+            if ix[a] + 1 < self.tiles[a] {
+                g.hi[a] += m;
+            }
+        }
+        g
+    }
+
+    /// The narrowest tile's width.
+    pub fn min_width(&self) -> f64 {
+        (0..D).map(|a| (self.hi[a] - self.lo[a]) / self.tiles[a] as f64).fold(f64::INFINITY, f64::min)
+    }
+
     /// The phase of tile `t`: the parity of its index along each axis, as bits.
     pub fn phase(&self, t: usize) -> usize {
         let ix = self.index(t);
@@ -193,6 +218,10 @@ mod tests {
             }
         }
         assert_eq!(l.neighbours(l.tile_at([2, 1])).len(), 8);
+        // even tiles pack past the faces towards their (later) neighbours, odd ones do not
+        let g = l.packing_region(l.tile_at([2, 1]), 0.01, 0.001);
+        assert_eq!((g.lo, g.hi), ([0.39, 1.0 / 3.0 - 0.001], [0.61, 2.0 / 3.0 + 0.001]));
+        assert_eq!(l.packing_region(0, 0.01, 0.001).hi, [0.2 + 0.01, 1.0 / 3.0 + 0.01]);
         assert_eq!(l.neighbours(0).len(), 3);
         assert!(l.earlier_neighbours(0).is_empty());
         assert_eq!(l.earlier_neighbours(l.tile_at([1, 1])).len(), 8);

@@ -228,4 +228,8 @@ pub struct TilesMetrics {
     /// 2D: the contact mesh's polygons by number of sides, over all tiles.
     #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub polygons: std::collections::BTreeMap<usize, usize>,
+    /// The largest peak resident memory of any process of the run (the tiles' workers and
+    /// the merge), in bytes; absent where the system does not tell.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_process_bytes: Option<u64>,
 }

@@ -250,6 +250,18 @@ fn validate(table: &Table, origin: Option<&Path>, base_dir: &Path, p: &mut Probl
     if let (Some(Some(_)), Some(Some(_))) = (&parallel, &target) {
         p.push("parallel", "a tiled packing cannot aim at a [target] yet: remove one of the two tables");
     }
+    if let (Some(Some(_)), Some(o)) = (&parallel, &output) {
+        let tiled = [Format::Csv, Format::Json, Format::Parquet];
+        if let Some(f) = o.formats.iter().find(|f| !tiled.contains(f)) {
+            p.push(
+                "output.formats",
+                format!(
+                    "a tiled run writes csv, json and parquet, not `{}` (its particles are never in one process)",
+                    f.name()
+                ),
+            );
+        }
+    }
 
     top.finish(p);
 

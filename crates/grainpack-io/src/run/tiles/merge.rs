@@ -1,7 +1,7 @@
 //! The merge of a tiled run: `metrics.json` from the tiles' sums and radii, and
 //! `particles.csv` streamed tile by tile when the scenario asks for it.
 
-use super::{dataset_dir, finished_tile, partition_path, TilePlan, TileSums};
+use super::{dataset_dir, finished_tile, partition_path, process_peak_bytes, TilePlan, TileSums};
 use crate::error::GrainpackError;
 use crate::metrics::measure::domain_measure;
 use crate::metrics::{ContactAngles, DomainMetrics, Metrics, RadiusSummary, TilesMetrics, Times};
@@ -54,9 +54,14 @@ fn write_csv(out: &Path, plan: &TilePlan) -> Result<PathBuf, GrainpackError> {
 }
 
 /// Merge the tiles of `scenario` packed in `out` into `metrics.json` (and `particles.csv`
-/// when `[output] formats` names csv). Every tile must be packed. `workers`: what the
-/// engine ran with, for the record. Returns the paths written, `metrics.json` last.
-pub fn merge_tiles(scenario: &Scenario, out: &Path, workers: Option<usize>) -> Result<Vec<PathBuf>, GrainpackError> {
+/// when `[output] formats` names csv). Every tile must be packed. `workers` and `engine`:
+/// what packed the tiles, for the record. Returns the paths written, `metrics.json` last.
+pub fn merge_tiles(
+    scenario: &Scenario,
+    out: &Path,
+    workers: Option<usize>,
+    engine: Engine,
+) -> Result<Vec<PathBuf>, GrainpackError> {
     let t0 = Instant::now();
     let file = scenario.display_file();
     let plan = TilePlan::of(scenario)?;
@@ -117,7 +122,6 @@ pub fn merge_tiles(scenario: &Scenario, out: &Path, workers: Option<usize>) -> R
             *polygons.entry(*k).or_insert(0) += v;
         }
     }
-    let par = scenario.parallel.as_ref();
     let contact_threshold = match &scenario.method {
         crate::scenario::MethodSpec::AdvancingFront(p) => p.contact_tolerance,
         crate::scenario::MethodSpec::AdvancingFront3(s) => s.contact_tolerance,
@@ -127,13 +131,14 @@ pub fn merge_tiles(scenario: &Scenario, out: &Path, workers: Option<usize>) -> R
         layout: plan.tiles.clone(),
         count: plan.len(),
         phases: plan.phases.len(),
-        engine: par.map_or(Engine::Local, |p| p.engine).name().to_string(),
+        engine: engine.name().to_string(),
         workers,
         dataset: dataset_dir(Path::new("")).display().to_string(),
         particles: sums.iter().map(|s| s.n).collect(),
         halo: sums.iter().map(|s| s.halo).collect(),
         seconds: sums.iter().map(|s| s.seconds).collect(),
         polygons,
+        peak_process_bytes: sums.iter().filter_map(|s| s.peak_bytes).chain(process_peak_bytes()).max(),
     };
     let flat = dim == 2;
     let metrics = Metrics {

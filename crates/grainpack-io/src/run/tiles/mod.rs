@@ -25,7 +25,9 @@ use crate::writers::{read_tile_parquet, write_tile_parquet};
 use grainpack_core::field::Field3;
 use grainpack_core::progress::Progress;
 use grainpack_core::psd::Psd;
-use grainpack_core::tiles::{halo_of, tile_seed, TileLayout, HALO_WIDTH_RMAX};
+use grainpack_core::tiles::{
+    halo_of, tile_seed, Region, TileLayout, BACKFILL_RMAX, HALO_WIDTH_RMAX, MIN_TILE_WIDTH_RMAX, OVERPACK_RMAX,
+};
 use grainpack_core::{pack2d, pack3d, rng_from_seed, DVec2};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -70,16 +72,26 @@ impl TilePlan {
         })?;
         let (lo, hi) = container_bounds(scenario)?;
         let core = |e| GrainpackError::core(&file, e);
-        let phases = match scenario.dimension {
-            2 => TileLayout::new([lo[0], lo[1]], [hi[0], hi[1]], [par.tiles[0], par.tiles[1]]).map_err(core)?.phases(),
-            _ => TileLayout::new(
-                [lo[0], lo[1], lo[2]],
-                [hi[0], hi[1], hi[2]],
-                [par.tiles[0], par.tiles[1], par.tiles[2]],
-            )
-            .map_err(core)?
-            .phases(),
+        let (phases, width) = if scenario.dimension == 2 {
+            let l = TileLayout::new([lo[0], lo[1]], [hi[0], hi[1]], [par.tiles[0], par.tiles[1]]).map_err(core)?;
+            (l.phases(), l.min_width())
+        } else {
+            let t3 = [par.tiles[0], par.tiles[1], par.tiles[2]];
+            let l = TileLayout::new([lo[0], lo[1], lo[2]], [hi[0], hi[1], hi[2]], t3).map_err(core)?;
+            (l.phases(), l.min_width())
         };
+        let r_max = Psd::new(scenario.radii.clone(), scenario.dimension).map_err(core)?.r_max();
+        let least = MIN_TILE_WIDTH_RMAX * r_max;
+        if width < least {
+            return Err(GrainpackError::unsupported(
+                &file,
+                "parallel.tiles",
+                format!(
+                    "tiles {width} wide are too narrow for radii up to {r_max}: a tile must be at least \
+                     {MIN_TILE_WIDTH_RMAX} largest radii ({least}) wide; use fewer tiles"
+                ),
+            ));
+        }
         Ok(TilePlan {
             dimension: scenario.dimension,
             lo,
@@ -143,14 +155,15 @@ fn container_bounds(scenario: &Scenario) -> Result<(Vec<f64>, Vec<f64>), Grainpa
 }
 
 /// The halo of tile `t`: the particles of its packed earlier neighbours within the halo
-/// width of its region, in neighbour order.
+/// width of the box it packs in (or inside it), in neighbour order.
 fn gather_halo<const D: usize>(
     out: &Path,
     layout: &TileLayout<D>,
     t: usize,
     r_max: f64,
 ) -> Result<Vec<([f64; D], f64)>, GrainpackError> {
-    let (lo, hi) = layout.region(t);
+    let g = layout.packing_region(t, OVERPACK_RMAX * r_max, BACKFILL_RMAX * r_max);
+    let (lo, hi) = (g.lo, g.hi);
     let mut halo = Vec::new();
     for u in layout.earlier_neighbours(t) {
         let path = partition_path(out, u);
@@ -160,6 +173,14 @@ fn gather_halo<const D: usize>(
         }
     }
     Ok(halo)
+}
+
+/// This process's peak resident memory (`VmHWM` of `/proc/self/status`; Linux only).
+pub fn process_peak_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }
 
 /// The sums of tile `t` if it is packed for this scenario (its partition and sums there).
@@ -209,13 +230,27 @@ fn pack_planned_tile(
             let layout = plan.layout::<2>();
             let halo = gather_halo(out, &layout, t, psd.r_max())?;
             let domain = super::build_domain_2d(scenario)?;
-            let g = layout.tile_region(t);
-            let region = pack2d::TileRegion2 { lo: DVec2::from(g.lo), hi: DVec2::from(g.hi), closed: g.closed };
+            let to2 = |g: Region<2>| pack2d::TileRegion2 {
+                lo: DVec2::from(g.lo),
+                hi: DVec2::from(g.hi),
+                closed: g.closed,
+                grow_from: [[None; 2]; 2],
+            };
+            let (over, back) = (OVERPACK_RMAX * psd.r_max(), BACKFILL_RMAX * psd.r_max());
+            let mut region = to2(layout.packing_region(t, over, back));
+            // the seams towards the neighbours packed before (odd index along an axis)
+            let (ix, own) = (layout.index(t), layout.tile_region(t));
+            for a in 0..2 {
+                if ix[a] % 2 == 1 {
+                    region.grow_from[a] = [Some(own.lo[a]), (ix[a] + 1 < layout.tiles[a]).then_some(own.hi[a])];
+                }
+            }
+            let owned = to2(layout.packing_region(t, 0.0, back));
             let halo2: Vec<(DVec2, f64)> = halo.iter().map(|(c, r)| (DVec2::from(*c), *r)).collect();
             let mut p = params.clone();
             p.seed_position = None;
-            let packed =
-                pack2d::pack_tile(domain.as_ref(), &psd, &p, region, &halo2, &mut rng, progress).map_err(core)?;
+            let packed = pack2d::pack_tile(domain.as_ref(), &psd, &p, region, owned, &halo2, &mut rng, progress)
+                .map_err(core)?;
             if packed.partial {
                 return Ok(None);
             }
@@ -235,8 +270,9 @@ fn pack_planned_tile(
             let h4: Vec<[f64; 4]> = halo.iter().map(|(c, r)| [c[0], c[1], c[2], *r]).collect();
             let mut p = spec.params.clone();
             p.seed_position = None;
-            let packed =
-                pack3d::pack_tile(&field, &psd, &p, layout.tile_region(t), &h4, &mut rng, progress).map_err(core)?;
+            let (over, back) = (OVERPACK_RMAX * psd.r_max(), BACKFILL_RMAX * psd.r_max());
+            let (region, owned) = (layout.packing_region(t, over, back), layout.packing_region(t, 0.0, back));
+            let packed = pack3d::pack_tile(&field, &psd, &p, region, owned, &h4, &mut rng, progress).map_err(core)?;
             if packed.partial {
                 return Ok(None);
             }
@@ -256,6 +292,7 @@ fn pack_planned_tile(
     sums.key = plan.key.clone();
     sums.tile = t;
     sums.seconds = t0.elapsed().as_secs_f64();
+    sums.peak_bytes = process_peak_bytes();
     let path = sums_path(out, t);
     let text = serde_json::to_string_pretty(&sums).map_err(|e| GrainpackError::io(&path, std::io::Error::other(e)))?;
     crate::atomic::write_atomic(&path, |w| w.write_all(text.as_bytes())).map_err(|e| GrainpackError::io(&path, e))?;
@@ -314,5 +351,5 @@ pub fn run_tiled_local(
             return Err(GrainpackError::Interrupted);
         }
     }
-    merge_tiles(scenario, out, Some(threads))
+    merge_tiles(scenario, out, Some(threads), crate::scenario::Engine::Local)
 }

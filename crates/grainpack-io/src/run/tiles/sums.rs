@@ -35,6 +35,10 @@ pub struct TileSums {
     pub polygon_sides: BTreeMap<usize, usize>,
     /// Seconds the tile took (packing and sums).
     pub seconds: f64,
+    /// Peak resident memory of the process that packed the tile, when it ended (bytes;
+    /// absent where the system does not tell).
+    #[serde(default)]
+    pub peak_bytes: Option<u64>,
 }
 
 /// The sums of a tile: `own` particles after `halo` ones in `centres` / `radii`.
