@@ -14,6 +14,7 @@ mod sphere3;
 mod triangle;
 mod trimesh;
 mod volume;
+mod voxel_components;
 mod winding;
 
 pub use box3::Box3;
@@ -24,6 +25,7 @@ pub use sphere3::Sphere3;
 pub use triangle::{closest_point_on_triangle, TriangleFeature};
 pub use trimesh::{MeshDefect, MeshReport, TriMesh};
 pub use volume::VoxelVolume;
+pub use voxel_components::{label_components, volume_components, VoxelComponent};
 pub use winding::winding_number;
 
 /// Step of the central differences of the default [`Domain3::distance_gradient`], relative

@@ -15,6 +15,8 @@ pub struct VoxelVolume {
     voxel: f64,
     /// Centre of padded voxel (0, 0, 0).
     origin: [f64; 3],
+    /// Lower corner of voxel (0, 0, 0) of the image (not padded).
+    corner: [f64; 3],
     /// Signed distance (voxel units, positive in the solid) at each padded voxel centre.
     sd: Vec<f32>,
     solid_voxels: usize,
@@ -26,6 +28,12 @@ impl VoxelVolume {
     /// `(i, j, k)` covers `[i, i + 1] x [j, j + 1] x [k, k + 1] * voxel`. Refused without a
     /// solid voxel or with a voxel size that is not positive.
     pub fn new(solid: &[bool], n: [usize; 3], voxel: f64) -> Result<VoxelVolume, CoreError> {
+        VoxelVolume::at_corner(solid, n, voxel, [0.0; 3])
+    }
+
+    /// [`VoxelVolume::new`] with voxel `(0, 0, 0)`'s lower corner at `corner` (a part of a
+    /// larger image: voxel `(i, j, k)` covers `corner + [i, i + 1] x ... * voxel`).
+    pub fn at_corner(solid: &[bool], n: [usize; 3], voxel: f64, corner: [f64; 3]) -> Result<VoxelVolume, CoreError> {
         if !(voxel.is_finite() && voxel > 0.0) {
             return Err(CoreError::param("domain.voxel_size", "must be a positive number"));
         }
@@ -53,13 +61,19 @@ impl VoxelVolume {
             *d = if s { *d - 0.5 } else { 0.5 - e };
         }
         let max_distance = sd.iter().copied().fold(0.0f32, f32::max) as f64 * voxel;
-        Ok(VoxelVolume { n: p, voxel, origin: [-0.5 * voxel; 3], sd, solid_voxels, max_distance })
+        let origin = corner.map(|c| c - 0.5 * voxel);
+        Ok(VoxelVolume { n: p, voxel, origin, corner, sd, solid_voxels, max_distance })
     }
 
     /// Largest distance from the surface inside the solid (the radius of the largest ball
     /// centred on a voxel centre).
     pub fn max_distance(&self) -> f64 {
         self.max_distance
+    }
+
+    /// Solid voxels.
+    pub fn solid_voxels(&self) -> usize {
+        self.solid_voxels
     }
 
     fn at(&self, i: usize, j: usize, k: usize) -> f64 {
@@ -103,8 +117,8 @@ impl Domain3 for VoxelVolume {
     }
 
     fn bounding_box(&self) -> ([f64; 3], [f64; 3]) {
-        let hi = [0, 1, 2].map(|a| (self.n[a] - 2) as f64 * self.voxel);
-        ([0.0; 3], hi)
+        let hi = [0, 1, 2].map(|a| self.corner[a] + (self.n[a] - 2) as f64 * self.voxel);
+        (self.corner, hi)
     }
 
     fn volume(&self) -> f64 {
