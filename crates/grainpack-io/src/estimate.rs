@@ -110,7 +110,7 @@ pub fn bytes(b: f64) -> String {
     }
 }
 
-/// The scenario's estimate, or `None` when it cannot be told cheaply (meshes, unreadable
+/// The scenario's estimate, or `None` when it cannot be told cheaply (meshes, volumes, unreadable
 /// files, a size distribution the packer will refuse anyway).
 pub fn estimate(scenario: &Scenario) -> Option<Estimate> {
     let psd = Psd::new(scenario.radii.clone(), scenario.dimension).ok()?;
@@ -144,7 +144,7 @@ fn domain_measure(spec: &DomainSpec, file: Option<&Path>) -> Option<(f64, &'stat
             let n = field.values.iter().filter(|&&v| v > 0.0).count();
             (n as f64 * pixel_size * pixel_size, "image solid")
         }
-        DomainSpec::Mesh { .. } => return None,
+        DomainSpec::Mesh { .. } | DomainSpec::Volume(_) => return None,
     })
 }
 

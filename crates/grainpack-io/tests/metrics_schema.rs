@@ -78,6 +78,7 @@ fn complete(sdf: SdfMetrics) -> Metrics {
             area: Some(1.0),
             volume: Some(1.0),
             components: Some(ComponentMetrics::default()),
+            voxels: Some(VoxelMetrics::default()),
         },
         density: 0.0,
         porosity: 1.0,

@@ -4,9 +4,25 @@
 //! pore voxel centres (as the 2D images' contours do), and interpolated trilinearly between
 //! the centres. Everything outside the image is pore: a solid voxel on the image's side is
 //! bounded by its face there.
+//!
+//! Interpolated, the distance overshoots where the pore is concave (a single pore voxel, a
+//! pore edge): it can be positive inside a pore voxel. Within [`PORE_CAP_REACH`] of a pore
+//! voxel the value is therefore capped by the exact distance to the pore voxels' cubes of
+//! the 3 x 3 x 3 voxels around the point (a cube outside that block is at least that far),
+//! negative inside a pore voxel, so that no point of a pore voxel is ever inside. The cap
+//! meets the interpolation continuously except where the interpolation overshoots a voxel
+//! away from the pore, by that overshoot.
 
 use super::{norm, normalized, sub, Domain3};
 use crate::CoreError;
+
+/// Reach (in voxels) of the cap by the pore voxels' cubes: the distance to a cube outside
+/// the 3 x 3 x 3 voxels around a point is at least this.
+pub const PORE_CAP_REACH: f64 = 1.0;
+/// A voxel whose centre value (voxels) is at most this has a pore voxel among its 26
+/// neighbours: the nearest pore centre is within `sqrt(3)` (offsets of squared length at
+/// most 3 have no component above 1), less the half voxel of the surface, plus rounding.
+const PORE_NEIGHBOUR_VALUE: f32 = 1.732_051 - 0.5 + 1e-4;
 
 /// A voxel image's solid phase.
 pub struct VoxelVolume {
@@ -76,6 +92,69 @@ impl VoxelVolume {
         self.solid_voxels
     }
 
+    /// The exact signed distance from `p` to the pore voxels' cubes among the 3 x 3 x 3
+    /// voxels around it, with its gradient, where it is below `d` (see the module's notes).
+    fn pore_cap(&self, p: [f64; 3], d: f64) -> Option<(f64, [f64; 3])> {
+        // padded voxel holding p (padded voxel i covers [i - 1, i] * voxel from the corner)
+        let q = [0, 1, 2].map(|a| (p[a] - self.corner[a]) / self.voxel + 1.0);
+        let v = q.map(|x| (x.floor().max(0.0) as usize).min(usize::MAX));
+        if (0..3).any(|a| v[a] >= self.n[a]) {
+            return None;
+        }
+        if self.at(v[0], v[1], v[2]) as f32 > PORE_NEIGHBOUR_VALUE {
+            return None;
+        }
+        let own_pore = self.at(v[0], v[1], v[2]) < 0.0;
+        let mut best = (PORE_CAP_REACH, [0.0; 3]);
+        if own_pore {
+            // inside a pore cube: minus the distance to its nearest face
+            let mut depth = f64::INFINITY;
+            let mut grad = [0.0; 3];
+            for a in 0..3 {
+                let f = q[a] - v[a] as f64;
+                let (near, dir) = if f < 0.5 { (f, 1.0) } else { (1.0 - f, -1.0) };
+                if near < depth {
+                    depth = near;
+                    grad = [0.0; 3];
+                    grad[a] = -dir;
+                }
+            }
+            best = (-depth, grad);
+        } else {
+            for dk in 0..3 {
+                for dj in 0..3 {
+                    for di in 0..3 {
+                        let w = [v[0] + di, v[1] + dj, v[2] + dk];
+                        if w.iter().zip(&self.n).any(|(&x, &m)| x < 1 || x > m) {
+                            continue;
+                        }
+                        let w = w.map(|x| x - 1);
+                        if self.at(w[0], w[1], w[2]) >= 0.0 {
+                            continue;
+                        }
+                        // p's offset out of the pore cube [w, w + 1] (padded voxel units)
+                        let off = [0, 1, 2].map(|a| {
+                            let lo = w[a] as f64;
+                            if q[a] < lo {
+                                q[a] - lo
+                            } else if q[a] > lo + 1.0 {
+                                q[a] - lo - 1.0
+                            } else {
+                                0.0
+                            }
+                        });
+                        let dist = norm(off);
+                        if dist < best.0 {
+                            best = (dist, normalized(off));
+                        }
+                    }
+                }
+            }
+        }
+        let cap = best.0 * self.voxel;
+        (best.0 < PORE_CAP_REACH && cap < d).then_some((cap, best.1))
+    }
+
     fn at(&self, i: usize, j: usize, k: usize) -> f64 {
         self.sd[(k * self.n[1] + j) * self.n[0] + i] as f64
     }
@@ -112,6 +191,11 @@ impl Domain3 for VoxelVolume {
         if out > 0.0 {
             // beyond the padded grid: pore, farther by the distance to it
             return (d.min(0.0) - out, normalized(sub([0.0; 3], off)));
+        }
+        if d > -PORE_CAP_REACH * self.voxel {
+            if let Some((cap, cg)) = self.pore_cap(p, d) {
+                return (cap, cg);
+            }
         }
         (d, g)
     }
@@ -178,6 +262,27 @@ mod tests {
         // the image's side is a face too
         assert!(v.signed_distance([2.0, 0.0, 1.5]).abs() < 1e-6);
         assert_eq!(v.volume(), 36.0);
+    }
+
+    #[test]
+    fn no_point_of_a_pore_voxel_is_inside() {
+        // a 7^3 solid block with one pore voxel at (3, 3, 3) and a pore edge pair
+        let n = [7, 7, 7];
+        let pore = |x: usize, y: usize, z: usize| (x, y, z) == (3, 3, 3) || (z == 1 && y == 1 && x <= 1);
+        let flags: Vec<bool> = (0..343).map(|id| !pore(id % 7, (id / 7) % 7, id / 49)).collect();
+        let v = VoxelVolume::new(&flags, n, 2.0).unwrap();
+        for t in 0..=10 {
+            for u in 0..=10 {
+                let (a, b) = (t as f64 / 10.0, u as f64 / 10.0);
+                for p in [[3.0 + a, 3.0 + b, 3.0], [3.0 + a, 3.0, 3.0 + b], [3.0 + a, 3.0 + b, 3.5], [a, 1.0 + b, 1.99]] {
+                    let d = v.signed_distance(p.map(|x| x * 2.0));
+                    assert!(d <= 1e-9, "{d} at {p:?}");
+                }
+            }
+        }
+        // near the single pore voxel: no farther than its cube
+        let d = v.signed_distance([3.5 * 2.0, 3.5 * 2.0, 4.3 * 2.0]);
+        assert!(d <= 0.3 * 2.0 + 1e-9 && d > 0.0, "{d}");
     }
 
     #[test]

@@ -13,5 +13,6 @@ pub mod record;
 pub use measure::{measure, measure_with_contacts, Container, Measured};
 pub use methods::{AdvancingFrontMetrics, DistanceFieldMetrics, SdfMetrics};
 pub use record::{
-    AdvancingFrontTimes, ComponentMetrics, ContactAngles, DomainMetrics, Metrics, RadiusSummary, Times, XpsTimes,
+    AdvancingFrontTimes, ComponentMetrics, ContactAngles, DomainMetrics, Metrics, RadiusSummary, Times, VoxelMetrics,
+    XpsTimes,
 };

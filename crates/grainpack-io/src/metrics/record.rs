@@ -101,12 +101,30 @@ pub struct DomainMetrics {
     /// 3D: the container's volume.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub volume: Option<f64>,
-    /// The advancing front in a polygon or image: its connected components.
+    /// The advancing front in a polygon, image or volume: its connected components.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub components: Option<ComponentMetrics>,
+    /// A volume: its voxels.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub voxels: Option<VoxelMetrics>,
 }
 
-/// The connected components of a polygon or image container (advancing front).
+/// The voxels of a volume container (the crop the scenario names).
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct VoxelMetrics {
+    /// Voxels of the crop, `nx * ny * nz`.
+    pub voxels: usize,
+    /// `[nx, ny, nz]` of the crop.
+    pub voxel_shape: [usize; 3],
+    /// Solid voxels.
+    pub solid_voxels: usize,
+    /// Solid voxels over all voxels of the crop.
+    pub solid_voxel_fraction: f64,
+    /// Edge of a voxel.
+    pub voxel_size: f64,
+}
+
+/// The connected components of a polygon, image or volume container (advancing front).
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct ComponentMetrics {
     /// Components of the container.

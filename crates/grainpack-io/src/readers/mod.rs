@@ -2,7 +2,8 @@
 //!
 //! 2D outlines ([`Outline`]): inline rings, GeoJSON ([`geojson`]), WKT ([`wkt`]), SVG
 //! ([`svg`]), `.xy` point lists ([`xy`]) and images (PNG/TIFF [`image`], headerless
-//! [`raw`]) whose solid phase is contoured by marching squares ([`contour`]).
+//! [`raw`]) whose solid phase is contoured by marching squares ([`contour`]); 3D images'
+//! solid voxels ([`volume`], [`load_volume`]).
 //!
 //! [`load_outline`] is the entry point: it reads, scales, normalizes and validates, and
 //! reports problems as [`GrainpackError::InputData`] naming the scenario file, the key
@@ -16,10 +17,11 @@ pub mod mesh;
 pub mod raw;
 pub mod rings;
 pub mod svg;
+pub mod volume;
 pub mod wkt;
 pub mod xy;
 
-use crate::scenario::{DomainSpec, PolygonSource, RawLayout, Solid};
+use crate::scenario::{DomainSpec, PolygonSource, RawLayout, Solid, VolumeSpec, VoxelRule};
 use crate::GrainpackError;
 use grainpack_core::domain::{Outline, OutlineError};
 use std::fmt;
@@ -159,6 +161,21 @@ pub fn load_outline(spec: &DomainSpec, scenario_file: &Path) -> Result<Outline, 
             format!("a {} domain has no outline", other.type_name()),
         )),
     }
+}
+
+/// Reads the solid voxels of a `volume` domain's crop; problems name the key they come
+/// from (`domain.file`, `domain.crop`, `domain.solid` or `domain.threshold`).
+pub fn load_volume(spec: &VolumeSpec, scenario_file: &Path) -> Result<volume::SolidVoxels, GrainpackError> {
+    let sf = scenario_file.display().to_string();
+    let data = spec.file.display().to_string();
+    volume::read_volume(spec).map_err(|e| match e {
+        volume::VolumeError::Read(e) => GrainpackError::input_data(&sf, "domain.file", format!("{data}: {e}")),
+        volume::VolumeError::Crop(m) => GrainpackError::input_data(&sf, "domain.crop", format!("{data}: {m}")),
+        volume::VolumeError::NoSolid(m) => {
+            let key = if matches!(spec.rule, VoxelRule::Threshold(_)) { "domain.threshold" } else { "domain.solid" };
+            GrainpackError::input_data(&sf, key, format!("{data}: {m}"))
+        }
+    })
 }
 
 /// An outline error in words; for inline rings the key already names the ring.

@@ -74,6 +74,7 @@ pub fn run_advancing_front(
             holes,
             segments: field_stats.iter().map(|(_, _, n)| n).sum::<usize>(),
         }),
+        voxels: None,
     };
     let mut out = measure_af(scenario, domain, bb, psd, &packed, params.contact_tolerance);
     let metrics_s = t_metrics.elapsed().as_secs_f64();

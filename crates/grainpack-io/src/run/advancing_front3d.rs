@@ -1,18 +1,17 @@
 //! Runner glue for the 3D advancing front: build the container (3D primitives, or a
 //! triangle mesh with its discrete signed distance field), pack it with
-//! [`grainpack_core::pack3d::pack`], and measure.
+//! [`grainpack_core::pack3d::pack`], and measure (volumes, packed by component, in
+//! [`super::volume3d`]).
 
 use super::domains::build_domain_3d;
 use super::xprotosphere::worst_containment;
+use super::volume3d::run_volume_front;
 use super::RunOutput;
 use crate::error::GrainpackError;
-use crate::metrics::SdfMetrics;
-use crate::metrics::{measure, DomainMetrics, Metrics, Times};
+use super::front3_measure::{measure_front, Front3, Setup};
 use crate::scenario::{Af3dSpec, DomainSpec, Scenario, XpsSpec};
 use grainpack_core::compact;
-use grainpack_core::domain3::MeshReport;
 use grainpack_core::field::{Field, Field3, PeriodicField};
-use grainpack_core::metrics;
 use grainpack_core::pack3d::{self, Af3dPacking};
 use grainpack_core::progress::Progress;
 use grainpack_core::psd::Psd;
@@ -36,8 +35,12 @@ pub fn run_advancing_front3d(
     if let DomainSpec::Periodic { min, max } = &scenario.domain.spec {
         let cell = PeriodicField::<3>::new([min[0], min[1], min[2]], [max[0], max[1], max[2]])
             .map_err(|e| GrainpackError::core(&file, e))?;
-        let setup = Setup { kind: "periodic", mesh: None, sdf: None, seconds: t_setup.elapsed().as_secs_f64() };
+        let seconds = t_setup.elapsed().as_secs_f64();
+        let setup = Setup { kind: "periodic", mesh: None, sdf: None, seconds, components: None, voxels: None };
         return pack_and_measure(scenario, spec, psd, &cell, setup, progress, t_total);
+    }
+    if let DomainSpec::Volume(v) = &scenario.domain.spec {
+        return run_volume_front(scenario, spec, psd, v, progress, t_total);
     }
     // the mesh field's resolution follows the same automatic rule as XProtoSphere's
     let built = build_domain_3d(scenario, &XpsSpec::default(), psd)?;
@@ -47,16 +50,10 @@ pub fn run_advancing_front3d(
         mesh: built.mesh_report.clone(),
         sdf: built.sdf_stats.clone(),
         seconds: t_setup.elapsed().as_secs_f64(),
+        components: None,
+        voxels: None,
     };
     pack_and_measure(scenario, spec, psd, &field, setup, progress, t_total)
-}
-
-/// What the container's building reported.
-struct Setup {
-    kind: &'static str,
-    mesh: Option<MeshReport>,
-    sdf: Option<SdfMetrics>,
-    seconds: f64,
 }
 
 /// Pack `field` and measure the packing (by the minimum image in a periodic cell).
@@ -69,6 +66,19 @@ fn pack_and_measure<F: Field<3>>(
     progress: &dyn Progress,
     t_total: Instant,
 ) -> Result<RunOutput, GrainpackError> {
+    let front = pack_front(scenario, spec, psd, field, progress)?;
+    let container = (field.measure(), field.periodicity(), field.bounds());
+    Ok(measure_front(scenario, spec, psd, front, setup, container, t_total))
+}
+
+/// The front (and the compaction, when asked for) in `field`.
+fn pack_front<F: Field<3>>(
+    scenario: &Scenario,
+    spec: &Af3dSpec,
+    psd: &Psd,
+    field: &F,
+    progress: &dyn Progress,
+) -> Result<Front3, GrainpackError> {
     let file = scenario.display_file();
     let mut rng = rng_from_seed(scenario.seed);
     let t_pack = Instant::now();
@@ -100,46 +110,6 @@ fn pack_and_measure<F: Field<3>>(
         _ => (centers, radii),
     };
     let pack_s = t_pack.elapsed().as_secs_f64();
-
-    let t_metrics = Instant::now();
-    let cell = field.periodicity();
-    let contacts = metrics::contacts_in(&centers, &radii, spec.contact_tolerance, &cell);
-    let domain =
-        DomainMetrics { kind: setup.kind.to_string(), area: None, volume: Some(field.measure()), components: None };
-    let (common, per) = measure::common(&centers, &radii, &contacts, domain, Some(psd), spec.contact_tolerance, &cell);
     let worst_out = worst_containment(field, &centers, &radii);
-    let times = Times {
-        total: t_total.elapsed().as_secs_f64(),
-        setup: Some(setup.seconds),
-        packing: Some(pack_s),
-        metrics: t_metrics.elapsed().as_secs_f64(),
-        advancing_front: None,
-        xprotosphere: None,
-    };
-    let m = Metrics {
-        name: Some(scenario.name.clone()),
-        seed: Some(scenario.seed),
-        algorithm: Some("advancing-front".into()),
-        partial,
-        containment_worst_rel: Some(worst_out),
-        front3d: Some(stats),
-        compaction,
-        mesh: setup.mesh,
-        sdf: setup.sdf,
-        time_s: times,
-        ..common
-    };
-    let (lo, hi) = field.bounds();
-    Ok(RunOutput {
-        dimension: 3,
-        centers,
-        radii,
-        contacts,
-        coordination: per,
-        polygons: None,
-        component: None,
-        bounds: (lo, hi),
-        metrics: m,
-        partial,
-    })
+    Ok(Front3 { centers, radii, stats, partial, compaction, pack_s, worst_out })
 }

@@ -1,13 +1,17 @@
 //! Containers from a scenario's `[domain]`: the 2D domains of both packers (split into
 //! connected components for the advancing front, in a local frame far from the origin) and
-//! the 3D containers of XProtoSphere (a mesh read, checked, repaired and given its field).
+//! the 3D containers of XProtoSphere (a mesh read, checked, repaired and given its field; a
+//! volume's solid voxels with their distance field).
 
 use crate::error::GrainpackError;
-use crate::metrics::SdfMetrics;
+use crate::metrics::{SdfMetrics, VoxelMetrics};
+use crate::readers::volume::SolidVoxels;
 use crate::readers::mesh::{apply_fit_scale, read_mesh};
-use crate::scenario::{DomainSpec, MethodSpec, Scenario, XpsSpec};
+use crate::scenario::{DomainSpec, MethodSpec, Scenario, VolumeSpec, XpsSpec};
 use grainpack_core::domain::{Box2, Circle, Domain2, Outline, PolygonDomain};
-use grainpack_core::domain3::{Box3, Cylinder3, Domain3, InsideTest, MeshDefect, MeshReport, MeshSdf, Sphere3};
+use grainpack_core::domain3::{
+    Box3, Cylinder3, Domain3, InsideTest, MeshDefect, MeshReport, MeshSdf, Sphere3, VoxelVolume,
+};
 use grainpack_core::psd::Psd;
 use grainpack_core::{Aabb2, DVec2};
 use std::path::Path;
@@ -170,13 +174,14 @@ pub struct Built3 {
     pub domain: Box<dyn Domain3>,
     pub mesh_report: Option<MeshReport>,
     pub sdf_stats: Option<SdfMetrics>,
+    pub voxels: Option<VoxelMetrics>,
 }
 
 /// Build the 3D container of a scenario (mesh: read, check, repair, field).
 pub fn build_domain_3d(scenario: &Scenario, spec: &XpsSpec, psd: &Psd) -> Result<Built3, GrainpackError> {
     let file = scenario.display_file();
     let core = |e| GrainpackError::core(&file, e);
-    let plain = |d: Box<dyn Domain3>| Built3 { domain: d, mesh_report: None, sdf_stats: None };
+    let plain = |d: Box<dyn Domain3>| Built3 { domain: d, mesh_report: None, sdf_stats: None, voxels: None };
     match &scenario.domain.spec {
         DomainSpec::Box { min, max } if min.len() == 3 && max.len() == 3 => {
             Ok(plain(Box::new(Box3::new([min[0], min[1], min[2]], [max[0], max[1], max[2]]).map_err(core)?)))
@@ -186,13 +191,52 @@ pub fn build_domain_3d(scenario: &Scenario, spec: &XpsSpec, psd: &Psd) -> Result
             Ok(plain(Box::new(Cylinder3::new(*center, *radius, *height).map_err(core)?)))
         }
         DomainSpec::Mesh { .. } => build_mesh(scenario, spec, psd),
+        DomainSpec::Volume(v) => {
+            let (voxels, metrics) = read_voxels(scenario, v)?;
+            let volume = VoxelVolume::new(&voxels.solid, voxels.n, v.voxel_size).map_err(core)?;
+            if volume.max_distance() < psd.r_min() {
+                return Err(too_thin(scenario, v, psd, volume.max_distance()));
+            }
+            Ok(Built3 { domain: Box::new(volume), mesh_report: None, sdf_stats: None, voxels: Some(metrics) })
+        }
         DomainSpec::Periodic { .. } => Err(periodic_refused(&file)),
         other => Err(GrainpackError::unsupported(
             &file,
             "domain.type",
-            format!("domain type '{}' is not a 3D container (3D: box, sphere, cylinder, mesh)", other.type_name()),
+            format!(
+                "domain type '{}' is not a 3D container (3D: box, sphere, cylinder, mesh, volume)",
+                other.type_name()
+            ),
         )),
     }
+}
+
+/// The solid voxels of a volume scenario's crop and their counts for `metrics.json`.
+pub(crate) fn read_voxels(scenario: &Scenario, v: &VolumeSpec) -> Result<(SolidVoxels, VoxelMetrics), GrainpackError> {
+    let voxels = crate::readers::load_volume(v, Path::new(&scenario.display_file()))?;
+    let all = voxels.solid.len();
+    let metrics = VoxelMetrics {
+        voxels: all,
+        voxel_shape: voxels.n,
+        solid_voxels: voxels.solid_count,
+        solid_voxel_fraction: voxels.solid_count as f64 / all as f64,
+        voxel_size: v.voxel_size,
+    };
+    Ok((voxels, metrics))
+}
+
+/// The refusal of a volume whose solid phase holds no sphere of the smallest radius.
+pub(crate) fn too_thin(scenario: &Scenario, v: &VolumeSpec, psd: &Psd, deepest: f64) -> GrainpackError {
+    GrainpackError::unsupported(
+        &scenario.display_file(),
+        "domain.file",
+        format!(
+            "{}: the solid phase is too thin for the smallest radius {} (its deepest point is {:.3e} from the surface)",
+            v.file.display(),
+            psd.r_min(),
+            deepest
+        ),
+    )
 }
 
 /// How the inside of a checked mesh is decided, with its defects named in `report`: a
@@ -270,5 +314,5 @@ fn build_mesh(scenario: &Scenario, spec: &XpsSpec, psd: &Psd) -> Result<Built3, 
         )));
     }
     let stats = SdfMetrics::Mesh(sdf.stats.clone());
-    Ok(Built3 { domain: Box::new(sdf), mesh_report: Some(report), sdf_stats: Some(stats) })
+    Ok(Built3 { domain: Box::new(sdf), mesh_report: Some(report), sdf_stats: Some(stats), voxels: None })
 }

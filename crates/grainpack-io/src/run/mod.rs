@@ -27,8 +27,10 @@
 pub mod advancing_front;
 pub mod advancing_front3d;
 pub mod domains;
+mod front3_measure;
 mod outputs;
 mod target;
+mod volume3d;
 pub mod xprotosphere;
 
 pub use domains::{build_domain_2d, build_domain_3d, build_polygon_domain, Built3, LOCAL_FRAME_RADII};

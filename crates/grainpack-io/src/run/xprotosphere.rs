@@ -44,6 +44,7 @@ pub fn run_xprotosphere(
         area: flat.then_some(m),
         volume: (!flat).then_some(m),
         components: None,
+            voxels: None,
     };
     if let DomainSpec::Periodic { min, max } = &scenario.domain.spec {
         return match scenario.dimension {
@@ -57,7 +58,10 @@ pub fn run_xprotosphere(
             let built = build_domain_3d(scenario, spec, psd)?;
             let field = Field3(built.domain.as_ref());
             let setup = Setup {
-                domain: domain(built.domain.kind(), field.measure(), false),
+                domain: DomainMetrics {
+                    voxels: built.voxels.clone(),
+                    ..domain(built.domain.kind(), field.measure(), false)
+                },
                 mesh: built.mesh_report.clone(),
                 sdf: built.sdf_stats.clone(),
                 seconds: t_setup.elapsed().as_secs_f64(),
@@ -111,6 +115,7 @@ fn run_periodic<const D: usize>(
             area: (D == 2).then_some(m),
             volume: (D == 3).then_some(m),
             components: None,
+            voxels: None,
         },
         mesh: None,
         sdf: None,

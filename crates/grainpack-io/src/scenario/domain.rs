@@ -1,5 +1,6 @@
 //! The `[domain]` table: the container.
 
+use super::domain_volume::{parse_volume, VolumeSpec};
 use super::error::Problems;
 use super::reader::{as_f64_array, describe, unknown_name, Section};
 use std::path::{Path, PathBuf};
@@ -23,6 +24,8 @@ pub enum DomainSpec {
     Polygon { source: PolygonSource, scale: f64 },
     /// The solid phase of an image (2D): every connected component is packed.
     Image { file: PathBuf, solid: Solid, pixel_size: f64, raw: Option<RawLayout> },
+    /// The solid phase of a 3D image (3D): every connected component is packed.
+    Volume(VolumeSpec),
     /// The inside of a triangle mesh (3D). `fit` scales the mesh uniformly about its origin
     /// so that the longest side of its bounding box equals `fit`; `scale` multiplies
     /// coordinates; at most one of them is set. `allow_open` and `allow_self_intersection`
@@ -95,7 +98,7 @@ impl RawDtype {
             RawDtype::F32 => "f32",
         }
     }
-    fn from_name(s: &str) -> Option<RawDtype> {
+    pub(crate) fn from_name(s: &str) -> Option<RawDtype> {
         Some(match s {
             "u8" | "uint8" => RawDtype::U8,
             "u16" | "uint16" => RawDtype::U16,
@@ -106,7 +109,8 @@ impl RawDtype {
 }
 
 /// The domain type names a scenario may use.
-pub const DOMAIN_TYPES: [&str; 8] = ["box", "circle", "sphere", "cylinder", "polygon", "image", "mesh", "periodic"];
+pub const DOMAIN_TYPES: [&str; 9] =
+    ["box", "circle", "sphere", "cylinder", "polygon", "image", "volume", "mesh", "periodic"];
 
 impl DomainSpec {
     /// The `type` name in a scenario.
@@ -119,6 +123,7 @@ impl DomainSpec {
             DomainSpec::Cylinder { .. } => "cylinder",
             DomainSpec::Polygon { .. } => "polygon",
             DomainSpec::Image { .. } => "image",
+            DomainSpec::Volume(_) => "volume",
             DomainSpec::Mesh { .. } => "mesh",
         }
     }
@@ -128,7 +133,10 @@ impl DomainSpec {
         match self {
             DomainSpec::Box { min, .. } | DomainSpec::Periodic { min, .. } => min.len() as u8,
             DomainSpec::Circle { .. } | DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => 2,
-            DomainSpec::Sphere { .. } | DomainSpec::Cylinder { .. } | DomainSpec::Mesh { .. } => 3,
+            DomainSpec::Sphere { .. }
+            | DomainSpec::Cylinder { .. }
+            | DomainSpec::Mesh { .. }
+            | DomainSpec::Volume(_) => 3,
         }
     }
 }
@@ -190,6 +198,7 @@ pub(crate) fn parse(
                 "polygon" => parse_polygon(&mut s, cx, p),
                 "image" => parse_image(&mut s, cx, p),
                 "mesh" => parse_mesh(&mut s, cx, p),
+                "volume" => parse_volume(&mut s, cx.base_dir, p).map(DomainSpec::Volume),
                 _ => unreachable!("checked against DOMAIN_TYPES"),
             }
         }

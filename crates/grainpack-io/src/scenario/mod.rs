@@ -30,6 +30,7 @@
 //! ```
 
 mod domain;
+mod domain_volume;
 mod error;
 mod method;
 mod method_af3d;
@@ -40,6 +41,7 @@ mod reader;
 pub mod target;
 
 pub use domain::{DomainSpec, PolygonSource, RawDtype, RawLayout, Solid, DOMAIN_TYPES};
+pub use domain_volume::{crop_outside, RawVolume, VolumeSpec, VoxelRule};
 pub use error::{Problem, ScenarioError};
 pub use method::{MethodSpec, XpsSpec, ALGORITHMS};
 pub use method_af3d::{Af3dSpec, AF3D_KEYS};
