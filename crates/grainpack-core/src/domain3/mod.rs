@@ -58,6 +58,11 @@ pub trait Domain3: Send + Sync {
     fn exact_distance_gradient(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
         self.distance_gradient(p)
     }
+    /// A bound on how fast the signed distance changes with the position (1 for a true
+    /// distance; more for an interpolated field that can steepen).
+    fn lipschitz(&self) -> f64 {
+        1.0
+    }
     /// As [`Domain3::exact_distance_gradient`] where the boundary is within `reach` of `p`
     /// (cheaper); otherwise may return the approximation.
     fn exact_within(&self, p: [f64; 3], _reach: f64) -> (f64, [f64; 3]) {

@@ -7,11 +7,14 @@
 //!
 //! Interpolated, the distance overshoots where the pore is concave (a single pore voxel, a
 //! pore edge): it can be positive inside a pore voxel. Within [`PORE_CAP_REACH`] of a pore
-//! voxel the value is therefore capped by the exact distance to the pore voxels' cubes of
-//! the 3 x 3 x 3 voxels around the point (a cube outside that block is at least that far),
-//! negative inside a pore voxel, so that no point of a pore voxel is ever inside. The cap
-//! meets the interpolation continuously except where the interpolation overshoots a voxel
-//! away from the pore, by that overshoot.
+//! voxel the value is therefore capped by [`PORE_CAP_SLOPE`] times the exact distance to the
+//! pore voxels' cubes of the 3 x 3 x 3 voxels around the point (a cube outside that block is
+//! at least that far), and is negative inside a pore voxel, so that no point of a pore
+//! voxel is ever inside. At the reach the cap is above the interpolation (which overshoots
+//! the cubes' distance by well under a voxel), so the two meet continuously. The field is
+//! not a distance: its slope is up to `sqrt(3)` (trilinear interpolation of samples that
+//! differ by at most a voxel between neighbours) or the cap's; [`VOXEL_LIPSCHITZ`] bounds it
+//! for the packers.
 
 use super::{norm, normalized, sub, Domain3};
 use crate::CoreError;
@@ -19,6 +22,10 @@ use crate::CoreError;
 /// Reach (in voxels) of the cap by the pore voxels' cubes: the distance to a cube outside
 /// the 3 x 3 x 3 voxels around a point is at least this.
 pub const PORE_CAP_REACH: f64 = 1.0;
+/// The cap is this times the distance to the pore voxels' cubes.
+pub const PORE_CAP_SLOPE: f64 = 1.9;
+/// Bound on the field's slope (see the module's notes).
+pub const VOXEL_LIPSCHITZ: f64 = 2.0;
 /// A voxel whose centre value (voxels) is at most this has a pore voxel among its 26
 /// neighbours: the nearest pore centre is within `sqrt(3)` (offsets of squared length at
 /// most 3 have no component above 1), less the half voxel of the surface, plus rounding.
@@ -151,7 +158,7 @@ impl VoxelVolume {
                 }
             }
         }
-        let cap = best.0 * self.voxel;
+        let cap = if best.0 > 0.0 { PORE_CAP_SLOPE * best.0 } else { best.0 } * self.voxel;
         (best.0 < PORE_CAP_REACH && cap < d).then_some((cap, best.1))
     }
 
@@ -211,6 +218,10 @@ impl Domain3 for VoxelVolume {
 
     fn kind(&self) -> &'static str {
         "volume"
+    }
+
+    fn lipschitz(&self) -> f64 {
+        VOXEL_LIPSCHITZ
     }
 }
 
@@ -280,9 +291,9 @@ mod tests {
                 }
             }
         }
-        // near the single pore voxel: no farther than its cube
+        // near the single pore voxel: at most the cap
         let d = v.signed_distance([3.5 * 2.0, 3.5 * 2.0, 4.3 * 2.0]);
-        assert!(d <= 0.3 * 2.0 + 1e-9 && d > 0.0, "{d}");
+        assert!(d <= PORE_CAP_SLOPE * 0.3 * 2.0 + 1e-9 && d > 0.0, "{d}");
     }
 
     #[test]

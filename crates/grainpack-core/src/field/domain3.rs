@@ -35,6 +35,9 @@ impl Field<3> for Field3<'_> {
     ) -> Option<(f64, [f64; 3])> {
         self.0.nearest_piece_moved(*p, pieces, built, moved, signed_within)
     }
+    fn lipschitz(&self) -> f64 {
+        self.0.lipschitz()
+    }
     fn bounds(&self) -> ([f64; 3], [f64; 3]) {
         self.0.bounding_box()
     }

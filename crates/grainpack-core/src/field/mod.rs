@@ -71,6 +71,12 @@ pub trait Field<const D: usize>: Sync {
     ) -> Option<(f64, [f64; D])> {
         self.nearest_piece(p, pieces, signed_within)
     }
+    /// A bound on how fast [`Field::sdf`] changes with the position: 1 for a distance
+    /// (every container but an interpolated voxel field); the packers' lower bounds of the
+    /// wall distance from a nearby known one use it.
+    fn lipschitz(&self) -> f64 {
+        1.0
+    }
     /// A box `(min, max)` that contains the container.
     fn bounds(&self) -> ([f64; D], [f64; D]);
     /// How space wraps: open for every walled container, the cell for a

@@ -181,10 +181,11 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         let mut best: Option<(f64, usize, [f64; 3], f64)> = None;
         let w0 = self.wall[cur as usize];
         let tol = self.r_min * WALL_TANGENCY_REL;
-        if self.params.wall_candidates && w0 - d0 < r + tol {
+        let lip = field.lipschitz();
+        if self.params.wall_candidates && w0 - lip * d0 < r + tol {
             for sj in nb {
                 // the circle lies within d_j of c_j: it cannot reach the wall
-                if sj[4] - (sj[3] + r) > r + tol {
+                if sj[4] - lip * (sj[3] + r) > r + tol {
                     continue;
                 }
                 let Some(k) = tangent_circle(c0, d0, [sj[0], sj[1], sj[2]], sj[3] + r) else { continue };
@@ -222,9 +223,9 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
                         if !contacts && best.is_some_and(|b| kp >= b.0) {
                             continue;
                         }
-                        // the field is 1-Lipschitz: a lower bound of the wall distance from
-                        // each of the three spheres the candidate touches
-                        let lower = (w0 - d0).max(sj[4] - sj[3] - r).max(sk[4] - sk[3] - r);
+                        // the field is Lipschitz (1 for a distance): a lower bound of the
+                        // wall distance from each of the three spheres the candidate touches
+                        let lower = (w0 - lip * d0).max(wall_bound(sj, r, lip)).max(wall_bound(sk, r, lip));
                         if !(clear_of(nb, &p, r, eps, &mut blocker) && (lower >= r + eps || inside(field, &p, r, eps)))
                         {
                             continue;
@@ -342,4 +343,14 @@ pub fn pack<F: Field<3> + ?Sized>(
     }
     progress.update("generation", st.spheres.len() as u64, st.spheres.len() as u64);
     Ok(st.finish(cancelled))
+}
+
+/// A lower bound of the wall distance at a centre `s[3] + r` from sphere `s` (its wall
+/// distance in `s[4]`), for a field of Lipschitz constant `lip`.
+fn wall_bound(s: &[f64; 5], r: f64, lip: f64) -> f64 {
+    if lip == 1.0 {
+        s[4] - s[3] - r
+    } else {
+        s[4] - lip * (s[3] + r)
+    }
 }

@@ -28,8 +28,10 @@ pub(crate) fn wall_points<F: Field<3> + ?Sized>(
 ) {
     // the field's quick answer (a mesh's nearby triangles): only a first guess, refined below
     let (dc, n) = field.sdf(&k.center);
-    // the field is 1-Lipschitz: no point of the circle comes within r of the wall
-    if dc - k.radius > r + tol || dc + k.radius < r {
+    // the field is Lipschitz (1 for a distance): no point of the circle comes within r of
+    // the wall
+    let lip = field.lipschitz();
+    if dc - lip * k.radius > r + tol || dc + lip * k.radius < r {
         return;
     }
     // the plane through the closest point, normal n (inward): n.(x - centre) = r - dc on
