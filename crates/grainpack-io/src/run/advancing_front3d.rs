@@ -111,5 +111,5 @@ fn pack_front<F: Field<3>>(
     };
     let pack_s = t_pack.elapsed().as_secs_f64();
     let worst_out = worst_containment(field, &centers, &radii);
-    Ok(Front3 { centers, radii, stats, partial, compaction, pack_s, worst_out })
+    Ok(Front3 { centers, radii, stats, partial, compaction, pack_s, worst_out, component: None })
 }

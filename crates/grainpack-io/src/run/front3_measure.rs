@@ -34,6 +34,8 @@ pub(super) struct Front3 {
     pub pack_s: f64,
     /// Worst relative protrusion of a sphere out of the container.
     pub worst_out: f64,
+    /// The component of each sphere, when the container has several.
+    pub component: Option<Vec<u32>>,
 }
 
 /// The metrics of a front's packing in a container of `measure`, `cell` and `bounds`.
@@ -47,7 +49,7 @@ pub(super) fn measure_front(
     t_total: Instant,
 ) -> RunOutput {
     let t_metrics = Instant::now();
-    let Front3 { centers, radii, stats, partial, compaction, pack_s, worst_out } = front;
+    let Front3 { centers, radii, stats, partial, compaction, pack_s, worst_out, component } = front;
     let contacts = metrics::contacts_in(&centers, &radii, spec.contact_tolerance, &cell);
     let domain = DomainMetrics {
         kind: setup.kind.to_string(),
@@ -85,7 +87,7 @@ pub(super) fn measure_front(
         contacts,
         coordination: per,
         polygons: None,
-        component: None,
+        component,
         bounds: (lo, hi),
         metrics: m,
         partial,

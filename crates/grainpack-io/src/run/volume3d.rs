@@ -69,6 +69,7 @@ pub(super) fn run_volume_front(
         compaction: None,
         pack_s: 0.0,
         worst_out: 0.0,
+        component: Some(Vec::new()),
     };
     let mut cm = ComponentMetrics { components, components_too_small: components - fits.len(), ..Default::default() };
     for (k, r) in results.into_iter().enumerate() {
@@ -80,6 +81,9 @@ pub(super) fn run_volume_front(
                 cm.component_time_s.push((fits[k].0, p.stats.generation_s + p.stats.reseed_s));
                 front.stats.accumulate(&p.stats);
                 front.partial |= p.partial;
+                if let Some(c) = front.component.as_mut() {
+                    c.extend(std::iter::repeat_n(fits[k].0, p.centers.len()));
+                }
                 front.centers.extend(p.centers);
                 front.radii.extend(p.radii);
             }

@@ -60,6 +60,8 @@ pub(crate) fn parse_volume(s: &mut Section<'_>, base_dir: &Path, p: &mut Problem
     let raw = if is_raw {
         parse_raw(s, p, file.as_deref(), crop.flatten())
     } else {
+        s.allow("shape");
+        s.allow("dtype");
         for k in ["shape", "dtype"] {
             if s.table_has(k) && file_str.is_some() {
                 p.push(s.key(k), "only a .raw volume needs shape and dtype; a TIFF carries its size");
