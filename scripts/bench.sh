@@ -113,6 +113,10 @@ ROWS = [
     row("af3d", "af3d-box side 2.8", "next/af3d-box", ["domain.max=[2.8, 2.8, 2.8]"]),
     row("af3d", "af3d-bunny-million", "next/af3d-bunny-million", [], "target <= 40 s, <= 600 B/sphere, >= 0.57",
         slow=True),
+    # the 3D front in a micro-CT volume (issue 32): a 200^3 crop of Berea, and the whole 400^3
+    row("af3d", "af3d-berea-volume", "next/af3d-berea-volume", [], "target <= 60 s", slow=True),
+    row("af3d", "af3d-berea-volume 400^3", "next/af3d-berea-volume", ["domain.crop=[[0, 400], [0, 400], [0, 400]]"],
+        "the whole volume", slow=True),
     # the 3D front with compaction (issue 30's targets in the reference column)
     row("af3dc", "af3d-box compact", "next/af3d-box", ["method.compact=true"],
         "xps-box-3d 0.6218 in 25 s user; spheropack 0.6174; target >= 0.62 in 3 s"),

@@ -20,7 +20,7 @@ from test_examples import EXAMPLES, REPO, binary  # noqa: F401  (the fixture)
 DOC = (REPO / "docs" / "scenarios.md").read_text()
 BASE = EXAMPLES / "box-2d.toml"
 XPS = ["method.algorithm=xprotosphere"]
-DOMAINS = ["box", "periodic", "circle", "sphere", "cylinder", "polygon", "image", "mesh"]
+DOMAINS = ["box", "periodic", "circle", "sphere", "cylinder", "polygon", "image", "volume", "mesh"]
 RADII = ["constant", "uniform", "lognormal", "normal", "discrete", "histogram", "sieve"]
 
 #: (what, the overrides that plant it, the key or name whose message lists what is allowed)
