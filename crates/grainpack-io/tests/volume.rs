@@ -2,10 +2,10 @@
 //! convention and the crop, the refusals, and packing by both methods (containment and
 //! components), on small volumes written here.
 
+use grainpack_core::progress::NoProgress;
 use grainpack_io::run::run_scenario;
 use grainpack_io::scenario::parse_scenario;
 use grainpack_io::GrainpackError;
-use grainpack_core::progress::NoProgress;
 use std::io::{Cursor, Write};
 use std::path::Path;
 
@@ -25,11 +25,12 @@ fn voxels(n: [usize; 3], solid: impl Fn(usize, usize, usize) -> bool) -> Vec<u8>
 /// A multi-page 8-bit TIFF of `data` (one page a z slice).
 fn tiff8(n: [usize; 3], data: &[u8]) -> Vec<u8> {
     let mut buf = Cursor::new(Vec::new());
-    let mut enc = tiff::encoder::TiffEncoder::new(&mut buf).unwrap();
-    for page in data.chunks(n[0] * n[1]) {
-        enc.write_image::<tiff::encoder::colortype::Gray8>(n[0] as u32, n[1] as u32, page).unwrap();
+    {
+        let mut enc = tiff::encoder::TiffEncoder::new(&mut buf).unwrap();
+        for page in data.chunks(n[0] * n[1]) {
+            enc.write_image::<tiff::encoder::colortype::Gray8>(n[0] as u32, n[1] as u32, page).unwrap();
+        }
     }
-    drop(enc);
     buf.into_inner()
 }
 
@@ -73,7 +74,9 @@ fn in_box(c: &[f64; 3], r: f64, lo: [f64; 3], hi: [f64; 3]) -> bool {
 fn blocks_are_packed_where_their_voxels_are() {
     let dir = tempfile::tempdir().unwrap();
     let n = [14, 8, 6];
-    let data = voxels(n, |x, y, z| (1..5).contains(&z) && (2..6).contains(&y) && ((1..5).contains(&x) || (9..13).contains(&x)));
+    let data = voxels(n, |x, y, z| {
+        (1..5).contains(&z) && (2..6).contains(&y) && ((1..5).contains(&x) || (9..13).contains(&x))
+    });
     std::fs::write(dir.path().join("v.tif"), tiff8(n, &data)).unwrap();
     std::fs::write(dir.path().join("v.zip"), zip_of(&[("readme.txt", b"x"), ("v.tif", &tiff8(n, &data))])).unwrap();
     std::fs::write(dir.path().join("v.raw"), &data).unwrap();
@@ -155,8 +158,16 @@ fn bad_volumes_are_refused_with_file_and_key() {
         ("file = \"v.tif\"\nsolid = 255\nshape = [4, 4, 3]", "domain.shape", "only a .raw volume"),
         ("file = \"v.tif\"\nsolid = 255\nvoxel_size = 0", "domain.voxel_size", "must be positive"),
         ("file = \"v.raw\"\nsolid = 255", "domain.shape", "missing"),
-        ("file = \"v.raw\"\nsolid = 255\nshape = [4, 4, 4]", "domain.file", "the file has 48 bytes, but shape 4 x 4 x 4"),
-        ("file = \"v.raw\"\nsolid = 255\nshape = [4, 4, 3]\ndtype = \"int9\"", "domain.dtype", "unknown raw sample type"),
+        (
+            "file = \"v.raw\"\nsolid = 255\nshape = [4, 4, 4]",
+            "domain.file",
+            "the file has 48 bytes, but shape 4 x 4 x 4",
+        ),
+        (
+            "file = \"v.raw\"\nsolid = 255\nshape = [4, 4, 3]\ndtype = \"int9\"",
+            "domain.dtype",
+            "unknown raw sample type",
+        ),
         ("file = \"v.raw\"\nsolid = 255\nshape = [4, 4, 3]\ncrop = [[0, 5], [0, 1], [0, 1]]", "domain.crop", "on x"),
         ("file = \"none.zip\"\nsolid = 255", "domain.file", "holds no .tif"),
         ("file = \"two.zip\"\nsolid = 255", "domain.file", "holds 2 TIFF files"),

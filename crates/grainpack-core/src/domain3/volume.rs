@@ -104,7 +104,7 @@ impl VoxelVolume {
     fn pore_cap(&self, p: [f64; 3], d: f64) -> Option<(f64, [f64; 3])> {
         // padded voxel holding p (padded voxel i covers [i - 1, i] * voxel from the corner)
         let q = [0, 1, 2].map(|a| (p[a] - self.corner[a]) / self.voxel + 1.0);
-        let v = q.map(|x| (x.floor().max(0.0) as usize).min(usize::MAX));
+        let v = q.map(|x| x.floor().max(0.0) as usize);
         if (0..3).any(|a| v[a] >= self.n[a]) {
             return None;
         }
@@ -285,7 +285,8 @@ mod tests {
         for t in 0..=10 {
             for u in 0..=10 {
                 let (a, b) = (t as f64 / 10.0, u as f64 / 10.0);
-                for p in [[3.0 + a, 3.0 + b, 3.0], [3.0 + a, 3.0, 3.0 + b], [3.0 + a, 3.0 + b, 3.5], [a, 1.0 + b, 1.99]] {
+                for p in [[3.0 + a, 3.0 + b, 3.0], [3.0 + a, 3.0, 3.0 + b], [3.0 + a, 3.0 + b, 3.5], [a, 1.0 + b, 1.99]]
+                {
                     let d = v.signed_distance(p.map(|x| x * 2.0));
                     assert!(d <= 1e-9, "{d} at {p:?}");
                 }

@@ -35,9 +35,9 @@ pub fn label_components(solid: &[bool], n: [usize; 3]) -> (Vec<u32>, Vec<VoxelCo
         stack.push(start);
         while let Some(id) = stack.pop() {
             let q = [id % n[0], (id / n[0]) % n[1], id / sz];
-            for a in 0..3 {
-                c.lo[a] = c.lo[a].min(q[a]);
-                c.hi[a] = c.hi[a].max(q[a] + 1);
+            for (a, &x) in q.iter().enumerate() {
+                c.lo[a] = c.lo[a].min(x);
+                c.hi[a] = c.hi[a].max(x + 1);
             }
             c.voxels += 1;
             let steps = [(0, sx), (1, sy), (2, sz)];

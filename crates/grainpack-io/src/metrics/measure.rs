@@ -73,9 +73,7 @@ fn domain_measure(spec: &DomainSpec, file: &Path) -> Result<f64, GrainpackError>
         DomainSpec::Sphere { radius, .. } => 4.0 / 3.0 * PI * radius.powi(3),
         DomainSpec::Cylinder { radius, height, .. } => PI * radius * radius * height,
         DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => crate::readers::load_outline(spec, file)?.area(),
-        DomainSpec::Volume(v) => {
-            crate::readers::load_volume(v, file)?.solid_count as f64 * v.voxel_size.powi(3)
-        }
+        DomainSpec::Volume(v) => crate::readers::load_volume(v, file)?.solid_count as f64 * v.voxel_size.powi(3),
         DomainSpec::Mesh { file: path, fit, scale, .. } => {
             let bad = |m: String| GrainpackError::unsupported(&name, "domain.file", format!("{}: {m}", path.display()));
             let mut mesh = read_mesh(path).map_err(bad)?.mesh;

@@ -4,11 +4,11 @@
 //! [`super::volume3d`]).
 
 use super::domains::build_domain_3d;
-use super::xprotosphere::worst_containment;
+use super::front3_measure::{measure_front, Front3, Setup};
 use super::volume3d::run_volume_front;
+use super::xprotosphere::worst_containment;
 use super::RunOutput;
 use crate::error::GrainpackError;
-use super::front3_measure::{measure_front, Front3, Setup};
 use crate::scenario::{Af3dSpec, DomainSpec, Scenario, XpsSpec};
 use grainpack_core::compact;
 use grainpack_core::field::{Field, Field3, PeriodicField};

@@ -5,8 +5,8 @@
 
 use crate::error::GrainpackError;
 use crate::metrics::{SdfMetrics, VoxelMetrics};
-use crate::readers::volume::SolidVoxels;
 use crate::readers::mesh::{apply_fit_scale, read_mesh};
+use crate::readers::volume::SolidVoxels;
 use crate::scenario::{DomainSpec, MethodSpec, Scenario, VolumeSpec, XpsSpec};
 use grainpack_core::domain::{Box2, Circle, Domain2, Outline, PolygonDomain};
 use grainpack_core::domain3::{

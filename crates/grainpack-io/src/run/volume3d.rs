@@ -3,8 +3,8 @@
 //! ([`pack3d::pack_components`]); components too thin for the smallest radius are left
 //! empty and counted.
 
-use super::front3_measure::{measure_front, Front3, Setup};
 use super::domains::{read_voxels, too_thin};
+use super::front3_measure::{measure_front, Front3, Setup};
 use super::xprotosphere::worst_containment;
 use super::RunOutput;
 use crate::error::GrainpackError;

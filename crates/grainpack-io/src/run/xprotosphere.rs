@@ -44,7 +44,7 @@ pub fn run_xprotosphere(
         area: flat.then_some(m),
         volume: (!flat).then_some(m),
         components: None,
-            voxels: None,
+        voxels: None,
     };
     if let DomainSpec::Periodic { min, max } = &scenario.domain.spec {
         return match scenario.dimension {
