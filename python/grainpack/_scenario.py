@@ -122,7 +122,7 @@ class Domain(_Table):
         kind = self._items.get("type")
         if kind == "box":
             return len(self._items.get("min", [0, 0]))
-        return 3 if kind in ("sphere", "cylinder", "mesh") else 2
+        return 3 if kind in ("sphere", "cylinder", "mesh", "volume") else 2
 
     @classmethod
     def box(cls, min: Sequence[float], max: Sequence[float], *, seed_position: Optional[Sequence[float]] = None) -> "Domain":
@@ -191,6 +191,27 @@ class Domain(_Table):
         """The inside of a closed triangle mesh (3D; ``.obj``, ``.stl``, ``.ply``), scaled
         so the longest side of its bounding box is `fit`, or by `scale`."""
         return cls(type="mesh", file=file, fit=fit, scale=scale, seed_position=seed_position)
+
+    @classmethod
+    def volume(
+        cls,
+        file: PathLike,
+        *,
+        solid: Optional[float] = None,
+        threshold: Optional[float] = None,
+        voxel_size: Optional[float] = None,
+        crop: Optional[Sequence[Sequence[int]]] = None,
+        shape: Optional[Sequence[int]] = None,
+        dtype: Optional[str] = None,
+        seed_position: Optional[Sequence[float]] = None,
+    ) -> "Domain":
+        """The solid phase of a 3D image (a multi-page ``.tif``, a ``.zip`` holding one, or a
+        ``.raw`` with `shape` and `dtype`): voxels of value `solid`, or at least `threshold`;
+        optional `crop` ``[[x0, x1], [y0, y1], [z0, z1]]`` in voxels."""
+        return cls(
+            type="volume", file=file, solid=solid, threshold=threshold, voxel_size=voxel_size, crop=crop,
+            shape=shape, dtype=dtype, seed_position=seed_position,
+        )
 
 
 class Distribution(_Table):
