@@ -28,7 +28,7 @@ fn paths(v: &Value, prefix: &str, out: &mut BTreeSet<String>) {
     match v {
         Value::Object(m) if prefix != "scenario" => {
             for (k, x) in m {
-                let k = if prefix == "polygons" { "<sides>" } else { k.as_str() };
+                let k = if prefix == "polygons" || prefix == "tiles.polygons" { "<sides>" } else { k.as_str() };
                 let p = if prefix.is_empty() { k.to_string() } else { format!("{prefix}.{k}") };
                 paths(x, &p, out);
             }
@@ -78,6 +78,7 @@ fn complete(sdf: SdfMetrics) -> Metrics {
             area: Some(1.0),
             volume: Some(1.0),
             components: Some(ComponentMetrics::default()),
+            voxels: Some(VoxelMetrics::default()),
         },
         density: 0.0,
         porosity: 1.0,
@@ -95,6 +96,12 @@ fn complete(sdf: SdfMetrics) -> Metrics {
         xprotosphere: Some(XpsStats::default()),
         front3d: Some(grainpack_core::pack3d::Af3dStats::default()),
         compaction: Some(grainpack_core::compact::CompactStats::default()),
+        tiles: Some(TilesMetrics {
+            polygons: [(3, 1)].into_iter().collect(),
+            workers: Some(1),
+            peak_process_bytes: Some(0),
+            ..Default::default()
+        }),
         mesh: Some(MeshReport::default()),
         sdf: Some(sdf),
         time_s: Times {

@@ -14,6 +14,7 @@ mod sphere3;
 mod triangle;
 mod trimesh;
 mod volume;
+mod voxel_components;
 mod winding;
 
 pub use box3::Box3;
@@ -24,6 +25,7 @@ pub use sphere3::Sphere3;
 pub use triangle::{closest_point_on_triangle, TriangleFeature};
 pub use trimesh::{MeshDefect, MeshReport, TriMesh};
 pub use volume::VoxelVolume;
+pub use voxel_components::{label_components, volume_components, VoxelComponent};
 pub use winding::winding_number;
 
 /// Step of the central differences of the default [`Domain3::distance_gradient`], relative
@@ -55,6 +57,11 @@ pub trait Domain3: Send + Sync {
     /// approximation (meshes); the same by default.
     fn exact_distance_gradient(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
         self.distance_gradient(p)
+    }
+    /// A bound on how fast the signed distance changes with the position (1 for a true
+    /// distance; more for an interpolated field that can steepen).
+    fn lipschitz(&self) -> f64 {
+        1.0
     }
     /// As [`Domain3::exact_distance_gradient`] where the boundary is within `reach` of `p`
     /// (cheaper); otherwise may return the approximation.

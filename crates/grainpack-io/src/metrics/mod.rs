@@ -14,5 +14,5 @@ pub use measure::{measure, measure_with_contacts, Container, Measured, CONTACT_A
 pub use methods::{AdvancingFrontMetrics, DistanceFieldMetrics, SdfMetrics};
 pub use record::{
     AdvancingFrontTimes, ComponentMetrics, ContactAngles, DomainMetrics, Metrics, RadiusSummary, TilesMetrics, Times,
-    XpsTimes,
+    VoxelMetrics, XpsTimes,
 };

@@ -158,6 +158,7 @@ pub fn merge_tiles(
             area: flat.then_some(measure),
             volume: (!flat).then_some(measure),
             components: None,
+            voxels: None,
         },
         density,
         porosity: 1.0 - density,
