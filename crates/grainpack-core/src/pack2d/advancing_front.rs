@@ -67,6 +67,11 @@ pub struct AfStats {
     pub relocation_s: f64,
     /// Disks placed on one particle and the wall ([`AfParams::wall_candidates`]).
     pub wall_insertions: u64,
+    /// Fronts started in empty regions after generation, the disks they placed (seeds
+    /// included) and the seconds their search took ([`AfParams::reseed`]).
+    pub reseeded_fronts: u64,
+    pub reseed_insertions: u64,
+    pub reseed_s: f64,
 }
 
 /// A 2D packing with its contact mesh.
@@ -195,7 +200,7 @@ impl<'a> AfState<'a> {
         }
     }
 
-    fn push_particle(&mut self, p: DVec2, r: f64) -> u32 {
+    pub(crate) fn push_particle(&mut self, p: DVec2, r: f64) -> u32 {
         let id = self.centers.len() as u32;
         self.centers.push(p);
         self.radii.push(r);
@@ -631,6 +636,9 @@ pub fn pack_advancing_front(
     st.place_seeds(psd, rng)?;
     let expected = (domain.area() * 0.9 / psd.mean_measure()).ceil() as u64;
     let mut interrupted = st.generate(psd, rng, progress, expected);
+    if !interrupted && params.reseed {
+        interrupted = st.reseed(psd, rng, progress, expected);
+    }
     progress.update("generation", st.centers.len() as u64, st.centers.len() as u64);
     st.post_processing = true;
     if !interrupted && params.boundary_strategy {

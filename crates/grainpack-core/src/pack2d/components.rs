@@ -131,6 +131,9 @@ impl AfStats {
         self.pre_densify_n = n;
         self.relocation_s += o.relocation_s;
         self.wall_insertions += o.wall_insertions;
+        self.reseeded_fronts += o.reseeded_fronts;
+        self.reseed_insertions += o.reseed_insertions;
+        self.reseed_s += o.reseed_s;
     }
 }
 

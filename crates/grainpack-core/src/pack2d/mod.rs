@@ -10,6 +10,7 @@ mod neighborhood;
 mod outer_loop;
 pub mod params;
 mod ranking;
+mod reseed;
 mod wall;
 
 pub use advancing_front::{pack_advancing_front, AfStats, Packing2};

@@ -144,6 +144,9 @@ pub struct AfParams {
     /// tangent to the front particle and the wall (lets the front through passages
     /// narrower than two disks; see `pack2d::wall`).
     pub wall_candidates: bool,
+    /// grainpack: after generation, start a front of its own in every empty region that
+    /// still holds two disks of the smallest radius (behind a neck; see `pack2d::reseed`).
+    pub reseed: bool,
 }
 
 impl AfParams {
@@ -178,6 +181,7 @@ impl AfParams {
             contact_tolerance: crate::tolerance::METRIC_CONTACT_REL,
             seed_position: None,
             wall_candidates: true,
+            reseed: true,
         }
     }
 }
