@@ -62,6 +62,8 @@ pub struct InsertionCounts {
     pub wall: u64,
     pub densify_holes: u64,
     pub densify_boundary: u64,
+    /// Fronts started in regions the first front left empty (behind necks).
+    pub reseed: u64,
 }
 
 /// The advancing front's own counters.
@@ -71,6 +73,7 @@ pub struct FrontCounters {
     pub rejected_radii: u64,
     pub front_removals: u64,
     pub inside_insertions: u64,
+    pub reseeded_fronts: u64,
 }
 
 /// Bytes held by the packer's structures.

@@ -184,6 +184,7 @@ pub struct AdvancingFrontTimes {
     pub relocation: f64,
     pub boundary: f64,
     pub densify: f64,
+    pub reseed: f64,
 }
 
 /// XProtoSphere's phases, in seconds.

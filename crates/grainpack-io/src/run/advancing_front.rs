@@ -94,6 +94,7 @@ pub fn run_advancing_front(
             relocation: stats.relocation_s,
             boundary: stats.boundary_s,
             densify: stats.densify_s,
+            reseed: stats.reseed_s,
         }),
         xprotosphere: None,
     };
@@ -252,12 +253,14 @@ fn fill_counters(section: &mut AdvancingFrontMetrics, stats: &AfStats, radii: &[
         wall: stats.wall_insertions,
         densify_holes: stats.densify_hole_insertions,
         densify_boundary: stats.densify_boundary_insertions,
+        reseed: stats.reseed_insertions,
     };
     section.front = FrontCounters {
         iterations: stats.iterations,
         rejected_radii: stats.rejected_radii,
         front_removals: stats.front_removals,
         inside_insertions: stats.inside_insertions,
+        reseeded_fronts: stats.reseeded_fronts,
     };
     section.memory_bytes = MemoryBytes { mesh: section.memory_bytes.mesh };
 }

@@ -45,7 +45,7 @@ impl MethodSpec {
 /// The algorithm names a scenario may use.
 pub const ALGORITHMS: [&str; 2] = ["advancing-front", "xprotosphere"];
 
-const AF_KEYS: [&str; 12] = [
+const AF_KEYS: [&str; 13] = [
     "variant",
     "ols_trigger",
     "max_rejections",
@@ -58,6 +58,7 @@ const AF_KEYS: [&str; 12] = [
     "ranking",
     "room_rejections",
     "wall_candidates",
+    "reseed",
 ];
 const XPS_KEYS: [&str; 10] = [
     "insertions",
@@ -127,7 +128,6 @@ pub(crate) fn parse(mut s: Section<'_>, cx: &MethodContext<'_>, p: &mut Problems
         }
         Some("advancing-front") => {
             s.hint("compact", "`compact` is a key of the 3D advancing front (dimension = 3)");
-            s.hint("reseed", "`reseed` is a key of the 3D advancing front (dimension = 3)");
             s.hint("seed_at_wall", "`seed_at_wall` is a key of the 3D advancing front (dimension = 3)");
             for k in XPS_KEYS {
                 s.hint(k, format!("`{k}` belongs to algorithm = \"xprotosphere\", not advancing-front"));
@@ -199,6 +199,7 @@ fn parse_af(s: &mut Section<'_>, cx: &MethodContext<'_>, p: &mut Problems) -> Op
         ("outer_loop_strategy", &mut af.outer_loop_strategy),
         ("boundary_strategy", &mut af.boundary_strategy),
         ("wall_candidates", &mut af.wall_candidates),
+        ("reseed", &mut af.reseed),
     ] {
         if let Some(b) = s.bool(p, key) {
             *field = b;

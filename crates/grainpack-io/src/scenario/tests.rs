@@ -437,11 +437,12 @@ fn overrides_round_trip() {
 fn switches_override_variant_defaults() {
     let text = format!(
         "{DOMAIN}\n{RADII}\n[method]\nvariant = \"AFMeshOLSIS\"\ninternal_strategy = false\nboundary_strategy = true\n\
-         contact_tolerance = 0.1\ndensify = true\nmax_rejections = 0\n"
+         contact_tolerance = 0.1\ndensify = true\nmax_rejections = 0\nreseed = false\n"
     );
     let sc = parse_scenario(&text, None, Path::new("."), &[]).unwrap();
     let a = af(&sc);
     assert!(!a.internal_strategy && a.outer_loop_strategy && a.boundary_strategy);
+    assert!(!a.reseed, "method.reseed = false turns the 2D reseeding off");
     assert_eq!(a.contact_tolerance, 0.1);
     assert_eq!(a.max_rejections, 0);
     assert_eq!(a.densify, Some(grainpack_core::pack2d::Densify { holes: true, boundary_min_radius: None }));
@@ -454,6 +455,7 @@ fn defaults_fill_what_is_not_written() {
     assert_eq!((sc.name.as_str(), sc.dimension, sc.seed), ("scenario", 2, 1));
     assert_eq!(sc.display_file(), "<inline>");
     assert_eq!(af(&sc).variant, Variant::AFMesh, "2D without [method]: advancing front, AFMesh");
+    assert!(af(&sc).reseed, "2D reseeding is on by default");
     assert_eq!(sc.output, OutputSpec::default());
     assert!(sc.reference.is_none());
 
