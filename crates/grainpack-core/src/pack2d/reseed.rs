@@ -55,6 +55,13 @@ struct Region {
     far: DVec2,
 }
 
+/// The parts of the shrunk domain: a label per grid point (`NONE` outside), and whether
+/// the first front reached each part.
+struct Parts {
+    label: Vec<u32>,
+    reached: Vec<bool>,
+}
+
 /// The candidate grid of one search.
 struct Grid {
     origin: DVec2,
@@ -99,14 +106,14 @@ impl AfState<'_> {
         let first = self.first;
         let mut interrupted = false;
         let t = Instant::now();
-        let g = self.search_grid();
+        let g = self.search_grid(self.r_min);
         // the parts reached by the first front: the others keep being seeded until no
         // region is left in them, even where a later front dies early
-        let (label, reached) = self.eroded_components(&g);
+        let parts = self.eroded_parts(&g);
         self.stats.reseed_s += t.elapsed().as_secs_f64();
         'rounds: for _ in 0..MAX_ROUNDS {
             let t = Instant::now();
-            let regions = self.empty_regions(&g, &label, &reached);
+            let regions = self.empty_regions(&g, parts.as_ref());
             self.stats.reseed_s += t.elapsed().as_secs_f64();
             let mut seeded = false;
             for reg in regions {
@@ -170,12 +177,12 @@ impl AfState<'_> {
         }
     }
 
-    /// The grid of the search over the domain's box.
-    fn search_grid(&self) -> Grid {
+    /// The grid of a search for disks of radius `level` over the domain's box.
+    fn search_grid(&self, level: f64) -> Grid {
         let bb = self.domain.bounding_box();
         let size = bb.size();
         let area = size.x.max(0.0) * size.y.max(0.0);
-        let h = (RESEED_SPACING_REL * self.r_min).max((area / MAX_GRID_POINTS as f64).sqrt());
+        let h = (RESEED_SPACING_REL * level).max((area / MAX_GRID_POINTS as f64).sqrt());
         let nx = (size.x / h).ceil() as usize + 1;
         let ny = (size.y / h).ceil() as usize + 1;
         Grid { origin: bb.min, h, nx, ny }
@@ -184,7 +191,12 @@ impl AfState<'_> {
     /// The grid points of the domain shrunk by `r_min` (where the centre of a disk of
     /// `r_min` may lie), labelled by connected component (8-connected; `NONE` outside),
     /// and whether a particle's centre lies in each component (the front reached it).
-    fn eroded_components(&self, g: &Grid) -> (Vec<u32>, Vec<bool>) {
+    /// `None` for a box or a circle: convex, so the shrunk domain is one part, which holds
+    /// the first seed.
+    fn eroded_parts(&self, g: &Grid) -> Option<Parts> {
+        if matches!(self.domain.kind(), "box" | "circle") {
+            return None;
+        }
         let mut label = vec![NONE; g.nx * g.ny];
         for j in 0..g.ny {
             for i in 0..g.nx {
@@ -223,18 +235,23 @@ impl AfState<'_> {
                 }
             }
         }
-        (label, reached)
+        Some(Parts { label, reached })
     }
 
-    /// Candidate points: in the shrunk domain and not blocked by a particle.
-    fn candidates(&self, g: &Grid, label: &[u32]) -> Vec<bool> {
-        let mut free: Vec<bool> = label.iter().map(|&l| l != NONE).collect();
-        let (h, r_min) = (g.h, self.r_min);
+    /// Candidate points for the centre of a disk of radius `level`: in the domain shrunk by
+    /// `level - h` (and in the shrunk domain of `parts`, if given), and not blocked by a
+    /// particle.
+    fn candidates(&self, g: &Grid, parts: Option<&Parts>, level: f64) -> Vec<bool> {
+        let mut free: Vec<bool> = match parts {
+            Some(pt) => pt.label.iter().map(|&l| l != NONE).collect(),
+            None => vec![true; g.nx * g.ny],
+        };
+        let h = g.h;
         for (k, (&c, &r)) in self.centers.iter().zip(&self.radii).enumerate() {
             if !self.alive[k] {
                 continue;
             }
-            let reach = r + r_min - h;
+            let reach = r + level - h;
             if reach <= 0.0 {
                 continue;
             }
@@ -252,15 +269,34 @@ impl AfState<'_> {
                 }
             }
         }
+        if parts.is_none() || level > self.r_min {
+            for j in 0..g.ny {
+                for i in 0..g.nx {
+                    let k = j * g.nx + i;
+                    if free[k] && self.domain.signed_distance(g.point(i, j)) < level - h {
+                        free[k] = false;
+                    }
+                }
+            }
+        }
         free
     }
 
     /// The empty regions, in grid order: those that can hold two touching disks of
-    /// `r_min` in a part of the domain the first front never reached (`label`,
-    /// `reached`), and those that can hold one of `r_max` (a particle of the distribution
+    /// `r_min` in a part of the domain the first front never reached (`parts`), and those that can hold one of `r_max` (a particle of the distribution
     /// could still have been placed).
-    fn empty_regions(&self, g: &Grid, label: &[u32], reached: &[bool]) -> Vec<Region> {
-        let mut free = self.candidates(g, label);
+    fn empty_regions(&self, g_min: &Grid, parts: Option<&Parts>) -> Vec<Region> {
+        // where every part was reached only gaps holding `r_max` count: a coarser grid and
+        // far fewer candidates
+        let coarse;
+        let (g, parts, level) = match parts {
+            Some(pt) if pt.reached.iter().any(|r| !r) => (g_min, Some(pt), self.r_min),
+            _ => {
+                coarse = self.search_grid(self.r_max);
+                (&coarse, None, self.r_max)
+            }
+        };
+        let mut free = self.candidates(g, parts, level);
         let mut out = Vec::new();
         let mut stack = Vec::new();
         let mut cluster = Vec::new();
@@ -281,7 +317,7 @@ impl AfState<'_> {
                 }
             }
             cluster.sort_unstable();
-            let unreached = !reached[label[start] as usize];
+            let unreached = parts.is_some_and(|pt| pt.label[start] != NONE && !pt.reached[pt.label[start] as usize]);
             if let Some(r) = self.measure_cluster(g, &cluster, unreached) {
                 out.push(r);
             }
