@@ -199,10 +199,17 @@ impl AfState<'_> {
         }
         let mut label = vec![NONE; g.nx * g.ny];
         for j in 0..g.ny {
-            for i in 0..g.nx {
-                if self.domain.signed_distance(g.point(i, j)) >= self.r_min {
-                    label[j * g.nx + i] = UNLABELLED;
+            // along the row, the points within |sd - r_min| of a point are on its side
+            // (the distance is 1-Lipschitz): one evaluation covers them
+            let mut i = 0;
+            while i < g.nx {
+                let s = self.domain.signed_distance(g.point(i, j));
+                let run = ((s - self.r_min).abs() / g.h).floor().min(g.nx as f64) as usize;
+                let end = (i + run).min(g.nx - 1);
+                if s >= self.r_min {
+                    label[j * g.nx + i..=j * g.nx + end].fill(UNLABELLED);
                 }
+                i = end + 1;
             }
         }
         let mut count = 0u32;
