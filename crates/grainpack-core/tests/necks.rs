@@ -271,3 +271,105 @@ proptest! {
         prop_assert!(p.stats.reseeded_fronts as usize >= rooms - 1, "{:?}", p.stats);
     }
 }
+
+/// Two boxes joined by a square tube narrower than the smallest sphere, as one 3D domain:
+/// the union's signed distance (the largest of the parts' distances: exact outside, a
+/// lower bound inside, so containment by it is strict).
+struct Rooms3 {
+    parts: [([f64; 3], [f64; 3]); 3],
+}
+
+fn box_sd(p: [f64; 3], lo: [f64; 3], hi: [f64; 3]) -> f64 {
+    let mut out = 0.0f64;
+    let mut inside = f64::INFINITY;
+    for a in 0..3 {
+        let d = (lo[a] - p[a]).max(p[a] - hi[a]);
+        out += d.max(0.0).powi(2);
+        inside = inside.min(-d);
+    }
+    if out > 0.0 {
+        -out.sqrt()
+    } else {
+        inside
+    }
+}
+
+impl grainpack_core::domain3::Domain3 for Rooms3 {
+    fn signed_distance(&self, p: [f64; 3]) -> f64 {
+        self.parts.iter().map(|&(lo, hi)| box_sd(p, lo, hi)).fold(f64::NEG_INFINITY, f64::max)
+    }
+    fn bounding_box(&self) -> ([f64; 3], [f64; 3]) {
+        ([0.0, 0.0, 0.0], [20.0, 8.0, 8.0])
+    }
+    fn volume(&self) -> f64 {
+        2.0 * 512.0 + 4.0 * 0.16
+    }
+    fn kind(&self) -> &'static str {
+        "rooms"
+    }
+}
+
+/// The 3D front's reseeding (`pack3d`, every lattice point where a smallest sphere still
+/// fits) fills the box behind a tube narrower than one sphere: the largest empty ball,
+/// on a grid over the container's box, is at most r_max.
+#[test]
+fn rooms_behind_a_neck_in_3d_are_filled() {
+    use grainpack_core::domain3::Domain3;
+    use grainpack_core::field::Field3;
+    use grainpack_core::pack3d::{self, Af3dParams};
+    let dom = Rooms3 {
+        parts: [
+            ([0.0, 0.0, 0.0], [8.0, 8.0, 8.0]),
+            ([8.0, 3.8, 3.8], [12.0, 4.2, 4.2]),
+            ([12.0, 0.0, 0.0], [20.0, 8.0, 8.0]),
+        ],
+    };
+    let (rmin, rmax) = (0.3, 0.5);
+    let psd = Psd::new(
+        PsdSpec { distribution: RadiusDistribution::Uniform { min: rmin, max: rmax }, basis: Basis::Number },
+        3,
+    )
+    .unwrap();
+    let p = pack3d::pack(&Field3(&dom), &psd, &Af3dParams::default(), &mut rng_from_seed(1), &NoProgress).unwrap();
+    let n = p.centers.len();
+    let tol = rmin * 1e-9;
+    for i in 0..n {
+        assert!(dom.signed_distance(p.centers[i]) >= p.radii[i] - tol, "sphere {i} outside");
+        for j in i + 1..n {
+            let d: f64 = (0..3).map(|a| (p.centers[i][a] - p.centers[j][a]).powi(2)).sum::<f64>().sqrt();
+            assert!(d >= p.radii[i] + p.radii[j] - tol, "spheres {i} and {j} overlap");
+        }
+    }
+    assert!(p.centers.iter().filter(|c| c[0] > 12.0).count() > 500, "the far box is packed");
+    // the largest empty ball, on a grid of spacing r_min / 2
+    let h = 0.5 * rmin;
+    let mut worst = (0.0f64, [0.0; 3]);
+    for i in 0..=(20.0 / h) as usize {
+        for j in 0..=(8.0 / h) as usize {
+            for k in 0..=(8.0 / h) as usize {
+                let q = [i as f64 * h, j as f64 * h, k as f64 * h];
+                let mut free = dom.signed_distance(q);
+                if free <= worst.0 {
+                    continue;
+                }
+                for (c, r) in p.centers.iter().zip(&p.radii) {
+                    let d = (0..3).map(|a| (c[a] - q[a]).powi(2)).sum::<f64>().sqrt() - r;
+                    free = free.min(d);
+                    if free <= worst.0 {
+                        break;
+                    }
+                }
+                if free > worst.0 {
+                    worst = (free, q);
+                }
+            }
+        }
+    }
+    assert!(worst.0 <= rmax, "an empty ball of radius {} at {:?}", worst.0, worst.1);
+    // without reseeding the front stays in the box it started in
+    let params = Af3dParams { reseed: false, ..Af3dParams::default() };
+    let q = pack3d::pack(&Field3(&dom), &psd, &params, &mut rng_from_seed(1), &NoProgress).unwrap();
+    let (near, far) =
+        (q.centers.iter().filter(|c| c[0] < 8.0).count(), q.centers.iter().filter(|c| c[0] > 12.0).count());
+    assert!(near.min(far) == 0 && near.max(far) > 500, "{near} and {far} spheres in the two boxes");
+}
