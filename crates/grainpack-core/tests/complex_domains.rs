@@ -128,6 +128,8 @@ fn front_flows_through_a_narrow_passage() {
     let d = PolygonDomain::new(o, 0.2, 0.8).unwrap();
     let mut params = AfParams::for_variant(Variant::AFMeshOLSIS);
     params.seed_position = Some(DVec2::new(5.0, 5.0));
+    // the one front must get through (no front of its own in the right room)
+    params.reseed = false;
     let p = pack_advancing_front(&d, &psd, &params, &mut rng_from_seed(1), &NoProgress).unwrap();
     check_packing_with(&p, &d, &psd, psd.r_min()).unwrap();
     let right: Vec<f64> = p.centers.iter().zip(&p.radii).filter(|(c, _)| c.x > 40.0).map(|(_, r)| *r).collect();
