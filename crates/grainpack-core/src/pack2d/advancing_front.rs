@@ -67,6 +67,11 @@ pub struct AfStats {
     pub relocation_s: f64,
     /// Disks placed on one particle and the wall ([`AfParams::wall_candidates`]).
     pub wall_insertions: u64,
+    /// Fronts started in empty regions after generation, the disks they placed (seeds
+    /// included) and the seconds their search took ([`AfParams::reseed`]).
+    pub reseeded_fronts: u64,
+    pub reseed_insertions: u64,
+    pub reseed_s: f64,
 }
 
 /// A 2D packing with its contact mesh.
@@ -231,7 +236,7 @@ impl<'a> AfState<'a> {
         }
     }
 
-    fn push_particle(&mut self, p: DVec2, r: f64) -> u32 {
+    pub(crate) fn push_particle(&mut self, p: DVec2, r: f64) -> u32 {
         let id = self.centers.len() as u32;
         self.centers.push(p);
         self.radii.push(r);
@@ -681,7 +686,10 @@ pub fn pack_advancing_front(
     let mut st = AfState::new(domain, psd, params);
     st.place_seeds(psd, rng)?;
     let expected = (domain.area() * 0.9 / psd.mean_measure()).ceil() as u64;
-    let interrupted = st.generate(psd, rng, progress, expected);
+    let mut interrupted = st.generate(psd, rng, progress, expected);
+    if !interrupted && params.reseed {
+        interrupted = st.reseed(psd, rng, progress, expected);
+    }
     progress.update("generation", st.centers.len() as u64, st.centers.len() as u64);
     let interrupted = st.post_passes(psd, interrupted, progress);
     Ok(st.finish(interrupted))

@@ -10,6 +10,7 @@ mod neighborhood;
 mod outer_loop;
 pub mod params;
 mod ranking;
+mod reseed;
 pub mod tile;
 mod wall;
 
