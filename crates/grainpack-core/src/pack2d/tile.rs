@@ -221,7 +221,7 @@ pub fn pack_tile(
         } else {
             st.random_seed_point(psd.r_min(), rng)
         };
-        if !seed.is_some_and(|s| st.place_seeds_at(s, psd, rng).is_ok()) {
+        if seed.is_none_or(|s| st.place_seeds_at(s, psd, rng).is_err()) {
             st.fronts.clear(); // an empty tile: nothing fits
         }
     }

@@ -124,12 +124,12 @@ impl<const D: usize> TileLayout<D> {
     pub fn packing_region(&self, t: usize, overpack: f64, backfill: f64) -> Region<D> {
         let ix = self.index(t);
         let mut g = self.tile_region(t);
-        for a in 0..D {
-            let m = if ix[a] % 2 == 0 { overpack } else { backfill };
-            if ix[a] > 0 {
+        for (a, &i) in ix.iter().enumerate() {
+            let m = if i % 2 == 0 { overpack } else { backfill };
+            if i > 0 {
                 g.lo[a] -= m;
             }
-            if ix[a] + 1 < self.tiles[a] {
+            if i + 1 < self.tiles[a] {
                 g.hi[a] += m;
             }
         }

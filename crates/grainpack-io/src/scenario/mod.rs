@@ -249,21 +249,7 @@ fn validate(table: &Table, origin: Option<&Path>, base_dir: &Path, p: &mut Probl
     let reference = read_reference(&mut top, p);
     let target = read_target(&mut top, p, method.as_ref(), dimension);
     let parallel = read_parallel(&mut top, p, method.as_ref(), domain.as_ref(), dim);
-    if let (Some(Some(_)), Some(Some(_))) = (&parallel, &target) {
-        p.push("parallel", "a tiled packing cannot aim at a [target] yet: remove one of the two tables");
-    }
-    if let (Some(Some(_)), Some(o)) = (&parallel, &output) {
-        let tiled = [Format::Csv, Format::Json, Format::Parquet];
-        if let Some(f) = o.formats.iter().find(|f| !tiled.contains(f)) {
-            p.push(
-                "output.formats",
-                format!(
-                    "a tiled run writes csv, json and parquet, not `{}` (its particles are never in one process)",
-                    f.name()
-                ),
-            );
-        }
-    }
+    check_tiled(p, &parallel, &target, &output);
 
     top.finish(p);
 
@@ -310,6 +296,31 @@ fn read_seed(top: &mut Section<'_>, p: &mut Problems) -> Option<u64> {
             p.push("seed", format!("expected a non-negative integer, found {}", reader::describe(other)));
             None
         }
+    }
+}
+
+/// What a tiled run cannot have: a `[target]`, formats that need every particle at once.
+fn check_tiled(
+    p: &mut Problems,
+    parallel: &Option<Option<ParallelSpec>>,
+    target: &Option<Option<target::TargetSpec>>,
+    output: &Option<OutputSpec>,
+) {
+    if !matches!(parallel, Some(Some(_))) {
+        return;
+    }
+    if let Some(Some(_)) = target {
+        p.push("parallel", "a tiled packing cannot aim at a [target] yet: remove one of the two tables");
+    }
+    let tiled = [Format::Csv, Format::Json, Format::Parquet];
+    if let Some(f) = output.as_ref().and_then(|o| o.formats.iter().find(|f| !tiled.contains(f))) {
+        p.push(
+            "output.formats",
+            format!(
+                "a tiled run writes csv, json and parquet, not `{}` (its particles are never in one process)",
+                f.name()
+            ),
+        );
     }
 }
 

@@ -82,46 +82,7 @@ pub fn merge_tiles(
     let contacts: usize = sums.iter().map(|s| s.contacts).sum();
     let measure = domain_measure(&scenario.domain.spec, scenario.file.as_deref().unwrap_or(Path::new("<inline>")))?;
     let density = sums.iter().map(|s| s.solid).sum::<f64>() / measure;
-    let mut phi = vec![0.0; dim * dim];
-    for s in &sums {
-        for (a, b) in phi.iter_mut().zip(&s.fabric) {
-            *a += b;
-        }
-    }
-    let m = contacts.max(1) as f64;
-    let fabric_eigenvalues = if dim == 2 {
-        symmetric_eigenvalues([[phi[0] / m, phi[1] / m], [phi[2] / m, phi[3] / m]]).to_vec()
-    } else {
-        symmetric_eigenvalues(std::array::from_fn::<[f64; 3], 3, _>(|i| std::array::from_fn(|j| phi[3 * i + j] / m)))
-            .to_vec()
-    };
-    let contact_angles = (dim == 2).then(|| {
-        let bins = crate::metrics::CONTACT_ANGLE_BINS_2D;
-        let mut counts = vec![0u64; bins];
-        for s in &sums {
-            for (a, b) in counts.iter_mut().zip(&s.angle_counts) {
-                *a += b;
-            }
-        }
-        ContactAngles { bin_width_deg: 360.0 / bins as f64, counts }
-    });
-    let count: usize = sums.iter().map(|s| s.overlap_count).sum();
-    let overlap = OverlapStats {
-        count,
-        max_rel: sums.iter().map(|s| s.overlap_max_rel).fold(0.0, f64::max),
-        mean_rel: if n == 0 { 0.0 } else { sums.iter().map(|s| s.overlap_sum_rel).sum::<f64>() / n as f64 },
-        mean_rel_over_overlapping: if count == 0 {
-            0.0
-        } else {
-            sums.iter().map(|s| s.overlap_sum_counted).sum::<f64>() / count as f64
-        },
-    };
-    let mut polygons = std::collections::BTreeMap::new();
-    for s in &sums {
-        for (k, v) in &s.polygon_sides {
-            *polygons.entry(*k).or_insert(0) += v;
-        }
-    }
+    let Merged { fabric_eigenvalues, contact_angles, overlap, polygons } = merge_sums(&sums, dim, n, contacts);
     let contact_threshold = match &scenario.method {
         crate::scenario::MethodSpec::AdvancingFront(p) => p.contact_tolerance,
         crate::scenario::MethodSpec::AdvancingFront3(s) => s.contact_tolerance,
@@ -191,4 +152,57 @@ pub fn merge_tiles(
     write_json(&path, &v).map_err(|e| GrainpackError::io(&path, e))?;
     written.push(path);
     Ok(written)
+}
+
+/// What the tiles' sums add up to.
+struct Merged {
+    fabric_eigenvalues: Vec<f64>,
+    contact_angles: Option<ContactAngles>,
+    overlap: OverlapStats,
+    polygons: std::collections::BTreeMap<usize, usize>,
+}
+
+/// Add up the tiles' contact sums: `n` particles and `contacts` contacts in all.
+fn merge_sums(sums: &[TileSums], dim: usize, n: usize, contacts: usize) -> Merged {
+    let mut phi = vec![0.0; dim * dim];
+    for s in sums {
+        for (a, b) in phi.iter_mut().zip(&s.fabric) {
+            *a += b;
+        }
+    }
+    let m = contacts.max(1) as f64;
+    let fabric_eigenvalues = if dim == 2 {
+        symmetric_eigenvalues([[phi[0] / m, phi[1] / m], [phi[2] / m, phi[3] / m]]).to_vec()
+    } else {
+        symmetric_eigenvalues(std::array::from_fn::<[f64; 3], 3, _>(|i| std::array::from_fn(|j| phi[3 * i + j] / m)))
+            .to_vec()
+    };
+    let contact_angles = (dim == 2).then(|| {
+        let bins = crate::metrics::CONTACT_ANGLE_BINS_2D;
+        let mut counts = vec![0u64; bins];
+        for s in sums {
+            for (a, b) in counts.iter_mut().zip(&s.angle_counts) {
+                *a += b;
+            }
+        }
+        ContactAngles { bin_width_deg: 360.0 / bins as f64, counts }
+    });
+    let count: usize = sums.iter().map(|s| s.overlap_count).sum();
+    let overlap = OverlapStats {
+        count,
+        max_rel: sums.iter().map(|s| s.overlap_max_rel).fold(0.0, f64::max),
+        mean_rel: if n == 0 { 0.0 } else { sums.iter().map(|s| s.overlap_sum_rel).sum::<f64>() / n as f64 },
+        mean_rel_over_overlapping: if count == 0 {
+            0.0
+        } else {
+            sums.iter().map(|s| s.overlap_sum_counted).sum::<f64>() / count as f64
+        },
+    };
+    let mut polygons = std::collections::BTreeMap::new();
+    for s in sums {
+        for (k, v) in &s.polygon_sides {
+            *polygons.entry(*k).or_insert(0) += v;
+        }
+    }
+    Merged { fabric_eigenvalues, contact_angles, overlap, polygons }
 }

@@ -240,9 +240,9 @@ fn pack_planned_tile(
             let mut region = to2(layout.packing_region(t, over, back));
             // the seams towards the neighbours packed before (odd index along an axis)
             let (ix, own) = (layout.index(t), layout.tile_region(t));
-            for a in 0..2 {
-                if ix[a] % 2 == 1 {
-                    region.grow_from[a] = [Some(own.lo[a]), (ix[a] + 1 < layout.tiles[a]).then_some(own.hi[a])];
+            for (a, &i) in ix.iter().enumerate() {
+                if i % 2 == 1 {
+                    region.grow_from[a] = [Some(own.lo[a]), (i + 1 < layout.tiles[a]).then_some(own.hi[a])];
                 }
             }
             let owned = to2(layout.packing_region(t, 0.0, back));
