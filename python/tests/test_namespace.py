@@ -22,13 +22,14 @@ PUBLIC = {
     "measure",
     "pack",
     "report",
+    "tiles",
     "toml_value",
 }
 
 
 def test_dir_shows_the_public_api_only():
     assert set(dir(grainpack)) == PUBLIC
-    assert set(grainpack.__all__) == PUBLIC - {"cli"}
+    assert set(grainpack.__all__) == PUBLIC - {"cli", "tiles"}
 
 
 def test_every_public_name_resolves():
@@ -47,7 +48,7 @@ def test_star_import_gives_the_public_api():
     namespace: dict = {}
     exec("from grainpack import *", namespace)
     namespace.pop("__builtins__")
-    assert set(namespace) == PUBLIC - {"cli"}
+    assert set(namespace) == PUBLIC - {"cli", "tiles"}
 
 
 def test_the_compiled_module_has_no_command_line():
