@@ -18,7 +18,7 @@ PSD_NOISE_MAX = 4.0
 
 @pytest.mark.parametrize(
     "name, box",
-    [("tiles-2d-hundred-million", "[120.0, 120.0]"), ("tiles-3d-ten-million", "[0.16, 0.16, 0.16]")],
+    [("tiles-2d-hundred-million", "[120.0, 120.0]"), ("tiles-3d-ten-million", "[0.21, 0.21, 0.21]")],
 )
 def test_tiled_scenario_on_dask_checks_clean(binary, shared, tmp_path, monkeypatch, name, box):
     monkeypatch.setenv("GRAINPACK_PYTHON", sys.executable)

@@ -29,6 +29,8 @@ pub(crate) fn run_tiled(
         return run_tiled_local(scen, out, tiled.workers, progress);
     }
     let name = scen.display_file();
+    // refuse what the engine would refuse (tiles too narrow, ...) before starting Python
+    grainpack_io::run::tiles::TilePlan::of(scen)?;
     let Some(file) = file else {
         return Err(GrainpackError::unsupported(
             &name,
