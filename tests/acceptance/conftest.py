@@ -50,9 +50,9 @@ def run_grainpack(binary, scenario, out, *sets, check=True, timeout=900):
     return p
 
 
-def verify(shared, scenario, particles):
+def verify(shared, scenario, particles, *flags):
     p = subprocess.run(
-        [sys.executable, str(shared / "tools" / "verify.py"), str(scenario), str(particles), "--json"],
+        [sys.executable, str(shared / "tools" / "verify.py"), str(scenario), str(particles), "--json", *flags],
         capture_output=True, text=True, timeout=900,
     )
     assert p.returncode == 0, p.stderr
@@ -73,3 +73,33 @@ def max_abs_overlap(particles):
     i, j = pairs[:, 0], pairs[:, 1]
     gap = np.linalg.norm(pos[i] - pos[j], axis=1) - (r[i] + r[j])
     return float(max(0.0, -gap.min())), float(r.min())
+
+
+#: The 2D outlines of ../shared/data/shapes (issue 4), packed by shape_scenario.
+SHAPES = sorted((SHARED / "data" / "shapes" / "kiri2d_alpha_shapes").glob("*.geojson")) if SHARED.is_dir() else []
+
+
+def shape_scenario(shared, folder, shape):
+    """A scenario file in `folder` packing outline `shape` as issue 4 did (scale 100, radii
+    0.2-0.8, AFMeshOLSISBS)."""
+    src = shared / "data" / "shapes" / "kiri2d_alpha_shapes" / f"{shape}.geojson"
+    scen = folder / f"{shape}.toml"
+    scen.write_text(
+        f"""name = "{shape}"
+dimension = 2
+seed = 1
+[domain]
+type = "polygon"
+file = "{src}"
+scale = 100.0
+[radii]
+type = "uniform"
+min = 0.2
+max = 0.8
+[method]
+algorithm = "advancing-front"
+variant = "AFMeshOLSISBS"
+ols_trigger = {{ porosity = 0.222, sides = 5 }}
+"""
+    )
+    return scen

@@ -11,14 +11,12 @@ import json
 
 import pytest
 
-from conftest import SHARED, max_abs_overlap, run_grainpack, verify
-
-SHAPES = sorted((SHARED / "data" / "shapes" / "kiri2d_alpha_shapes").glob("*.geojson")) if SHARED.is_dir() else []
+from conftest import SHAPES, max_abs_overlap, run_grainpack, shape_scenario, verify
 
 
-def check_clean(shared, scen, out):
+def check_clean(shared, scen, out, *flags):
     metrics = json.loads((out / "metrics.json").read_text())
-    v = verify(shared, scen, out / "particles.csv")
+    v = verify(shared, scen, out / "particles.csv", *flags)
     assert v["n"] == metrics["n"] > 0
     assert v["overlap"]["count"] == 0, v["overlap"]
     assert v["containment"]["violations"] == 0, v["containment"]
@@ -54,30 +52,13 @@ def test_berea_slice(binary, shared, tmp_path):
 
 @pytest.mark.parametrize("shape", [p.stem for p in SHAPES] or ["(no ../shared)"])
 def test_every_shape_packs_dense(binary, shared, tmp_path, shape):
-    src = shared / "data" / "shapes" / "kiri2d_alpha_shapes" / f"{shape}.geojson"
-    scen = tmp_path / f"{shape}.toml"
-    scen.write_text(
-        f"""name = "{shape}"
-dimension = 2
-seed = 1
-[domain]
-type = "polygon"
-file = "{src}"
-scale = 100.0
-[radii]
-type = "uniform"
-min = 0.2
-max = 0.8
-[method]
-algorithm = "advancing-front"
-variant = "AFMeshOLSISBS"
-ols_trigger = {{ porosity = 0.222, sides = 5 }}
-"""
-    )
+    scen = shape_scenario(shared, tmp_path, shape)
     out = tmp_path / "out"
     run_grainpack(binary, scen, out)
-    metrics, v = check_clean(shared, scen, out)
+    metrics, v = check_clean(shared, scen, out, "--empty")
     assert v["density"] >= 0.80, v["density"]
+    # issue 32: no region left that could hold a particle
+    assert v["largest_empty"]["radius"] <= v["radius"]["max"], v["largest_empty"]
 
 
 def test_too_small_container_is_refused(binary, tmp_path):

@@ -3,21 +3,19 @@ r_max.
 
 ``verify.py --empty`` on the box, circle and polygon scenarios of ``../shared/scenarios``
 (the quick ones; ratio-1-2-strip's 350,000 disks and the Berea slice are left to
-test_advancing_front.py and test_complex_domains.py for time), on every outline of
-``../shared/data/shapes`` packed as test_complex_domains.py packs them, and on generated
-containers with necks narrower than one particle. verify.py bounds a polygon's search by
+test_advancing_front.py and test_complex_domains.py for time) and on generated
+containers with necks narrower than one particle; the outlines of ``../shared/data/shapes``
+are checked by test_complex_domains.py, which packs them already. verify.py bounds a polygon's search by
 the particles' own extent, which cannot see a region the front never entered; on the
 neck containers the largest empty disk is therefore also measured here over the
 container's whole box, against the exact distance to its rings.
 """
 import json
 import math
-import subprocess
-import sys
 
 import pytest
 
-from conftest import SHARED, run_grainpack
+from conftest import run_grainpack, verify
 
 QUICK = [
     "bagi2005",
@@ -33,20 +31,10 @@ QUICK = [
     "af-dragon-2d",
     "xps-bunny-2d",
 ]
-SHAPES = sorted((SHARED / "data" / "shapes" / "kiri2d_alpha_shapes").glob("*.geojson")) if SHARED.is_dir() else []
-
-
-def verify_empty(shared, scen, particles):
-    p = subprocess.run(
-        [sys.executable, str(shared / "tools" / "verify.py"), str(scen), str(particles), "--json", "--empty"],
-        capture_output=True, text=True, timeout=900,
-    )
-    assert p.returncode == 0, p.stderr
-    return json.loads(p.stdout)
 
 
 def check_empty(shared, scen, out):
-    v = verify_empty(shared, scen, out / "particles.csv")
+    v = verify(shared, scen, out / "particles.csv", "--empty")
     e = v["largest_empty"]
     assert e["radius"] <= v["radius"]["max"], e
     assert v["overlap"]["count"] == 0 or "xps" in scen.stem, v["overlap"]
@@ -59,33 +47,6 @@ def test_shared_scenarios_leave_no_region_empty(binary, shared, tmp_path, name):
     scen = shared / "scenarios" / f"{name}.toml"
     run_grainpack(binary, scen, tmp_path)
     check_empty(shared, scen, tmp_path)
-
-
-@pytest.mark.parametrize("shape", [p.stem for p in SHAPES] or ["(no ../shared)"])
-def test_shapes_leave_no_region_empty(binary, shared, tmp_path, shape):
-    src = shared / "data" / "shapes" / "kiri2d_alpha_shapes" / f"{shape}.geojson"
-    scen = tmp_path / f"{shape}.toml"
-    scen.write_text(
-        f"""name = "{shape}"
-dimension = 2
-seed = 1
-[domain]
-type = "polygon"
-file = "{src}"
-scale = 100.0
-[radii]
-type = "uniform"
-min = 0.2
-max = 0.8
-[method]
-algorithm = "advancing-front"
-variant = "AFMeshOLSISBS"
-ols_trigger = {{ porosity = 0.222, sides = 5 }}
-"""
-    )
-    out = tmp_path / "out"
-    run_grainpack(binary, scen, out)
-    check_empty(shared, scen, out)
 
 
 def rooms(n, side, w, length):

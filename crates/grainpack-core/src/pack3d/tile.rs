@@ -68,13 +68,10 @@ pub fn pack_tile<F: Field<3> + ?Sized>(
     if params.reseed && !cancelled {
         cancelled = st.reseed(psd, rng, progress);
     }
-    let mut p = st.finish(cancelled);
-    let keep: Vec<bool> = p.centers.iter().map(|c| owned.contains(c)).collect();
-    let mut k = keep.iter();
-    p.centers.retain(|_| *k.next().unwrap_or(&false));
-    let mut k = keep.iter();
-    p.radii.retain(|_| *k.next().unwrap_or(&false));
-    Ok(p)
+    let p = st.finish(cancelled);
+    let (centers, radii) =
+        p.centers.iter().zip(&p.radii).filter(|(c, _)| owned.contains(c)).map(|(c, r)| (*c, *r)).unzip();
+    Ok(Af3dPacking { centers, radii, ..p })
 }
 
 #[cfg(test)]

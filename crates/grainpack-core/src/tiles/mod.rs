@@ -184,9 +184,9 @@ impl<const D: usize> TileLayout<D> {
 
     /// The neighbours of tile `t` packed before it (an earlier phase).
     pub fn earlier_neighbours(&self, t: usize) -> Vec<usize> {
-        let order = |u: usize| self.phases().iter().position(|p| p.contains(&u)).unwrap_or(usize::MAX);
-        let pt = order(t);
-        self.neighbours(t).into_iter().filter(|&u| order(u) < pt).collect()
+        // phases pack in the order of their number
+        let pt = self.phase(t);
+        self.neighbours(t).into_iter().filter(|&u| self.phase(u) < pt).collect()
     }
 }
 

@@ -63,14 +63,52 @@ pub struct TilePlan {
     pub key: String,
 }
 
+/// A tiled scenario's container, built once and shared by the tiles a process packs.
+pub enum TileContainer {
+    Flat(Box<dyn grainpack_core::domain::Domain2>),
+    Solid(Box<super::Built3>),
+}
+
+impl TileContainer {
+    /// Build the container of `scenario`.
+    pub fn build(scenario: &Scenario) -> Result<TileContainer, GrainpackError> {
+        if scenario.dimension == 2 {
+            return Ok(TileContainer::Flat(super::build_domain_2d(scenario)?));
+        }
+        let file = scenario.display_file();
+        let psd = Psd::new(scenario.radii.clone(), scenario.dimension).map_err(|e| GrainpackError::core(&file, e))?;
+        Ok(TileContainer::Solid(Box::new(super::build_domain_3d(scenario, &XpsSpec::default(), &psd)?)))
+    }
+
+    /// The container's bounding box.
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        match self {
+            TileContainer::Flat(d) => {
+                let bb = d.bounding_box();
+                (vec![bb.min.x, bb.min.y], vec![bb.max.x, bb.max.y])
+            }
+            TileContainer::Solid(b) => {
+                let (lo, hi) = grainpack_core::field::Field::bounds(&Field3(b.domain.as_ref()));
+                (lo.to_vec(), hi.to_vec())
+            }
+        }
+    }
+}
+
 impl TilePlan {
     /// The plan of `scenario` (which must have `[parallel]`).
     pub fn of(scenario: &Scenario) -> Result<TilePlan, GrainpackError> {
+        Ok(Self::with_container(scenario)?.0)
+    }
+
+    /// The plan of `scenario` and its container.
+    pub fn with_container(scenario: &Scenario) -> Result<(TilePlan, TileContainer), GrainpackError> {
         let file = scenario.display_file();
         let par = scenario.parallel.as_ref().ok_or_else(|| {
             GrainpackError::unsupported(&file, "parallel", "the scenario has no [parallel] table".into())
         })?;
-        let (lo, hi) = container_bounds(scenario)?;
+        let container = TileContainer::build(scenario)?;
+        let (lo, hi) = container.bounds();
         let core = |e| GrainpackError::core(&file, e);
         let (phases, width) = if scenario.dimension == 2 {
             let l = TileLayout::new([lo[0], lo[1]], [hi[0], hi[1]], [par.tiles[0], par.tiles[1]]).map_err(core)?;
@@ -92,14 +130,15 @@ impl TilePlan {
                 ),
             ));
         }
-        Ok(TilePlan {
+        let plan = TilePlan {
             dimension: scenario.dimension,
             lo,
             hi,
             tiles: par.tiles.clone(),
             phases,
             key: fingerprint(scenario),
-        })
+        };
+        Ok((plan, container))
     }
 
     /// Number of tiles.
@@ -138,20 +177,6 @@ fn fingerprint(scenario: &Scenario) -> String {
         h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
     }
     format!("{h:016x}")
-}
-
-/// The container's bounding box.
-fn container_bounds(scenario: &Scenario) -> Result<(Vec<f64>, Vec<f64>), GrainpackError> {
-    let file = scenario.display_file();
-    let psd = Psd::new(scenario.radii.clone(), scenario.dimension).map_err(|e| GrainpackError::core(&file, e))?;
-    if scenario.dimension == 2 {
-        let bb = super::build_domain_2d(scenario)?.bounding_box();
-        Ok((vec![bb.min.x, bb.min.y], vec![bb.max.x, bb.max.y]))
-    } else {
-        let built = super::build_domain_3d(scenario, &XpsSpec::default(), &psd)?;
-        let (lo, hi) = grainpack_core::field::Field::bounds(&Field3(built.domain.as_ref()));
-        Ok((lo.to_vec(), hi.to_vec()))
-    }
 }
 
 /// The halo of tile `t`: the particles of its packed earlier neighbours within the halo
@@ -200,13 +225,14 @@ pub fn pack_one_tile(
     t: usize,
     progress: &dyn Progress,
 ) -> Result<Option<TileSums>, GrainpackError> {
-    let plan = TilePlan::of(scenario)?;
-    pack_planned_tile(scenario, &plan, out, t, progress)
+    let (plan, container) = TilePlan::with_container(scenario)?;
+    pack_planned_tile(scenario, &plan, &container, out, t, progress)
 }
 
 fn pack_planned_tile(
     scenario: &Scenario,
     plan: &TilePlan,
+    container: &TileContainer,
     out: &Path,
     t: usize,
     progress: &dyn Progress,
@@ -225,11 +251,10 @@ fn pack_planned_tile(
     for d in [dataset_dir(out), out.join("tiles")] {
         std::fs::create_dir_all(&d).map_err(|e| GrainpackError::io(&d, e))?;
     }
-    let mut sums = match &scenario.method {
-        MethodSpec::AdvancingFront(params) => {
+    let mut sums = match (&scenario.method, container) {
+        (MethodSpec::AdvancingFront(params), TileContainer::Flat(domain)) => {
             let layout = plan.layout::<2>();
             let halo = gather_halo(out, &layout, t, psd.r_max())?;
-            let domain = super::build_domain_2d(scenario)?;
             let to2 = |g: Region<2>| pack2d::TileRegion2 {
                 lo: DVec2::from(g.lo),
                 hi: DVec2::from(g.hi),
@@ -262,10 +287,9 @@ fn pack_planned_tile(
             s.polygon_sides = packed.polygon_sides;
             s
         }
-        MethodSpec::AdvancingFront3(spec) => {
+        (MethodSpec::AdvancingFront3(spec), TileContainer::Solid(built)) => {
             let layout = plan.layout::<3>();
             let halo = gather_halo(out, &layout, t, psd.r_max())?;
-            let built = super::build_domain_3d(scenario, &XpsSpec::default(), &psd)?;
             let field = Field3(built.domain.as_ref());
             let h4: Vec<[f64; 4]> = halo.iter().map(|(c, r)| [c[0], c[1], c[2], *r]).collect();
             let mut p = spec.params.clone();
@@ -281,11 +305,11 @@ fn pack_planned_tile(
             let radii: Vec<f64> = halo.iter().map(|h| h.1).chain(packed.radii.iter().copied()).collect();
             tile_sums(&all, &radii, halo.len(), spec.contact_tolerance, 0)
         }
-        MethodSpec::XProtoSphere(_) => {
+        _ => {
             return Err(GrainpackError::unsupported(
                 &file,
                 "parallel",
-                "tiles are packed by the advancing front".into(),
+                "tiles are packed by the advancing front of the scenario's dimension".into(),
             ))
         }
     };
@@ -317,7 +341,7 @@ pub fn run_tiled_local(
     workers: Option<usize>,
     progress: &dyn Progress,
 ) -> Result<Vec<PathBuf>, GrainpackError> {
-    let plan = TilePlan::of(scenario)?;
+    let (plan, container) = TilePlan::with_container(scenario)?;
     let threads = workers
         .or(scenario.parallel.as_ref().and_then(|p| p.workers))
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -333,7 +357,7 @@ pub fn run_tiled_local(
                 .par_iter()
                 .with_max_len(1)
                 .map(|&t| {
-                    let r = pack_planned_tile(scenario, &plan, out, t, &CancelOnly(progress));
+                    let r = pack_planned_tile(scenario, &plan, &container, out, t, &CancelOnly(progress));
                     let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                     progress.update("tiles", k, total);
                     if progress.cancelled() {
