@@ -206,6 +206,13 @@ def main(argv: Optional[list] = None) -> int:
     except _grainpack.ScenarioError as e:
         print(f"grainpack: error: {e}", file=sys.stderr)
         return 2
+    except ImportError as e:
+        print(
+            f"grainpack: error: {a.scenario}: parallel.engine: engine = \"dask\" needs dask.distributed "
+            f"({e}); pip install \"grainpack[dask]\", or use engine = \"local\"",
+            file=sys.stderr,
+        )
+        return 2
     except KeyboardInterrupt:
         print("grainpack: interrupted: the finished tiles are kept; run again to resume", file=sys.stderr)
         return 130
