@@ -58,7 +58,7 @@ if [ ! -x .venv/bin/python ]; then
     python3 -m venv .venv
 fi
 .venv/bin/python -m pip install --quiet --upgrade pip
-.venv/bin/python -m pip install --quiet "maturin>=1.9.4,<2" numpy pytest hypothesis scipy shapely trimesh rtree pillow box2d meshio tqdm libigl pandas pyarrow "dask[dataframe,distributed]"
+.venv/bin/python -m pip install --quiet "maturin>=1.9.4,<2" numpy pytest hypothesis scipy shapely trimesh rtree pillow box2d meshio tqdm libigl tifffile pandas pyarrow "dask[dataframe,distributed]"
 
 if [ "$GRAINPACK_STRICT" = 1 ]; then
     require_clients=1
