@@ -86,7 +86,7 @@ pub struct ContactMesh {
 }
 
 /// Limit of the outer-loop walks done when previewing a candidate.
-const PREVIEW_WALK_LIMIT: usize = 256;
+pub(super) const PREVIEW_WALK_LIMIT: usize = 256;
 const HUGE_SIDES: usize = usize::MAX / 2;
 
 #[inline]
@@ -200,6 +200,8 @@ impl ContactMesh {
                             out.push(u);
                         }
                     }
+                } else if n > super::split::SPLICE_MIN_SIDES {
+                    self.corner_neighbours(v, e.to, STAR_FACE_SIDES / 2, out, start);
                 } else if let Some(i) = f.verts.iter().position(|&u| u == v) {
                     // a large polygon (a void along a wall, or around a domain hole): only
                     // the vertices near `v` along it can be within a disk's reach
@@ -256,6 +258,14 @@ impl ContactMesh {
         if host != OUTER {
             let f = self.face(host).expect("mesh: host face is live");
             let m = f.verts.len();
+            if k < 2 {
+                return InsertPreview { host, contacts: k, new_polygons: 0, max_sides: 0 };
+            }
+            if m > super::split::SPLICE_MIN_SIDES {
+                if let Some(max_sides) = self.preview_long_face(p, contacts, m, pts) {
+                    return InsertPreview { host, contacts: k, new_polygons: k, max_sides };
+                }
+            }
             let mut pos: SmallVec<[usize; 8]> =
                 contacts.iter().filter_map(|x| f.verts.iter().position(|v| v == x)).collect();
             pos.sort_unstable();
@@ -403,100 +413,17 @@ impl ContactMesh {
         }
         self.touch_star(w);
         self.adj[w as usize] = spokes.iter().copied().collect();
-        if spokes.len() == 1 {
+        if host == OUTER {
+            if spokes.len() > 1 {
+                self.split_outer(w, &spokes, pts, radii, &mut created);
+            }
+        } else if spokes.len() == 1 {
             // a dangling edge inside the host face: the face keeps its identity
-            if host != OUTER {
-                let x = spokes[0].to;
-                let verts = self.trace(x, w);
-                let (area, solid) = Self::measure(&verts, pts, radii);
-                self.touch_face(host);
-                self.faces[host as usize] = Some(Face { verts, area, solid });
-            }
-            return (host, created);
+            self.grow_dangling(w, spokes[0].to, host, pts, radii);
+        } else {
+            self.split_bounded(w, host, &spokes, pts, radii, &mut created);
         }
-        let k = spokes.len();
-        if host != OUTER {
-            self.free_face(host);
-            for i in 0..k {
-                let x = spokes[i].to;
-                let verts = self.trace(w, x);
-                let (area, solid) = Self::measure(&verts, pts, radii);
-                let id = self.alloc_face(Face { verts, area, solid });
-                self.label_cycle(id);
-                created.push(id);
-            }
-            return (host, created);
-        }
-        self.split_outer(w, &spokes, pts, radii, &mut created);
         (host, created)
-    }
-
-    /// Vertex `w`, joined by `spokes` (sorted counter-clockwise) to vertices of the outer
-    /// region, splits it: the bounded cycles it closes become faces (pushed to
-    /// `created`), the rest stays outer.
-    fn split_outer(
-        &mut self,
-        w: u32,
-        spokes: &[HalfEdge],
-        pts: &[DVec2],
-        radii: &[f64],
-        created: &mut SmallVec<[u32; 4]>,
-    ) {
-        let k = spokes.len();
-        let pw = pts[w as usize];
-        // trace the k sector cycles in lockstep; the one closing with
-        // negative area (or the last one left) stays the outer region.
-        struct Tracer {
-            verts: Vec<u32>,
-            u: u32,
-            v: u32,
-            area2: f64,
-            done: bool,
-        }
-        let mut tr: Vec<Tracer> =
-            spokes.iter().map(|e| Tracer { verts: vec![w], u: w, v: e.to, area2: 0.0, done: false }).collect();
-        // A walk closing with negative area is (part of) the outer region. More than one
-        // happens when the new disk joins two separate clusters of the pack: each partial
-        // walk then belongs to the one outer region.
-        let mut bounded_done = 0;
-        let mut outer_found = false;
-        let mut open = k;
-        while open > 0 {
-            if !outer_found && bounded_done == k - 1 {
-                break; // the remaining tracer is the outer loop
-            }
-            for t in tr.iter_mut() {
-                if t.done {
-                    continue;
-                }
-                let (u, v) = (t.u, t.v);
-                t.area2 += (pts[u as usize] - pw).perp_dot(pts[v as usize] - pw);
-                if v == w {
-                    t.done = true;
-                    open -= 1;
-                    if t.area2 > 0.0 {
-                        bounded_done += 1;
-                    } else {
-                        outer_found = true;
-                        t.verts.clear();
-                    }
-                    continue;
-                }
-                t.verts.push(v);
-                let nt = self.next_in_face(u, v);
-                t.u = v;
-                t.v = nt;
-            }
-        }
-        for t in tr {
-            if !t.done || t.verts.is_empty() {
-                continue; // outer loop: its edges keep the OUTER label
-            }
-            let (area, solid) = Self::measure(&t.verts, pts, radii);
-            let id = self.alloc_face(Face { verts: t.verts, area, solid });
-            self.label_cycle(id);
-            created.push(id);
-        }
     }
 
     pub(super) fn label_cycle(&mut self, id: u32) {

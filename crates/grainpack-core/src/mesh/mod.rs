@@ -18,6 +18,8 @@
 mod contact_mesh;
 mod journal;
 mod removal;
+mod split;
 
 pub use contact_mesh::{ContactMesh, Face, HalfEdge, InsertPreview, OUTER};
 pub use journal::MeshChanges;
+pub use split::SPLICE_MIN_SIDES;

@@ -182,25 +182,17 @@ impl AfState<'_> {
     }
 }
 
-/// Pack one tile: disks centred in `region` of `domain`, following `psd`, grown from the
-/// fixed `halo` particles `(centre, radius)` (none: from seeds in the region, as a whole
-/// run starts); the disks centred in `owned` (within `region`) are the tile's. The
-/// generator and parameters play their roles as in [`super::pack_advancing_front`]; an
-/// empty tile (no disk fits in its part of the container) is not an error.
-#[allow(clippy::too_many_arguments)] // the tile's geometry, its halo and the run's settings
-pub fn pack_tile(
-    domain: &dyn Domain2,
+/// The generation and post-passes of a tile (see [`pack_tile`]): the state with the halo
+/// first, and whether the run was interrupted.
+fn grow_tile<'a>(
+    domain: &'a dyn Domain2,
     psd: &Psd,
-    params: &AfParams,
+    params: &'a AfParams,
     region: TileRegion2,
-    owned: TileRegion2,
     halo: &[(DVec2, f64)],
     rng: &mut Rng,
     progress: &dyn Progress,
-) -> Result<TilePacking2, CoreError> {
-    if psd.dimension() != 2 {
-        return Err(CoreError::param("dimension", "the advancing front packs disks: dimension must be 2"));
-    }
+) -> (AfState<'a>, bool) {
     let mut st = AfState::new(domain, psd, params);
     // the grid over the region and its halo, not the whole container
     let reach = DVec2::splat(crate::tiles::HALO_WIDTH_RMAX * psd.r_max() + 2.0 * psd.r_max());
@@ -228,6 +220,29 @@ pub fn pack_tile(
     let expected = (region.hi - region.lo).element_product() * 0.9 / psd.mean_measure();
     let interrupted = st.generate(psd, rng, progress, expected.ceil() as u64);
     let interrupted = st.post_passes(psd, interrupted, progress);
+    (st, interrupted)
+}
+
+/// Pack one tile: disks centred in `region` of `domain`, following `psd`, grown from the
+/// fixed `halo` particles `(centre, radius)` (none: from seeds in the region, as a whole
+/// run starts); the disks centred in `owned` (within `region`) are the tile's. The
+/// generator and parameters play their roles as in [`super::pack_advancing_front`]; an
+/// empty tile (no disk fits in its part of the container) is not an error.
+#[allow(clippy::too_many_arguments)] // the tile's geometry, its halo and the run's settings
+pub fn pack_tile(
+    domain: &dyn Domain2,
+    psd: &Psd,
+    params: &AfParams,
+    region: TileRegion2,
+    owned: TileRegion2,
+    halo: &[(DVec2, f64)],
+    rng: &mut Rng,
+    progress: &dyn Progress,
+) -> Result<TilePacking2, CoreError> {
+    if psd.dimension() != 2 {
+        return Err(CoreError::param("dimension", "the advancing front packs disks: dimension must be 2"));
+    }
+    let (st, interrupted) = grow_tile(domain, psd, params, region, halo, rng, progress);
     let fixed = st.fixed as usize;
     let hole_faces = st.domain_hole_faces();
     let kept = |v: u32| (v as usize) < fixed || (st.alive[v as usize] && owned.contains(st.centers[v as usize]));
@@ -315,6 +330,49 @@ mod tests {
             let seam = density(&c, &r, w / 2.0 - 1.6, w / 2.0 + 1.6, 3.2, h - 3.2);
             let inner = density(&c, &r, 3.2, w / 2.0 - 1.6, 3.2, h - 3.2);
             assert!((seam - inner).abs() < 0.015, "{v:?}: seam {seam} interior {inner}");
+        }
+    }
+
+    #[test]
+    fn a_tile_enclosed_by_its_halo_keeps_a_consistent_mesh() {
+        // the last phase's tile: packed neighbours on every side, so the halo closes a ring
+        // of the mesh around the tile, a polygon as long as the tile's perimeter, which the
+        // tile's disks then split one by one
+        let w = 60.0;
+        let dom = Box2::new(DVec2::ZERO, DVec2::new(w, w)).unwrap();
+        let spec = PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.2, max: 0.4 }, basis: Basis::Number };
+        let psd = Psd::new(spec, 2).unwrap();
+        for v in [Variant::AFMesh, Variant::AFMeshOLSIS] {
+            let params = AfParams::for_variant(v);
+            let whole = pack_advancing_front(&dom, &psd, &params, &mut rng_from_seed(3), &NoProgress).unwrap();
+            let (lo, hi) = (DVec2::splat(20.0), DVec2::splat(40.0));
+            let outside = |c: DVec2| c.x < lo.x || c.y < lo.y || c.x >= hi.x || c.y >= hi.y;
+            let near = |c: DVec2| c.cmpgt(lo - 1.0).all() && c.cmplt(hi + 1.0).all();
+            let halo: Vec<(DVec2, f64)> = whole
+                .centers
+                .iter()
+                .zip(&whole.radii)
+                .filter(|(c, _)| outside(**c) && near(**c))
+                .map(|(c, r)| (*c, *r))
+                .collect();
+            let region = TileRegion2 {
+                lo,
+                hi,
+                closed: [false; 2],
+                grow_from: [[Some(lo.x), Some(hi.x)], [Some(lo.y), Some(hi.y)]],
+            };
+            let (st, partial) = grow_tile(&dom, &psd, &params, region, &halo, &mut rng_from_seed(4), &NoProgress);
+            assert!(!partial);
+            st.mesh.check(&st.centers).unwrap();
+            let longest = st.mesh.faces().map(|(_, f)| f.sides()).max().unwrap();
+            let own = st.centers.len() - halo.len();
+            assert!(own > 1000, "{own} disks");
+            // the ring polygon was long and is gone: what is left are the tile's voids
+            assert!(longest < crate::mesh::SPLICE_MIN_SIDES, "a polygon of {longest} sides is left");
+            let c = &st.centers[halo.len()..];
+            let r = &st.radii[halo.len()..];
+            let d = density(c, r, lo.x + 1.0, hi.x - 1.0, lo.y + 1.0, hi.y - 1.0);
+            assert!(d > 0.80, "density {d}");
         }
     }
 }
