@@ -32,6 +32,7 @@ import re
 import statistics
 import subprocess
 import sys
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -127,7 +128,11 @@ ROWS = [
     row("tiles", "tiles-2d 10^7 disks, 1 worker", "next/tiles-2d-hundred-million",
         ["domain.max=[1900.0, 1900.0]", "parallel.workers=1"], "2D front 123,000 disks/s on one core", slow=True),
     row("tiles", "tiles-2d 10^7 disks, 2 workers", "next/tiles-2d-hundred-million",
-        ["domain.max=[1900.0, 1900.0]", "parallel.workers=2"], "target: speed-up >= 1.8 over 1 worker", slow=True),
+        ["domain.max=[1900.0, 1900.0]", "parallel.workers=2"], "", slow=True),
+    # the ratio from runs on 1 and 2 workers taken in turn (the machine's speed drifts)
+    dict(row("speedup", "tiles-2d 10^7 disks, speed-up 1 to 2 workers", "next/tiles-2d-hundred-million",
+             ["domain.max=[1900.0, 1900.0]"], "target >= 1.8", slow=True),
+         pair=("parallel.workers=1", "parallel.workers=2")),
     row("tiles", "tiles-2d-hundred-million", "next/tiles-2d-hundred-million", [],
         "target: every process <= 4 GB; no peer packs one specimen across machines", slow=True),
     row("tiles", "tiles-3d-ten-million", "next/tiles-3d-ten-million", [], "target: every process <= 4 GB", slow=True),
@@ -153,6 +158,8 @@ def timed(r, out, runs):
         scen.write_text(r["text"].format(mesh=SHARED / "data" / "meshes" / r["case"]))
     walls, users, peaks = [], [], []
     for _ in range(runs):
+        # a fresh folder each time: a tiled run resumes from the tiles it finds
+        shutil.rmtree(out / "run", ignore_errors=True)
         cmd = ["/usr/bin/time", "-v", str(BIN), "run", str(scen), "--out", str(out / "run"), "--quiet"]
         for s in r["sets"]:
             cmd += ["--set", s]
@@ -169,6 +176,21 @@ def timed(r, out, runs):
         peaks.append(int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", t).group(1)))
     m = json.loads((out / "run" / "metrics.json").read_text())
     return m, statistics.median(walls), statistics.median(users), statistics.median(peaks)
+
+
+def paired(r, out, runs):
+    """A speed-up: the row run with each of its two `pair` settings in turn, `runs` times;
+    the cells: both median walls and the median of the pairs' ratios."""
+    walls = ([], [])
+    for _ in range(runs):
+        for i, s in enumerate(r["pair"]):
+            m, wall, _, _ = timed(dict(r, sets=r["sets"] + [s]), out, 1)
+            if m is None:
+                sys.exit(f"bench.sh: {r['case']} failed: {wall}")
+            walls[i].append(wall)
+    ratios = [a / b for a, b in zip(*walls)]
+    return [f"{statistics.median(walls[0]):.1f} / {statistics.median(walls[1]):.1f}",
+            f"{statistics.median(ratios):.2f} (pairs: {', '.join(f'{x:.2f}' for x in ratios)})", r["ref"]]
 
 
 def get(m, *paths, default=float("nan")):
@@ -277,6 +299,11 @@ def main():
     print(f"load average before: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores", flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         for k, r in enumerate(rows):
+            if r.get("pair"):
+                new = paired(r, Path(tmp) / str(k), max(a.runs, 3))
+                replace_row(doc, r["case"], new, command(r) + " with " + " / ".join(f"`{s}`" for s in r["pair"]))
+                print(f"{r['case']}: {' | '.join(new)}", flush=True)
+                continue
             m, wall, user, peak = timed(r, Path(tmp) / str(k), a.runs)
             if m is None:
                 if r["table"] != "mesh":

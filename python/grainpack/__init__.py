@@ -192,7 +192,9 @@ def pack(
             raise ValueError("out: a tiled run writes its tiles to a folder; give out=...")
         from . import tiles
 
-        return tiles.pack_tiles(scenario, out, client=client, overrides=overrides, base_dir=base_dir, **settings)
+        return tiles.pack_tiles(
+            scenario, out, client=client, overrides=overrides, base_dir=base_dir, progress=progress, **settings
+        )
     strings = override_strings(overrides, settings)
     with _progress.reporter(progress) as callback:
         packing = _pack(scenario, strings, base_dir=base_dir, progress=callback, max_particles=max_particles)

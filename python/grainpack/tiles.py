@@ -23,10 +23,10 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any, Optional, Union
 
-from . import _grainpack
+from . import _grainpack, _progress
 from ._toml import override_strings
 
 __all__ = ["TiledRun", "pack_tiles", "main"]
@@ -104,6 +104,7 @@ def pack_tiles(
     workers: Optional[int] = None,
     overrides: Union[Mapping[str, Any], Iterable[str], None] = None,
     base_dir: Union[str, "os.PathLike[str]", None] = None,
+    progress: Any = None,
     **settings: Any,
 ) -> TiledRun:
     """Pack a tiled scenario (one with ``[parallel]``) into folder `out`.
@@ -124,6 +125,12 @@ def pack_tiles(
         :data:`DEFAULT_LOCAL_WORKERS`) or the scenario's ``scheduler``.
     workers : int, optional
         Threads (local) or LocalCluster worker processes; never changes the result.
+    progress : callable, bool or None, optional
+        On Dask, ``progress(done, total, "tiles")`` is called each time a tile finishes
+        (tiles kept from an earlier run count as they are found), then once as
+        ``(total, total, "done")``; ``True`` draws a tqdm bar, as for
+        :func:`grainpack.pack`. ``python -m grainpack.tiles`` and ``grainpack run``
+        show the count on a terminal. The local engine reports nothing here.
     overrides, base_dir, **settings
         As for :func:`grainpack.pack`.
 
@@ -161,13 +168,23 @@ def pack_tiles(
             else:
                 client = Client(address)
             own.insert(0, client)
-        for phase in plan["phases"]:
-            futures = client.map(_task, phase, scenario=src, out=out, overrides=strings, base_dir=base, pure=False)
-            done = client.gather(futures)
-            if any(n is None for n in done):
-                raise KeyboardInterrupt("a tile was interrupted")
-        n_workers = len(client.scheduler_info().get("workers", {})) or None
-        _grainpack.merge_tiles(src, out, strings, base_dir=base, workers=n_workers)
+        from dask.distributed import as_completed
+
+        total = sum(len(phase) for phase in plan["phases"])
+        done = 0
+        with _progress.reporter(progress, unit="tile") as callback:
+            for phase in plan["phases"]:
+                futures = client.map(_task, phase, scenario=src, out=out, overrides=strings, base_dir=base, pure=False)
+                for future in as_completed(futures):
+                    if future.result() is None:
+                        raise KeyboardInterrupt("a tile was interrupted")
+                    done += 1
+                    if callback is not None:
+                        callback(done, total, "tiles")
+            n_workers = len(client.scheduler_info().get("workers", {})) or None
+            _grainpack.merge_tiles(src, out, strings, base_dir=base, workers=n_workers)
+            if callback is not None:
+                callback(total, total, "done")
     finally:
         for x in own:
             x.close()
@@ -191,6 +208,18 @@ def _exit_with_parent() -> None:
     threading.Thread(target=watch, daemon=True).start()
 
 
+def _terminal_progress() -> Optional[Callable[[int, int, str], None]]:
+    """A one-line count of the finished tiles on stderr, when stderr is a terminal."""
+    if not sys.stderr.isatty():
+        return None
+
+    def show(done: int, total: int, phase: str) -> None:
+        if phase == "tiles":
+            print(f"\rtiles {done}/{total}", end="\n" if done == total else "", file=sys.stderr, flush=True)
+
+    return show
+
+
 def main(argv: Optional[list] = None) -> int:
     """``python -m grainpack.tiles``: exit code 0, 2 (bad input) or 130 (interrupted)."""
     ap = argparse.ArgumentParser(prog="python -m grainpack.tiles", description="Pack a tiled scenario on Dask.")
@@ -202,7 +231,9 @@ def main(argv: Optional[list] = None) -> int:
     a = ap.parse_args(argv)
     _exit_with_parent()
     try:
-        run = pack_tiles(a.scenario, a.out, scheduler=a.scheduler, workers=a.workers, overrides=a.set)
+        run = pack_tiles(
+            a.scenario, a.out, scheduler=a.scheduler, workers=a.workers, overrides=a.set, progress=_terminal_progress()
+        )
     except _grainpack.ScenarioError as e:
         print(f"grainpack: error: {e}", file=sys.stderr)
         return 2

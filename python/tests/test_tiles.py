@@ -54,9 +54,14 @@ def test_dask_workers_give_the_same_bytes(tmp_path, reference, workers):
     from dask.distributed import Client, LocalCluster
 
     ref, ref_digests = reference
+    seen = []
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         with Client(cluster) as client:
-            run = grainpack.pack(tiled_box(40.0, 4), client=client, out=str(tmp_path))
+            run = grainpack.pack(
+                tiled_box(40.0, 4), client=client, out=str(tmp_path), progress=lambda *a: seen.append(a)
+            )
+    # one report per tile as it finishes, then the end
+    assert seen == [(k, 16, "tiles") for k in range(1, 17)] + [(16, 16, "done")]
     assert isinstance(run, tiles.TiledRun)
     assert digests(str(tmp_path)) == ref_digests
     assert len(ref_digests) == 16

@@ -131,3 +131,72 @@ fn bad_parallel_tables_are_refused_with_the_key() {
         "{e}"
     );
 }
+
+/// A scenario in `domain` (a TOML `[domain]` body) with the given radii and tiles.
+fn shaped(dim: u8, domain: &str, radii: (f64, f64), tiles: Option<&str>) -> String {
+    let parallel = tiles.map_or(String::new(), |t| format!("[parallel]\ntiles = {t}\n"));
+    format!(
+        "name = \"shape\"\ndimension = {dim}\nseed = 9\n[domain]\n{domain}\n[radii]\ntype = \"uniform\"\nmin = {}\nmax = {}\n\
+         [method]\nalgorithm = \"advancing-front\"\n{parallel}",
+        radii.0, radii.1
+    )
+}
+
+#[test]
+fn tiles_fill_curved_and_holed_containers_as_one_run_does() {
+    // (dimension, domain, radii, tiles, signed distance of a centre to the wall)
+    type Depth = fn([f64; 3]) -> f64;
+    let cases: [(u8, &str, (f64, f64), &str, Depth); 4] = [
+        (2, "type = \"circle\"\ncenter = [10.0, 10.0]\nradius = 10.0", (0.2, 0.4), "[3, 3]", |p| {
+            10.0 - ((p[0] - 10.0).powi(2) + (p[1] - 10.0).powi(2)).sqrt()
+        }),
+        (
+            2,
+            "type = \"polygon\"\nrings = [[[0.0, 0.0], [24.0, 0.0], [24.0, 24.0], [0.0, 24.0]], \
+             [[9.0, 9.0], [15.0, 9.0], [15.0, 15.0], [9.0, 15.0]]]",
+            (0.2, 0.4),
+            "[3, 3]",
+            |p| {
+                let outer = p[0].min(p[1]).min(24.0 - p[0]).min(24.0 - p[1]);
+                let (dx, dy) = ((p[0] - 12.0).abs() - 3.0, (p[1] - 12.0).abs() - 3.0);
+                let hole = if dx > 0.0 || dy > 0.0 { dx.max(0.0).hypot(dy.max(0.0)) } else { dx.max(dy) };
+                outer.min(hole)
+            },
+        ),
+        (3, "type = \"sphere\"\ncenter = [0.3, 0.3, 0.3]\nradius = 0.3", (0.008, 0.012), "[2, 2, 2]", |p| {
+            0.3 - ((p[0] - 0.3).powi(2) + (p[1] - 0.3).powi(2) + (p[2] - 0.3).powi(2)).sqrt()
+        }),
+        (
+            3,
+            "type = \"cylinder\"\ncenter = [0.25, 0.25, 0.0]\nradius = 0.25\nheight = 0.5",
+            (0.008, 0.012),
+            "[2, 2, 2]",
+            |p| (0.25 - (p[0] - 0.25).hypot(p[1] - 0.25)).min(p[2]).min(0.5 - p[2]),
+        ),
+    ];
+    for (dim, domain, radii, tiles, depth) in cases {
+        let s = parse_scenario(&shaped(dim, domain, radii, Some(tiles)), None, Path::new("."), &[]).unwrap();
+        let plan = TilePlan::of(&s).unwrap();
+        let out = tempfile::tempdir().unwrap();
+        run_tiled_local(&s, out.path(), Some(2), &NoProgress).unwrap();
+        let (c, r) = all_particles(out.path(), &plan);
+        let spec = &s.domain.spec;
+        let m = measure(dim, &c, &r, Container::Domain { spec, file: Path::new("t.toml") }, None, 0.05).unwrap();
+        assert_eq!(m.overlap.count, 0, "{domain}");
+        for (p, rr) in c.iter().zip(&r) {
+            assert!(depth(*p) >= rr - 1e-9, "{domain}: a particle at {p:?} (r {rr}) crosses the wall");
+        }
+        let whole = parse_scenario(&shaped(dim, domain, radii, None), None, Path::new("."), &[]).unwrap();
+        let one = grainpack_io::run::run_scenario(&whole, &NoProgress).unwrap();
+        // tiles of about 20 largest radii are mostly seam: in a box of this size the tiled
+        // packing is 0.006 to 0.009 looser than one run (seeds 1 to 3), in the holed
+        // square 0.005 to 0.014; at scale the seams cost under 0.005 (python/tests)
+        let tol = 0.02;
+        assert!(
+            (m.density - one.metrics.density).abs() < tol,
+            "{domain}: tiled {} against one run {}",
+            m.density,
+            one.metrics.density
+        );
+    }
+}
