@@ -125,16 +125,12 @@ ROWS = [
         "xps-bunny-A 0.3341 in 1,010 s; paper 0.31 in 384.5 s; target <= 0.340, BHD <= 3.5e-3 in 150 s",
         slow=True),
     # tiled runs (issue 33): one specimen in tiles on a Dask LocalCluster of worker processes
-    row("tiles", "tiles-2d 10^7 disks, 1 worker", "next/tiles-2d-hundred-million",
-        ["domain.max=[1900.0, 1900.0]", "parallel.workers=1"], "2D front 123,000 disks/s on one core", slow=True),
-    row("tiles", "tiles-2d 10^7 disks, 2 workers", "next/tiles-2d-hundred-million",
-        ["domain.max=[1900.0, 1900.0]", "parallel.workers=2"], "", slow=True),
     # the ratio from runs on 1 and 2 workers taken in turn (the machine's speed drifts)
     dict(row("speedup", "tiles-2d 10^7 disks, speed-up 1 to 2 workers", "next/tiles-2d-hundred-million",
              ["domain.max=[1900.0, 1900.0]"], "target >= 1.8", slow=True),
          pair=("parallel.workers=1", "parallel.workers=2")),
     row("tiles", "tiles-2d-hundred-million", "next/tiles-2d-hundred-million", [],
-        "target: every process <= 4 GB; no peer packs one specimen across machines", slow=True),
+        "2D front 123,000 disks/s on one core; target: every process <= 4 GB", slow=True),
     row("tiles", "tiles-3d-ten-million", "next/tiles-3d-ten-million", [], "target: every process <= 4 GB", slow=True),
 ] + [
     row("mesh", m, None, slow=True, text=SWEEP)

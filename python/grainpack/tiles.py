@@ -88,7 +88,7 @@ def _plain(scenario: Any) -> Any:
 
 
 def _task(tile: int, scenario: Any, out: str, overrides: list, base_dir: Optional[str]) -> Optional[int]:
-    """One tile, on a worker."""
+    """One tile, on a worker (its earlier neighbours packed); None when interrupted."""
     from grainpack import _grainpack as native
 
     return native.pack_tile(scenario, out, tile, overrides, base_dir=base_dir)
@@ -170,17 +170,42 @@ def pack_tiles(
             own.insert(0, client)
         from dask.distributed import as_completed
 
-        total = sum(len(phase) for phase in plan["phases"])
-        done = 0
+        # a tile is submitted as soon as its earlier neighbours are packed: no barrier
+        # between phases, and no dependency the scheduler would honour by sending a tile
+        # to the worker that packed its neighbours (which leaves the others idle); ready
+        # tiles go in phase order
+        order = [t for phase in plan["phases"] for t in phase]
+        rank = {t: i for i, t in enumerate(order)}
+        waiting = {t: set(plan["earlier"][t]) for t in order}
+        later: dict = {t: [] for t in order}
+        for t in order:
+            for u in waiting[t]:
+                later[u].append(t)
+        tile_of: dict = {}
+
+        def submit(ts: list) -> list:
+            futures = []
+            for t in sorted(ts, key=rank.__getitem__):
+                f = client.submit(_task, t, src, out, strings, base, pure=False, priority=-rank[t])
+                tile_of[f.key] = t
+                futures.append(f)
+            return futures
+
+        pending = as_completed(submit([t for t in order if not waiting[t]]))
+        total = len(order)
         with _progress.reporter(progress, unit="tile") as callback:
-            for phase in plan["phases"]:
-                futures = client.map(_task, phase, scenario=src, out=out, overrides=strings, base_dir=base, pure=False)
-                for future in as_completed(futures):
-                    if future.result() is None:
-                        raise KeyboardInterrupt("a tile was interrupted")
-                    done += 1
-                    if callback is not None:
-                        callback(done, total, "tiles")
+            for done, future in enumerate(pending, start=1):
+                if future.result() is None:
+                    raise KeyboardInterrupt("a tile was interrupted")
+                if callback is not None:
+                    callback(done, total, "tiles")
+                ready = []
+                for t in later[tile_of[future.key]]:
+                    waiting[t].discard(tile_of[future.key])
+                    if not waiting[t]:
+                        ready.append(t)
+                for f in submit(ready):
+                    pending.add(f)
             n_workers = len(client.scheduler_info().get("workers", {})) or None
             _grainpack.merge_tiles(src, out, strings, base_dir=base, workers=n_workers)
             if callback is not None:

@@ -54,6 +54,7 @@ pub fn tile_plan<'py>(
     let (plan, par) = detached(py, scenario, overrides, base_dir, |s| Ok((TilePlan::of(s)?, s.parallel.clone())))?;
     let d = PyDict::new(py);
     d.set_item("phases", plan.phases.clone())?;
+    d.set_item("earlier", plan.earlier.clone())?;
     d.set_item("tiles", plan.tiles.clone())?;
     d.set_item("engine", par.as_ref().map(|p| p.engine.name()))?;
     d.set_item("scheduler", par.as_ref().and_then(|p| p.scheduler.clone()))?;

@@ -59,6 +59,9 @@ pub struct TilePlan {
     pub tiles: Vec<usize>,
     /// Tiles by phase, in packing order.
     pub phases: Vec<Vec<usize>>,
+    /// Each tile's neighbours of earlier phases: the tiles whose particles it starts
+    /// from, all it waits for.
+    pub earlier: Vec<Vec<usize>>,
     /// The scenario's fingerprint (what changes the result; not the engine or workers).
     pub key: String,
 }
@@ -110,13 +113,13 @@ impl TilePlan {
         let container = TileContainer::build(scenario)?;
         let (lo, hi) = container.bounds();
         let core = |e| GrainpackError::core(&file, e);
-        let (phases, width) = if scenario.dimension == 2 {
+        let (phases, earlier, width): (_, Vec<Vec<usize>>, _) = if scenario.dimension == 2 {
             let l = TileLayout::new([lo[0], lo[1]], [hi[0], hi[1]], [par.tiles[0], par.tiles[1]]).map_err(core)?;
-            (l.phases(), l.min_width())
+            (l.phases(), (0..l.len()).map(|t| l.earlier_neighbours(t)).collect(), l.min_width())
         } else {
             let t3 = [par.tiles[0], par.tiles[1], par.tiles[2]];
             let l = TileLayout::new([lo[0], lo[1], lo[2]], [hi[0], hi[1], hi[2]], t3).map_err(core)?;
-            (l.phases(), l.min_width())
+            (l.phases(), (0..l.len()).map(|t| l.earlier_neighbours(t)).collect(), l.min_width())
         };
         let r_max = Psd::new(scenario.radii.clone(), scenario.dimension).map_err(core)?.r_max();
         let least = MIN_TILE_WIDTH_RMAX * r_max;
@@ -136,6 +139,7 @@ impl TilePlan {
             hi,
             tiles: par.tiles.clone(),
             phases,
+            earlier,
             key: fingerprint(scenario),
         };
         Ok((plan, container))
