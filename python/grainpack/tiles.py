@@ -191,9 +191,10 @@ def pack_tiles(
                 futures.append(f)
             return futures
 
-        pending = as_completed(submit([t for t in order if not waiting[t]]))
         total = len(order)
+        # the reporter first: progress=True without tqdm fails before anything is packed
         with _progress.reporter(progress, unit="tile") as callback:
+            pending = as_completed(submit([t for t in order if not waiting[t]]))
             for done, future in enumerate(pending, start=1):
                 if future.result() is None:
                     raise KeyboardInterrupt("a tile was interrupted")

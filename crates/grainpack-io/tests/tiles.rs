@@ -146,7 +146,8 @@ fn shaped(dim: u8, domain: &str, radii: (f64, f64), tiles: Option<&str>) -> Stri
 fn tiles_fill_curved_and_holed_containers_as_one_run_does() {
     // (dimension, domain, radii, tiles, signed distance of a centre to the wall)
     type Depth = fn([f64; 3]) -> f64;
-    let cases: [(u8, &str, (f64, f64), &str, Depth); 4] = [
+    type Case = (u8, &'static str, (f64, f64), &'static str, Depth);
+    let cases: [Case; 4] = [
         (2, "type = \"circle\"\ncenter = [10.0, 10.0]\nradius = 10.0", (0.2, 0.4), "[3, 3]", |p| {
             10.0 - ((p[0] - 10.0).powi(2) + (p[1] - 10.0).powi(2)).sqrt()
         }),
