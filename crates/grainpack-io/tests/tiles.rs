@@ -189,9 +189,9 @@ fn tiles_fill_curved_and_holed_containers_as_one_run_does() {
         }
         let whole = parse_scenario(&shaped(dim, domain, radii, None), None, Path::new("."), &[]).unwrap();
         let one = grainpack_io::run::run_scenario(&whole, &NoProgress).unwrap();
-        // tiles of about 20 largest radii are mostly seam: in a box of this size the tiled
-        // packing is 0.006 to 0.009 looser than one run (seeds 1 to 3), in the holed
-        // square 0.005 to 0.014; at scale the seams cost under 0.005 (python/tests)
+        // tiles of about 20 largest radii are mostly seam, so the tiled packing is a little
+        // looser than one run here; the seams' own bound (0.005) is asserted at scale in
+        // python/tests/test_tiles.py
         let tol = 0.02;
         assert!(
             (m.density - one.metrics.density).abs() < tol,

@@ -55,6 +55,27 @@ fn source_of(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>) -> PyResult<So
     )))
 }
 
+impl Source {
+    /// The scenario it names, with `overrides`; a table's relative paths resolve against
+    /// `base_dir`.
+    fn load(
+        self,
+        overrides: &[String],
+        base_dir: &std::path::Path,
+    ) -> Result<grainpack_io::scenario::Scenario, RustError> {
+        Ok(match self {
+            Source::Default => parse_scenario(DEFAULT_TEXT, None, base_dir, overrides)?,
+            Source::File(path) => load_scenario(&path, overrides)?,
+            Source::Table(table) => scenario_from_table(table, None, base_dir, overrides)?,
+        })
+    }
+}
+
+/// The `base_dir` argument: the folder given, or the current one.
+fn base_dir_or_cwd(base_dir: Option<PathBuf>) -> PathBuf {
+    base_dir.unwrap_or_else(|| std::env::current_dir().unwrap_or_else(|_| PathBuf::from(".")))
+}
+
 /// Pack a scenario: the compiled core of :func:`grainpack.pack`.
 ///
 /// `scenario` is a path (str / os.PathLike) to a TOML file, a dict with the same
@@ -76,20 +97,13 @@ fn pack(
 ) -> PyResult<Packing> {
     let source = source_of(py, scenario)?;
     let overrides = overrides.unwrap_or_default();
-    let base_dir = match base_dir {
-        Some(d) => d,
-        None => std::env::current_dir().unwrap_or_else(|_| PathBuf::from(".")),
-    };
+    let base_dir = base_dir_or_cwd(base_dir);
     let watch = watch::RunWatch::new(progress_callback(progress)?);
     let result = py.detach(|| {
         // A panic is a bug in grainpack; it must not take the interpreter down with it,
         // and the packer's state is local to this call, so nothing is left half-changed.
         errors::catch_panic(|| -> Result<_, RustError> {
-            let sc = match source {
-                Source::Default => parse_scenario(DEFAULT_TEXT, None, &base_dir, &overrides)?,
-                Source::File(path) => load_scenario(&path, &overrides)?,
-                Source::Table(table) => scenario_from_table(table, None, &base_dir, &overrides)?,
-            };
+            let sc = source.load(&overrides, &base_dir)?;
             if max_particles.is_some() {
                 check_resources(&sc, max_particles)?;
             }

@@ -180,7 +180,7 @@ impl Packing {
             None => None,
         };
         let has_target = target.is_some();
-        let base_dir = base_dir.unwrap_or_else(|| std::env::current_dir().unwrap_or_else(|_| PathBuf::from(".")));
+        let base_dir = crate::base_dir_or_cwd(base_dir);
         let what = Imported { domain, target, contact_tolerance, name };
         let done = py.detach(|| {
             catch_panic(|| {

@@ -1,27 +1,14 @@
 //! Tiled runs from Python: the plan, one tile as a task, and the merge. The Dask engine
 //! (`grainpack.tiles`) schedules these; each runs with the GIL released.
 
-use super::{errors, source_of, Source};
+use super::{base_dir_or_cwd, errors, source_of};
 use grainpack_io::run::tiles::{merge_tiles as merge_run, pack_one_tile, run_tiled_local, TilePlan};
-use grainpack_io::run::DEFAULT_SCENARIO as DEFAULT_TEXT;
 use grainpack_io::scenario::Engine;
-use grainpack_io::scenario::{load_scenario, parse_scenario, scenario_from_table, Scenario};
+use grainpack_io::scenario::Scenario;
 use grainpack_io::GrainpackError as RustError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use std::path::{Path, PathBuf};
-
-fn scenario_of(source: Source, overrides: &[String], base_dir: &Path) -> Result<Scenario, RustError> {
-    Ok(match source {
-        Source::Default => parse_scenario(DEFAULT_TEXT, None, base_dir, overrides)?,
-        Source::File(path) => load_scenario(&path, overrides)?,
-        Source::Table(table) => scenario_from_table(table, None, base_dir, overrides)?,
-    })
-}
-
-fn base(base_dir: Option<PathBuf>) -> PathBuf {
-    base_dir.unwrap_or_else(|| std::env::current_dir().unwrap_or_else(|_| PathBuf::from(".")))
-}
+use std::path::PathBuf;
 
 /// Run `f` on the scenario with the GIL released, errors mapped once.
 fn detached<T: Send>(
@@ -33,8 +20,8 @@ fn detached<T: Send>(
 ) -> PyResult<T> {
     let source = source_of(py, scenario)?;
     let overrides = overrides.unwrap_or_default();
-    let base_dir = base(base_dir);
-    match py.detach(|| errors::catch_panic(|| scenario_of(source, &overrides, &base_dir).and_then(|s| f(&s)))) {
+    let base_dir = base_dir_or_cwd(base_dir);
+    match py.detach(|| errors::catch_panic(|| source.load(&overrides, &base_dir).and_then(|s| f(&s)))) {
         Ok(Ok(v)) => Ok(v),
         Ok(Err(e)) => Err(errors::to_pyerr(py, e)),
         Err(panic) => Err(errors::internal(py, &panic)),
@@ -42,7 +29,8 @@ fn detached<T: Send>(
 }
 
 /// The tiles of a scenario with `[parallel]`: a dict with `phases` (lists of tile
-/// indices, in packing order), `tiles` (per axis), `engine`, `scheduler` and `workers`.
+/// indices, in packing order), `earlier` (each tile's neighbours of earlier phases, all
+/// it waits for), `tiles` (per axis), `engine`, `scheduler` and `workers`.
 #[pyfunction]
 #[pyo3(signature = (scenario=None, overrides=None, *, base_dir=None))]
 pub fn tile_plan<'py>(

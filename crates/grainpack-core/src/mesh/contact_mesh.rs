@@ -218,7 +218,7 @@ impl ContactMesh {
     }
 
     #[inline]
-    fn index_of(&self, v: u32, to: u32) -> usize {
+    pub(super) fn index_of(&self, v: u32, to: u32) -> usize {
         self.adj[v as usize].iter().position(|e| e.to == to).expect("mesh: directed edge missing its twin")
     }
 

@@ -258,8 +258,7 @@ impl ContactMesh {
     #[inline]
     fn ccw_after(&self, v: u32, to: u32) -> u32 {
         let s = self.star(v);
-        let i = s.iter().position(|e| e.to == to).expect("mesh: directed edge missing its twin");
-        s[(i + 1) % s.len()].to
+        s[(self.index_of(v, to) + 1) % s.len()].to
     }
 }
 
