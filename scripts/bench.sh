@@ -14,7 +14,8 @@
 #   --full       also the slow rows: the full bunnies, the small armadillo, the every-mesh
 #                sweep (hours), the DEM clients and the Box2D stability table
 #   --runs N     runs a case, the median wall time is written (default 1)
-#   --only TEXT  only the rows whose case name contains TEXT (implies --full's rows)
+#   --only TEXT  only the rows whose case name contains TEXT (implies --full's rows); a
+#                whole case name selects that case alone
 #   --doc FILE   update FILE instead of BENCHMARKS.md (to try the script without
 #                touching the document)
 #   --list       print the rows and their commands, run nothing
@@ -286,6 +287,8 @@ def main():
     a = ap.parse_args()
     doc = Path(a.doc)
     rows = [r for r in ROWS if (a.only and a.only in r["case"]) or (not a.only and (a.full or not r["slow"]))]
+    # a case's whole name selects that case alone (`af3d-berea-volume`, not its 400^3 row)
+    rows = [r for r in rows if r["case"] == a.only] or rows
     if a.list:
         for r in rows:
             print(f"{r['table']:5} {'slow' if r['slow'] else 'quick':5} {r['case']:32} {command(r)}")

@@ -273,41 +273,50 @@ impl<'a> AfState<'a> {
         self.place_seeds_at(seed, psd, rng)
     }
 
-    /// Place the two tangent seed particles at `seed` (inside the container).
+    /// Place the two tangent seed particles at `seed` (inside the container). A first
+    /// radius next to which no second disk fits (a container only a few particles wide)
+    /// waits in the rejected-radius queue and another is drawn.
     pub(crate) fn place_seeds_at(&mut self, seed: DVec2, psd: &Psd, rng: &mut Rng) -> Result<(), CoreError> {
         const TRIES: usize = 64;
-        let mut r0 = None;
+        let mut any_first = false;
         for _ in 0..TRIES {
-            let r = self.queues.next(psd, rng);
-            if self.fits(seed, r) && self.clear_of_particles(seed, r) {
-                r0 = Some(r);
-                break;
+            let mut r0 = None;
+            for _ in 0..TRIES {
+                let r = self.queues.next(psd, rng);
+                if self.fits(seed, r) && self.clear_of_particles(seed, r) {
+                    r0 = Some(r);
+                    break;
+                }
+                self.queues.newly.push(r);
             }
-            self.queues.newly.push(r);
+            let Some(r0) = r0 else { break };
+            any_first = true;
+            self.queues.flush();
+            for _ in 0..TRIES {
+                let r1 = self.queues.next(psd, rng);
+                for _ in 0..TRIES {
+                    let a = rng.random::<f64>() * std::f64::consts::TAU;
+                    let p = seed + (r0 + r1) * DVec2::new(a.cos(), a.sin());
+                    // the second touches the first (not yet placed) by construction
+                    if self.fits(p, r1) && self.clear_of_particles(p, r1) {
+                        self.first = self.push_particle(seed, r0);
+                        let id = self.push_particle(p, r1);
+                        self.mesh.add_seed_edge(self.first, id, &self.centers);
+                        self.queues.flush();
+                        return Ok(());
+                    }
+                }
+                self.queues.newly.push(r1);
+            }
+            self.queues.newly.push(r0);
         }
-        let r0 = r0.ok_or_else(|| {
-            seed_error(format!(
+        if !any_first {
+            return Err(seed_error(format!(
                 "no disk of the size distribution fits at the seed position [{}, {}] (distance to the boundary {})",
                 seed.x,
                 seed.y,
                 self.domain.signed_distance(seed)
-            ))
-        })?;
-        self.queues.flush();
-        self.first = self.push_particle(seed, r0);
-        for _ in 0..TRIES {
-            let r1 = self.queues.next(psd, rng);
-            for _ in 0..TRIES {
-                let a = rng.random::<f64>() * std::f64::consts::TAU;
-                let p = seed + (r0 + r1) * DVec2::new(a.cos(), a.sin());
-                if self.fits(p, r1) && self.clear_of_particles(p, r1) {
-                    let id = self.push_particle(p, r1);
-                    self.mesh.add_seed_edge(self.first, id, &self.centers);
-                    self.queues.flush();
-                    return Ok(());
-                }
-            }
-            self.queues.newly.push(r1);
+            )));
         }
         Err(seed_error(format!(
             "the container cannot hold two touching particles at the seed position [{}, {}]",

@@ -1,11 +1,11 @@
 //! The front loop: the state of a run and the placement of one radius at one front.
 
-use super::apollonius::{tangent_circle, PairFrame};
+use super::arcs::{CircleArcs, FrontArcs};
+use super::candidates::Scan;
 use super::grid::SphereGrid;
-use super::overlap::{clear_of, inside, nb_sort, touching};
+use super::overlap::{clear_of, inside, nearness};
 use super::params::{Af3dParams, Ranking3};
 use super::stats::{Af3dPacking, Af3dStats};
-use super::wall::wall_points;
 use super::Field;
 use crate::error::CoreError;
 use crate::progress::Progress;
@@ -25,10 +25,6 @@ const WALL_TANGENCY_REL: f64 = 1e-9;
 /// has no wall candidate and all its candidates are inside (a candidate lies within
 /// `r_front + r` of the front's centre, and `r_front + 2 r` is at most three largest radii).
 const WALL_REACH_PER_RMAX: f64 = 3.0;
-/// A wall candidate is refined only if its plane guess, as a sphere this much smaller
-/// (relative to the radius), overlaps nothing and could still rank first: the guess is off
-/// by the wall's curvature over a radius, far less.
-const WALL_GUESS_SLACK: f64 = 0.25;
 /// Loop iterations between progress reports and cancellation checks.
 const PROGRESS_EVERY: u64 = 4096;
 /// Expected solid fraction, for the progress estimate only.
@@ -78,6 +74,12 @@ pub(super) struct Front<'a, F: Field<3> + ?Sized> {
     /// Neighbours `[x, y, z, r, wall distance bound]` (in a periodic cell, at their images
     /// nearest the sphere they were gathered around).
     pub nb: Vec<[f64; 5]>,
+    /// The squared centre distances of `nb` as gathered.
+    nb_d2: Vec<f64>,
+    /// The head front's neighbours within the largest radius's reach, nearest first, with
+    /// their squared distances, for `near_key` (front, epoch).
+    near: Vec<([f64; 5], f64)>,
+    near_key: Option<(u32, u64)>,
     /// How space wraps (the field's): in a periodic cell the neighbours across the faces
     /// are gathered at their images and every centre is placed inside the cell.
     pub cell: Periodicity<3>,
@@ -85,6 +87,9 @@ pub(super) struct Front<'a, F: Field<3> + ?Sized> {
     pub region: Option<Region<3>>,
     /// Spheres `0..fixed` are a tile's halo: fixed, left out of the tile's output.
     pub fixed: usize,
+    /// The head front's neighbours prepared for the circles' arcs, and one circle's arcs.
+    arcs: FrontArcs,
+    scratch: CircleArcs,
 }
 
 impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
@@ -108,9 +113,14 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
             epoch: 0,
             head: HeadCache { front: u32::MAX, epoch: u64::MAX, fail_r: f64::INFINITY, room: None },
             nb: Vec::new(),
+            nb_d2: Vec::new(),
+            near: Vec::new(),
+            near_key: None,
             cell: field.periodicity(),
             region: None,
             fixed: 0,
+            arcs: FrontArcs::default(),
+            scratch: Default::default(),
         }
     }
 
@@ -129,10 +139,13 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         id
     }
 
-    /// The placed spheres within `gap` of the sphere `(p, r)`'s surface into `self.nb`.
+    /// The placed spheres within `gap` of the sphere `(p, r)`'s surface into `self.nb`
+    /// (their squared centre distances into `self.nb_d2`).
     pub fn gather(&mut self, p: &[f64; 3], r: f64, gap: f64, skip: u32) {
         let mut nb = std::mem::take(&mut self.nb);
+        let mut nb_d2 = std::mem::take(&mut self.nb_d2);
         nb.clear();
+        nb_d2.clear();
         let (spheres, wall) = (&self.spheres, &self.wall);
         let reach = r + gap + self.r_max;
         // from `p` and, in a periodic cell, from its images across the faces: a sphere
@@ -143,14 +156,17 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
                 let s = spheres[id as usize];
                 let lim = r + s[3] + gap;
                 let d = [s[0] - q[0], s[1] - q[1], s[2] - q[2]];
-                if id != skip && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < lim * lim {
+                let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                if id != skip && d2 < lim * lim {
                     nb.push([s[0] + shift[0], s[1] + shift[1], s[2] + shift[2], s[3], wall[id as usize]]);
+                    nb_d2.push(d2);
                 }
             });
         };
         from(p);
         self.cell.for_each_image(p, reach, |q| from(&q));
         self.nb = nb;
+        self.nb_d2 = nb_d2;
     }
 
     /// Whether a sphere `(p, r)` lies inside the container (to the tolerance).
@@ -168,105 +184,85 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         clear_of(&self.nb, p, r, self.eps, &mut 0)
     }
 
-    /// The best valid centre for radius `r` at front `cur` (the first valid one found when
-    /// `any`), and whether it rests on the wall. Candidates tangent to the front, a
-    /// neighbour and the wall come first: a valid one is placed before any tangent to three
-    /// spheres, which builds the layer along the wall.
+    /// The best valid centre for radius `r` at front `cur` (a valid one when `any`), and
+    /// whether it rests on the wall. Candidates tangent to the front, a neighbour and the
+    /// wall come first: a valid one is placed before any tangent to three spheres, which
+    /// builds the layer along the wall ([`Scan`]).
     fn place(&mut self, cur: u32, r: f64, any: bool) -> Option<Placement> {
         let s0 = self.spheres[cur as usize];
         let c0 = [s0[0], s0[1], s0[2]];
         let d0 = s0[3] + r;
-        self.gather(&c0, s0[3], 2.0 * r + self.eps, cur);
-        nb_sort(&mut self.nb, &c0);
-        let (field, eps, seed, nb) = (self.field, self.eps, self.seed, &self.nb);
-        let cell = self.cell;
-        let region = self.region;
-        let in_region = |p: &[f64; 3]| region.is_none_or(|g| g.contains(p));
-        let key = |p: &[f64; 3]| {
-            let d = cell.delta(p, &seed);
-            d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
-        };
-        let (mut tried, mut blocker) = (0u64, 0usize);
-        let mut best: Option<(f64, usize, [f64; 3], f64)> = None;
-        let w0 = self.wall[cur as usize];
+        self.neighbours(cur, &c0, s0[3], 2.0 * r + self.eps);
+        self.arcs.prepare(c0, d0, &self.nb, r, self.eps);
         let tol = self.r_min * WALL_TANGENCY_REL;
-        let lip = field.lipschitz();
-        if self.params.wall_candidates && w0 - lip * d0 < r + tol {
-            for sj in nb {
-                // the circle lies within d_j of c_j: it cannot reach the wall
-                if sj[4] - lip * (sj[3] + r) > r + tol {
-                    continue;
-                }
-                let Some(k) = tangent_circle(c0, d0, [sj[0], sj[1], sj[2]], sj[3] + r) else { continue };
-                let slack = WALL_GUESS_SLACK * r;
-                let bound = best.map_or(f64::INFINITY, |b| b.0.sqrt() + slack);
-                let worth = |g: &[f64; 3]| key(g).sqrt() < bound && clear_of(nb, g, r - slack, eps, &mut 0);
-                wall_points(field, &k, r, tol, worth, |p| {
-                    tried += 1;
-                    let kp = key(&p);
-                    // the search placed it at distance r to r + tol from the wall
-                    if best.is_none_or(|b| kp < b.0) && in_region(&p) && clear_of(nb, &p, r, eps, &mut blocker) {
-                        best = Some((kp, 0, p, r));
-                    }
-                });
+        let w0 = self.wall[cur as usize];
+        let scan = Scan {
+            field: self.field,
+            nb: &self.nb,
+            arcs: &self.arcs,
+            r,
+            d0,
+            w0,
+            eps: self.eps,
+            tol,
+            seed: self.seed,
+            cell: self.cell,
+            region: self.region,
+            near_wall: self.params.wall_candidates && w0 - self.field.lipschitz() * d0 < r + tol,
+            contacts: self.params.ranking == Ranking3::Contacts,
+            any,
+        };
+        let found = scan.run(&mut self.scratch);
+        self.stats.candidates += found.tried;
+        match found.wall {
+            Some((_, p)) => Some(Placement { p, lower: r, wall: true }),
+            None => found.triple.map(|b| Placement { p: b.2, lower: b.3, wall: false }),
+        }
+    }
+
+    /// The spheres within `gap` of front `cur`'s surface (centre `c0`, radius `r0`) into
+    /// `self.nb`, nearest first. The head front is tried with several radii between
+    /// placements: its neighbours within the largest radius's reach are gathered and sorted
+    /// once (until the next placement), and filtered for each radius as [`Front::gather`]
+    /// would select them.
+    fn neighbours(&mut self, cur: u32, c0: &[f64; 3], r0: f64, gap: f64) {
+        if self.near_key != Some((cur, self.epoch)) {
+            self.gather(c0, r0, 2.0 * self.r_max + self.eps, cur);
+            self.near.clear();
+            self.near.extend(self.nb.iter().zip(&self.nb_d2).map(|(s, d2)| (*s, *d2)));
+            self.near.sort_unstable_by(|a, b| nearness(&a.0, c0).total_cmp(&nearness(&b.0, c0)));
+            self.near_key = Some((cur, self.epoch));
+        }
+        self.nb.clear();
+        self.nb.extend(
+            self.near
+                .iter()
+                .filter(|(s, d2)| {
+                    let lim = r0 + s[3] + gap;
+                    *d2 < lim * lim
+                })
+                .map(|(s, _)| *s),
+        );
+    }
+
+    /// Whether the smallest radius still finds a place at the head front `cur` (known
+    /// until the next placement).
+    fn room(&mut self, cur: u32) -> bool {
+        match self.head.room {
+            Some(room) => room,
+            None => {
+                let room = self.place(cur, self.r_min, true).is_some();
+                self.head.room = Some(room);
+                room
             }
         }
-        let wall = best.is_some();
-        let contacts = self.params.ranking == Ranking3::Contacts;
-        if !wall {
-            'pairs: for (j, sj) in nb.iter().enumerate() {
-                let cj = [sj[0], sj[1], sj[2]];
-                let Some(frame) = PairFrame::new(c0, d0, cj, sj[3] + r) else { continue };
-                for sk in &nb[j + 1..] {
-                    let lim = sj[3] + sk[3] + 2.0 * r + eps;
-                    let d = [sk[0] - cj[0], sk[1] - cj[1], sk[2] - cj[2]];
-                    if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= lim * lim {
-                        continue;
-                    }
-                    let Some(two) = frame.third([sk[0], sk[1], sk[2]], sk[3] + r) else {
-                        continue;
-                    };
-                    for p in two {
-                        tried += 1;
-                        let kp = key(&p);
-                        if !contacts && best.is_some_and(|b| kp >= b.0) {
-                            continue;
-                        }
-                        // the field is Lipschitz (1 for a distance): a lower bound of the
-                        // wall distance from each of the three spheres the candidate touches
-                        let lower = (w0 - lip * d0).max(wall_bound(sj, r, lip)).max(wall_bound(sk, r, lip));
-                        if !(in_region(&p)
-                            && clear_of(nb, &p, r, eps, &mut blocker)
-                            && (lower >= r + eps || inside(field, &p, r, eps)))
-                        {
-                            continue;
-                        }
-                        let n = if contacts { touching(nb, &p, r) } else { 0 };
-                        if best.is_none_or(|b| n > b.1 || (n == b.1 && kp < b.0)) {
-                            best = Some((kp, n, p, lower));
-                            if any {
-                                break 'pairs;
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        self.stats.candidates += tried;
-        best.map(|b| Placement { p: b.2, lower: b.3, wall })
     }
 
     /// Whether front `cur` is done with radius `r` failing there: no room for the smallest
     /// radius, or rejected too often.
     fn exhausted(&mut self, cur: u32, r: f64) -> bool {
-        let room = match self.head.room {
-            Some(room) => room,
-            None => {
-                let room = r > self.r_min && self.place(cur, self.r_min, true).is_some();
-                self.head.room = Some(room);
-                room
-            }
-        };
+        // a radius no larger than the smallest failed: nothing smaller is drawn
+        let room = r > self.r_min && self.room(cur);
         self.rejections[cur as usize] += 1;
         !room || self.rejections[cur as usize] >= self.params.max_rejections
     }
@@ -286,8 +282,12 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
                     break;
                 }
             }
-            if !(self.head.front == cur && self.head.epoch == self.epoch) {
+            if self.head.front != cur {
                 self.head = HeadCache { front: cur, epoch: self.epoch, fail_r: f64::INFINITY, room: None };
+            } else if self.head.epoch != self.epoch {
+                // a placement only adds spheres: a radius that found no place still finds none
+                self.head.epoch = self.epoch;
+                self.head.room = None;
             }
             let r = self.queues.next(psd, rng);
             let placed = if r >= self.head.fail_r { None } else { self.place(cur, r, false) };
@@ -355,14 +355,4 @@ pub fn pack<F: Field<3> + ?Sized>(
     }
     progress.update("generation", st.spheres.len() as u64, st.spheres.len() as u64);
     Ok(st.finish(cancelled))
-}
-
-/// A lower bound of the wall distance at a centre `s[3] + r` from sphere `s` (its wall
-/// distance in `s[4]`), for a field of Lipschitz constant `lip`.
-fn wall_bound(s: &[f64; 5], r: f64, lip: f64) -> f64 {
-    if lip == 1.0 {
-        s[4] - s[3] - r
-    } else {
-        s[4] - lip * (s[3] + r)
-    }
 }

@@ -33,6 +33,8 @@
 //! ```
 
 mod apollonius;
+mod arcs;
+mod candidates;
 mod components;
 mod front;
 mod grid;

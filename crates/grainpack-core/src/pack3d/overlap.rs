@@ -42,8 +42,9 @@ pub(crate) fn touching(nb: &[[f64; 5]], p: &[f64; 3], r: f64) -> usize {
         .count()
 }
 
-/// Order `nb` nearest to `c` first (the likeliest to refuse a candidate tangent to `c`).
-pub(crate) fn nb_sort(nb: &mut [[f64; 5]], c: &[f64; 3]) {
-    let d2 = |s: &[f64; 5]| (s[0] - c[0]).powi(2) + (s[1] - c[1]).powi(2) + (s[2] - c[2]).powi(2) - s[3] * s[3];
-    nb.sort_unstable_by(|a, b| d2(a).total_cmp(&d2(b)));
+/// The order of neighbours around a front at `c`, nearest first (the likeliest to refuse a
+/// candidate tangent to the front): the power distance `|s - c|^2 - r_s^2`.
+#[inline]
+pub(crate) fn nearness(s: &[f64; 5], c: &[f64; 3]) -> f64 {
+    (s[0] - c[0]).powi(2) + (s[1] - c[1]).powi(2) + (s[2] - c[2]).powi(2) - s[3] * s[3]
 }
