@@ -128,12 +128,18 @@ pub fn tangent_circle(c0: [f64; 3], d0: f64, c1: [f64; 3], d1: f64) -> Option<Ta
     if rho2.is_nan() || rho2 <= 0.0 {
         return None;
     }
-    // any unit vector perpendicular to e: cross with the axis e is least aligned with
+    let (u, v) = basis(&e);
+    Some(TangentCircle { center: axpy(&c0, x, &e), radius: rho2.sqrt(), u, v })
+}
+
+/// Two unit vectors spanning the plane normal to unit `e`: the first is `e` crossed with
+/// the axis `e` is least aligned with.
+#[inline]
+pub(crate) fn basis(e: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
     let mut k = [0.0; 3];
     let m = (0..3).min_by(|&p, &q| e[p].abs().total_cmp(&e[q].abs())).unwrap_or(0);
     k[m] = 1.0;
-    let u = cross(&e, &k);
+    let u = cross(e, &k);
     let u = scale(&u, 1.0 / norm(&u));
-    let v = cross(&e, &u);
-    Some(TangentCircle { center: axpy(&c0, x, &e), radius: rho2.sqrt(), u, v })
+    (u, cross(e, &u))
 }

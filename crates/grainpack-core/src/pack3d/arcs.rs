@@ -21,7 +21,7 @@
 //! arcs agree with [`super::overlap::clear_of`]; the caller still confirms a winning
 //! candidate in space.
 
-use super::apollonius::{cross, TangentCircle};
+use super::apollonius::{basis, TangentCircle};
 use super::vec3::{axpy, dot, scale};
 
 /// A circle shorter than this, relative to the distance from the front, holds no
@@ -298,18 +298,6 @@ impl CircleArcs {
             None => true,
         }
     }
-}
-
-/// Two unit vectors spanning the plane normal to unit `e` (as [`super::tangent_circle`]
-/// chooses them).
-#[inline]
-fn basis(e: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
-    let mut k = [0.0; 3];
-    let m = (0..3).min_by(|&p, &q| e[p].abs().total_cmp(&e[q].abs())).unwrap_or(0);
-    k[m] = 1.0;
-    let u = cross(e, &k);
-    let u = scale(&u, 1.0 / dot(&u, &u).sqrt());
-    (u, cross(e, &u))
 }
 
 /// The point of circle `k` at `q`.

@@ -4,10 +4,6 @@
 //! scanned in the neighbours' order (nearest first). On each circle not covered by one
 //! neighbour: the wall's crossings (near the wall) and the ends of the later neighbours'
 //! arcs, each tested against the circle's arcs, then confirmed in space.
-//!
-//! A front's scan takes some microseconds: split over two threads (`rayon::join` on two
-//! interleaved halves of the circles) it ran no faster, the hand-over costing what the
-//! second thread saved.
 
 use super::arcs::{point, CircleArcs, FrontArcs};
 use super::overlap::{clear_of, inside, touching};
