@@ -5,7 +5,10 @@ round-off, every centre inside the cell, the size distribution at noise level, a
 fraction within 0.01 of the jammed bulk density of the distribution (packing-generation):
 at least 0.648 for periodic-3d (jammed 0.6585), 0.671 for periodic-3d-A (jammed 0.6814),
 with a mean relative overlap of at most 1e-5. The 3D advancing front packs the periodic cell
-of target-3d (without its target) clean too.
+of target-3d (without its target) clean too. periodic-2d runs as written with the 2D advancing
+front (AFMeshOLSIS): no overlap, every centre in the cell, the distribution at noise level,
+denser than the same distribution in a box of the same size (no walls), and its contact
+polygons across the sides written like the others.
 
 periodic-3d-A takes a few minutes (about 16,000 spheres).
 """
@@ -52,3 +55,22 @@ def test_the_3d_front_packs_a_periodic_cell(binary, shared, tmp_path):
     run_grainpack(binary, scen, tmp_path / "out")
     _, v = check(shared, scen, tmp_path / "out")
     assert v["density"] > 0.58
+
+
+def test_periodic_2d_front_packs_the_cell_denser_than_a_box(binary, shared, tmp_path):
+    scen = shared / "scenarios" / "next" / "periodic-2d.toml"
+    run_grainpack(binary, scen, tmp_path / "cell", 'output.formats=["csv","json","vtk"]')
+    metrics, v = check(shared, scen, tmp_path / "cell")
+    assert metrics["algorithm"] == "advancing-front" and metrics["variant"] == "AFMeshOLSIS"
+    # the same run in a box of the same size: the cell has no wall layer to lose
+    boxed = tmp_path / "box.toml"
+    boxed.write_text(scen.read_text().replace('type = "periodic"', 'type = "box"'))
+    run_grainpack(binary, boxed, tmp_path / "box")
+    box = json.loads((tmp_path / "box" / "metrics.json").read_text())
+    assert v["density"] > box["density"] + 0.005, (v["density"], box["density"])
+    # no polygon is lost at the sides: on a torus the mesh's V - E + F is 0, so the polygons
+    # number the mesh's edges less its vertices, about the contacts less the particles (the
+    # exact count is checked on the mesh itself by crates/grainpack-core/tests/periodic_front_2d.rs)
+    assert metrics["polygon_count"] > 0.9 * (metrics["contacts"] - metrics["n"]), metrics["polygon_count"]
+    vtk = (tmp_path / "cell" / "periodic-2d.vtk").read_text()
+    assert "periodic_cell" in vtk

@@ -64,6 +64,53 @@ impl<'a> PackingView<'a> {
         }
     }
 
+    /// The corners of a 2D contact polygon (`x`, `y`): in a periodic cell unwrapped corner
+    /// by corner (each at the image of its centre nearest the previous corner), so that a
+    /// polygon across the cell's sides is drawn whole beside the side it starts from.
+    pub fn polygon_corners(&self, poly: &[u32]) -> Vec<[f64; 2]> {
+        let xy = |v: u32| {
+            let c = self.centers[v as usize];
+            [c[0], c[1]]
+        };
+        if !self.periodic {
+            return poly.iter().map(|&v| xy(v)).collect();
+        }
+        let len = [self.bounds.1[0] - self.bounds.0[0], self.bounds.1[1] - self.bounds.0[1]];
+        let mut out: Vec<[f64; 2]> = Vec::with_capacity(poly.len());
+        for &v in poly {
+            let c = xy(v);
+            out.push(match out.last() {
+                None => c,
+                Some(prev) => std::array::from_fn(|k| {
+                    let d = c[k] - prev[k];
+                    prev[k] + d - len[k] * (d / len[k]).round()
+                }),
+            });
+        }
+        out
+    }
+
+    /// The shifts by whole periods (`x`, `y`) that bring the box `[lo, hi]` over the
+    /// periodic cell: every image of a shape that shows in the cell (just `[0, 0]` when
+    /// the bounds are no periodic cell).
+    pub fn images_in_cell(&self, lo: [f64; 2], hi: [f64; 2]) -> Vec<[f64; 2]> {
+        if !self.periodic {
+            return vec![[0.0, 0.0]];
+        }
+        let (clo, chi) = (self.bounds.0, self.bounds.1);
+        let len = [chi[0] - clo[0], chi[1] - clo[1]];
+        let mut out = Vec::new();
+        for ky in [-1.0, 0.0, 1.0] {
+            for kx in [-1.0, 0.0, 1.0] {
+                let s = [kx * len[0], ky * len[1]];
+                if (0..2).all(|a| lo[a] + s[a] < chi[a] && hi[a] + s[a] > clo[a]) {
+                    out.push(s);
+                }
+            }
+        }
+        out
+    }
+
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.centers.len()

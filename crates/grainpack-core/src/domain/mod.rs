@@ -13,15 +13,18 @@ pub mod adf;
 mod box2;
 mod circle;
 pub mod outline;
+mod periodic2;
 mod polygon;
 pub mod segments;
 
 pub use box2::Box2;
 pub use circle::Circle;
 pub use outline::{Outline, OutlineError, PolygonWithHoles};
+pub use periodic2::PeriodicCell2;
 pub use polygon::{PolygonDomain, EXACT_BAND_RADII};
 
 use crate::geometry::{Aabb2, DVec2};
+use crate::spatial::Periodicity;
 
 /// A 2D container.
 pub trait Domain2: Send + Sync {
@@ -45,6 +48,11 @@ pub trait Domain2: Send + Sync {
     /// fillable one.
     fn hole_points(&self) -> Vec<(DVec2, f64)> {
         Vec::new()
+    }
+    /// How the plane wraps: open for every container but the periodic cell, whose
+    /// particles meet across opposite sides ([`PeriodicCell2`]).
+    fn periodicity(&self) -> Periodicity<2> {
+        Periodicity::open()
     }
     /// The polygon domain behind this one, if it is one (for reports).
     fn as_polygon(&self) -> Option<&PolygonDomain> {

@@ -1,6 +1,7 @@
 //! Rotation-system contact mesh; see the module documentation of [`crate::mesh`].
 
 use crate::geometry::{angle_of, pseudo_angle, DVec2};
+use crate::spatial::Periodicity;
 use smallvec::SmallVec;
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
@@ -83,6 +84,11 @@ pub struct ContactMesh {
     pub(super) live: usize,
     /// Undo log while a tentative edit is open ([`ContactMesh::begin_journal`]).
     pub(super) journal: Option<Box<super::journal::Journal>>,
+    /// How the plane wraps. In a periodic cell every direction and length is taken by the
+    /// minimum image (contacts are far shorter than half the cell), a walk's positions are
+    /// unwrapped edge by edge, and a walk that comes back displaced by a period goes around
+    /// the torus: it bounds no polygon and stays with the outer region.
+    pub(super) cell: Periodicity<2>,
 }
 
 /// Limit of the outer-loop walks done when previewing a candidate.
@@ -106,6 +112,46 @@ impl ContactMesh {
     /// An empty mesh.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// An empty mesh over the periodic cell `cell` (or open space).
+    pub fn in_cell(cell: Periodicity<2>) -> Self {
+        ContactMesh { cell, ..Self::default() }
+    }
+
+    /// How the plane wraps.
+    pub fn periodicity(&self) -> &Periodicity<2> {
+        &self.cell
+    }
+
+    /// `a - b`, by the minimum image in a periodic cell.
+    #[inline]
+    pub(super) fn d(&self, a: DVec2, b: DVec2) -> DVec2 {
+        self.cell.delta2(a, b)
+    }
+
+    /// The position of `to`, a neighbour along a walk of `from` at unwrapped position
+    /// `rel_from` (relative to `origin`): `pts[to] - origin` in open space, to the bit.
+    #[inline]
+    pub(super) fn walk_step(&self, rel_from: DVec2, from: u32, to: u32, origin: DVec2, pts: &[DVec2]) -> DVec2 {
+        if self.cell.is_periodic() {
+            rel_from + self.d(pts[to as usize], pts[from as usize])
+        } else {
+            pts[to as usize] - origin
+        }
+    }
+
+    /// Whether a walk that ends at unwrapped position `end` where it should be at `expect`
+    /// came back to its start (always in open space; in a periodic cell, not when it went
+    /// around the torus and comes back a period away).
+    #[inline]
+    pub(super) fn closes(&self, end: DVec2, expect: DVec2) -> bool {
+        if !self.cell.is_periodic() {
+            return true;
+        }
+        let l = self.cell.lengths();
+        let dd = end - expect;
+        dd.x.abs() < 0.5 * l[0] && dd.y.abs() < 0.5 * l[1]
     }
 
     /// Number of vertex slots (particles seen so far).
@@ -167,7 +213,7 @@ impl ContactMesh {
     /// The face around `v` in the direction of point `p`.
     #[inline]
     pub fn face_towards(&self, v: u32, p: DVec2, pts: &[DVec2]) -> u32 {
-        self.sector(v, pseudo_angle(p - pts[v as usize])).0
+        self.sector(v, pseudo_angle(self.d(p, pts[v as usize]))).0
     }
 
     /// The face in the angular sector of `v` containing the direction of pseudo-angle
@@ -233,8 +279,8 @@ impl ContactMesh {
     /// Connect the two seed particles (the only edge not created by [`Self::insert_vertex`]).
     pub fn add_seed_edge(&mut self, a: u32, b: u32, pts: &[DVec2]) {
         self.ensure_vertex(a.max(b));
-        let ab = pseudo_angle(pts[b as usize] - pts[a as usize]);
-        let ba = pseudo_angle(pts[a as usize] - pts[b as usize]);
+        let ab = pseudo_angle(self.d(pts[b as usize], pts[a as usize]));
+        let ba = pseudo_angle(self.d(pts[a as usize], pts[b as usize]));
         let (sa, kb) = (self.sector(a, ab).1, self.sector(b, ba).1);
         self.touch_star(a);
         self.touch_star(b);
@@ -287,6 +333,8 @@ impl ContactMesh {
         struct Walk {
             u: u32,
             v: u32,
+            /// `v`'s position relative to `p`, unwrapped along the walk.
+            rel: DVec2,
             area2: f64,
             steps: usize,
             open: bool,
@@ -294,10 +342,13 @@ impl ContactMesh {
         let mut walks: SmallVec<[Walk; 4]> = contacts
             .iter()
             .map(|&x| {
-                let (_, kx) = self.sector(x, pseudo_angle(p - pts[x as usize]));
+                let rx = self.d(pts[x as usize], p);
+                let (_, kx) = self.sector(x, pseudo_angle(-rx));
                 let s = &self.adj[x as usize];
                 let a = s[(kx + s.len() - 1) % s.len()].to;
-                Walk { u: x, v: a, area2: (pts[x as usize] - p).perp_dot(pts[a as usize] - p), steps: 1, open: true }
+                let rel = self.walk_step(rx, x, a, p, pts);
+                let x_rel = if self.cell.is_periodic() { rx } else { pts[x as usize] - p };
+                Walk { u: x, v: a, rel, area2: x_rel.perp_dot(rel), steps: 1, open: true }
             })
             .collect();
         let mut max_sides = 0;
@@ -313,7 +364,7 @@ impl ContactMesh {
                 if contacts.contains(&w.v) && w.v != start || (w.v == start && w.steps > 1) {
                     w.open = false;
                     open -= 1;
-                    if w.area2 > 0.0 {
+                    if w.area2 > 0.0 && self.closes(w.rel, self.d(pts[w.v as usize], p)) {
                         max_sides = max_sides.max(w.steps + 2);
                     } else {
                         outer += 1;
@@ -321,9 +372,11 @@ impl ContactMesh {
                     continue;
                 }
                 let t = self.next_in_face(w.u, w.v);
-                w.area2 += (pts[w.v as usize] - p).perp_dot(pts[t as usize] - p);
+                let rel_t = self.walk_step(w.rel, w.v, t, p, pts);
+                w.area2 += w.rel.perp_dot(rel_t);
                 w.u = w.v;
                 w.v = t;
+                w.rel = rel_t;
                 w.steps += 1;
             }
             step += 1;
@@ -363,22 +416,41 @@ impl ContactMesh {
         self.adj[u as usize][i].face = face;
     }
 
-    /// Area and solid area of a closed walk.
-    pub(super) fn measure(verts: &[u32], pts: &[DVec2], radii: &[f64]) -> (f64, f64) {
+    /// Area and solid area of a closed walk (in a periodic cell, one that closes: see
+    /// [`Self::walk_closes`]).
+    pub(super) fn measure(&self, verts: &[u32], pts: &[DVec2], radii: &[f64]) -> (f64, f64) {
         let n = verts.len();
         let o = pts[verts[0] as usize];
         let mut area2 = 0.0;
         let mut solid = 0.0;
+        let mut rel = DVec2::ZERO;
         for i in 0..n {
-            let prev = pts[verts[(i + n - 1) % n] as usize];
-            let cur = pts[verts[i] as usize];
-            let next = pts[verts[(i + 1) % n] as usize];
-            area2 += (cur - o).perp_dot(next - o);
-            let theta = ccw_from(angle_of(next - cur), angle_of(prev - cur));
-            let r = radii[verts[i] as usize];
+            let (vp, vc, vn) = (verts[(i + n - 1) % n], verts[i], verts[(i + 1) % n]);
+            let rel_next = self.walk_step(rel, vc, vn, o, pts);
+            let cur_rel = if self.cell.is_periodic() { rel } else { pts[vc as usize] - o };
+            area2 += cur_rel.perp_dot(rel_next);
+            let (cur, next, prev) = (pts[vc as usize], pts[vn as usize], pts[vp as usize]);
+            let theta = ccw_from(angle_of(self.d(next, cur)), angle_of(self.d(prev, cur)));
+            let r = radii[vc as usize];
             solid += 0.5 * r * r * theta;
+            rel = rel_next;
         }
         (0.5 * area2, solid)
+    }
+
+    /// Whether the closed walk `verts` comes back to its start unwrapped (always in open
+    /// space; in a periodic cell, not when it goes around the torus).
+    pub(super) fn walk_closes(&self, verts: &[u32], pts: &[DVec2]) -> bool {
+        if !self.cell.is_periodic() {
+            return true;
+        }
+        let n = verts.len();
+        let o = pts[verts[0] as usize];
+        let mut rel = DVec2::ZERO;
+        for i in 0..n {
+            rel = self.walk_step(rel, verts[i], verts[(i + 1) % n], o, pts);
+        }
+        self.closes(rel, DVec2::ZERO)
     }
 
     /// Insert vertex `w` (centre `pts[w]`) touching `contacts`, all on the boundary of one
@@ -401,12 +473,14 @@ impl ContactMesh {
             return (host, created);
         }
         // spokes at w, sorted counter-clockwise
-        let mut spokes: SmallVec<[HalfEdge; 8]> =
-            cs.iter().map(|&x| HalfEdge { to: x, face: host, angle: pseudo_angle(pts[x as usize] - pw) }).collect();
+        let mut spokes: SmallVec<[HalfEdge; 8]> = cs
+            .iter()
+            .map(|&x| HalfEdge { to: x, face: host, angle: pseudo_angle(self.d(pts[x as usize], pw)) })
+            .collect();
         spokes.sort_by(|a, b| a.angle.total_cmp(&b.angle));
         for e in &spokes {
             let x = e.to;
-            let theta = pseudo_angle(pw - pts[x as usize]);
+            let theta = pseudo_angle(self.d(pw, pts[x as usize]));
             let (_, k) = self.sector(x, theta);
             self.touch_star(x);
             self.adj[x as usize].insert(k, HalfEdge { to: w, face: host, angle: theta });
@@ -469,7 +543,7 @@ impl ContactMesh {
                 if !self.adj[e.to as usize].iter().any(|b| b.to == u as u32) {
                     return Err(format!("edge {u}->{} has no twin", e.to));
                 }
-                let expect = pseudo_angle(pts[e.to as usize] - pts[u]);
+                let expect = pseudo_angle(self.d(pts[e.to as usize], pts[u]));
                 if (expect - e.angle).abs() > 1e-9 && (4.0 - (expect - e.angle).abs()) > 1e-9 {
                     return Err(format!("edge {u}->{} has a stale angle", e.to));
                 }
@@ -482,6 +556,9 @@ impl ContactMesh {
             }
             if f.area <= 0.0 {
                 return Err(format!("polygon {id} has area {}", f.area));
+            }
+            if !self.walk_closes(&f.verts, pts) {
+                return Err(format!("polygon {id} goes around the periodic cell"));
             }
             let walk = self.trace(f.verts[0], f.verts[1]);
             if walk != f.verts {
@@ -504,14 +581,12 @@ impl ContactMesh {
                 }
                 let walk = self.trace(u as u32, e.to);
                 let n = walk.len();
-                let mut area2 = 0.0;
-                let o = pts[walk[0] as usize];
                 for i in 0..n {
-                    let (a, b) = (walk[i], walk[(i + 1) % n]);
-                    seen.insert((a, b));
-                    area2 += (pts[a as usize] - o).perp_dot(pts[b as usize] - o);
+                    seen.insert((walk[i], walk[(i + 1) % n]));
                 }
-                if area2 > 0.0 {
+                // on a torus the outer region may be an annulus (walks around the cell) or,
+                // once the pack wraps both ways, the last void, walked counter-clockwise
+                if !self.cell.is_periodic() && self.measure(&walk, pts, &vec![0.0; pts.len()]).0 > 0.0 {
                     return Err(format!("a counter-clockwise walk of {n} edges from {u} is labelled outer"));
                 }
             }

@@ -114,8 +114,8 @@ impl ContactMesh {
             for i in 0..n {
                 done.insert((verts[i], verts[(i + 1) % n]));
             }
-            let (area, solid) = Self::measure(&verts, pts, radii);
-            if n >= 3 && area > 0.0 {
+            let (area, solid) = self.measure(&verts, pts, radii);
+            if n >= 3 && area > 0.0 && self.walk_closes(&verts, pts) {
                 let id = self.alloc_face(Face { verts, area, solid });
                 self.label_cycle(id);
                 created.push(id);
@@ -123,6 +123,38 @@ impl ContactMesh {
                 // the boundary of a fragment cut loose: it faces the outer region
                 for i in 0..n {
                     self.set_face(verts[i], verts[(i + 1) % n], OUTER);
+                }
+            }
+        }
+        created
+    }
+
+    /// In a periodic cell, once the pack wraps around it both ways, what is left of the outer
+    /// region are voids like the others: each outer walk that closes without going around
+    /// the torus and runs counter-clockwise becomes a polygon. Returns their ids (none in
+    /// open space, where the outer walk always runs clockwise around the pack).
+    pub fn close_outer_walks(&mut self, pts: &[DVec2], radii: &[f64]) -> Vec<u32> {
+        let mut created = Vec::new();
+        if !self.cell.is_periodic() {
+            return created;
+        }
+        let mut seen: FxHashSet<(u32, u32)> = FxHashSet::default();
+        for u in 0..self.adj.len() as u32 {
+            for k in 0..self.adj[u as usize].len() {
+                let e = self.adj[u as usize][k];
+                if e.face != OUTER || seen.contains(&(u, e.to)) {
+                    continue;
+                }
+                let verts = self.trace(u, e.to);
+                let n = verts.len();
+                for i in 0..n {
+                    seen.insert((verts[i], verts[(i + 1) % n]));
+                }
+                let (area, solid) = self.measure(&verts, pts, radii);
+                if n >= 3 && area > 0.0 && self.walk_closes(&verts, pts) {
+                    let id = self.alloc_face(Face { verts, area, solid });
+                    self.label_cycle(id);
+                    created.push(id);
                 }
             }
         }
@@ -150,6 +182,6 @@ impl ContactMesh {
                 f.as_ref().map(|f| Face { verts: f.verts.iter().map(|&v| map[v as usize]).collect(), ..f.clone() })
             })
             .collect();
-        ContactMesh { adj, faces, free: self.free.clone(), live: self.live, journal: None }
+        ContactMesh { adj, faces, free: self.free.clone(), live: self.live, journal: None, cell: self.cell }
     }
 }

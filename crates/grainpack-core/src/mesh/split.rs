@@ -22,6 +22,8 @@ struct Tracer {
     verts: Vec<u32>,
     u: u32,
     v: u32,
+    /// `u`'s position relative to `w`, unwrapped along the walk (in a periodic cell).
+    rel: DVec2,
     area2: f64,
     done: bool,
 }
@@ -44,7 +46,7 @@ impl ContactMesh {
             self.free_face(host);
             for e in spokes {
                 let verts = self.trace(w, e.to);
-                let (area, solid) = Self::measure(&verts, pts, radii);
+                let (area, solid) = self.measure(&verts, pts, radii);
                 let id = self.alloc_face(Face { verts, area, solid });
                 self.label_cycle(id);
                 created.push(id);
@@ -52,8 +54,10 @@ impl ContactMesh {
             return;
         }
         let k = spokes.len();
-        let mut tr: SmallVec<[Tracer; 4]> =
-            spokes.iter().map(|e| Tracer { verts: vec![w], u: w, v: e.to, area2: 0.0, done: false }).collect();
+        let mut tr: SmallVec<[Tracer; 4]> = spokes
+            .iter()
+            .map(|e| Tracer { verts: vec![w], u: w, v: e.to, rel: DVec2::ZERO, area2: 0.0, done: false })
+            .collect();
         let mut closed = 0;
         while closed < k - 1 {
             for t in tr.iter_mut() {
@@ -89,7 +93,7 @@ impl ContactMesh {
             }
             let verts = std::mem::take(&mut t.verts);
             host_edges -= verts.len() - 2;
-            let (a, s) = Self::measure(&verts, pts, radii);
+            let (a, s) = self.measure(&verts, pts, radii);
             area -= a;
             solid -= s;
             let id = self.alloc_face(Face { verts, area: a, solid: s });
@@ -115,7 +119,7 @@ impl ContactMesh {
         let sides = self.face(host).expect("mesh: host face is live").sides();
         if sides <= SPLICE_MIN_SIDES {
             let verts = self.trace(x, w);
-            let (area, solid) = Self::measure(&verts, pts, radii);
+            let (area, solid) = self.measure(&verts, pts, radii);
             self.faces[host as usize] = Some(Face { verts, area, solid });
             return;
         }
@@ -146,8 +150,10 @@ impl ContactMesh {
         let pw = pts[w as usize];
         // trace the k sector cycles in lockstep; the one closing with
         // negative area (or the last one left) stays the outer region.
-        let mut tr: SmallVec<[Tracer; 4]> =
-            spokes.iter().map(|e| Tracer { verts: vec![w], u: w, v: e.to, area2: 0.0, done: false }).collect();
+        let mut tr: SmallVec<[Tracer; 4]> = spokes
+            .iter()
+            .map(|e| Tracer { verts: vec![w], u: w, v: e.to, rel: DVec2::ZERO, area2: 0.0, done: false })
+            .collect();
         // A walk closing with negative area is (part of) the outer region. More than one
         // happens when the new disk joins two separate clusters of the pack: each partial
         // walk then belongs to the one outer region.
@@ -163,11 +169,15 @@ impl ContactMesh {
                     continue;
                 }
                 let (u, v) = (t.u, t.v);
-                t.area2 += (pts[u as usize] - pw).perp_dot(pts[v as usize] - pw);
+                let rel_v = self.walk_step(t.rel, u, v, pw, pts);
+                let rel_u = if self.cell.is_periodic() { t.rel } else { pts[u as usize] - pw };
+                t.area2 += rel_u.perp_dot(rel_v);
+                t.rel = rel_v;
                 if v == w {
                     t.done = true;
                     open -= 1;
-                    if t.area2 > 0.0 {
+                    // a walk around the torus comes back a period away: outer
+                    if t.area2 > 0.0 && self.closes(rel_v, DVec2::ZERO) {
                         bounded_done += 1;
                     } else {
                         outer_found = true;
@@ -185,7 +195,7 @@ impl ContactMesh {
             if !t.done || t.verts.is_empty() {
                 continue; // outer loop: its edges keep the OUTER label
             }
-            let (area, solid) = Self::measure(&t.verts, pts, radii);
+            let (area, solid) = self.measure(&t.verts, pts, radii);
             let id = self.alloc_face(Face { verts: t.verts, area, solid });
             self.label_cycle(id);
             created.push(id);
@@ -202,7 +212,7 @@ impl ContactMesh {
         let mut walks: SmallVec<[(u32, u32, usize, bool); 8]> = contacts
             .iter()
             .map(|&x| {
-                let (_, kx) = self.sector(x, crate::geometry::pseudo_angle(p - pts[x as usize]));
+                let (_, kx) = self.sector(x, crate::geometry::pseudo_angle(self.d(p, pts[x as usize])));
                 let s = self.star(x);
                 (x, s[(kx + s.len() - 1) % s.len()].to, 1, true)
             })
@@ -304,7 +314,7 @@ mod tests {
     fn assert_measures_exact(m: &ContactMesh, pts: &[DVec2], radii: &[f64]) {
         m.check(pts).unwrap();
         for (id, f) in m.faces() {
-            let (a, s) = ContactMesh::measure(&f.verts, pts, radii);
+            let (a, s) = m.measure(&f.verts, pts, radii);
             assert!((a - f.area).abs() <= 1e-9 * a.abs().max(1.0), "area of {id}: {} vs {a}", f.area);
             assert!((s - f.solid).abs() <= 1e-9 * s.abs().max(1.0), "solid of {id}: {} vs {s}", f.solid);
         }

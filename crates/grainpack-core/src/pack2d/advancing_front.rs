@@ -17,7 +17,7 @@ use crate::error::CoreError;
 use crate::geometry::{halo_intersection, DVec2};
 use crate::mesh::{ContactMesh, InsertPreview, OUTER};
 use crate::polygon_contains::polygon_contains;
-use crate::spatial::HashGrid2;
+use crate::spatial::{HashGrid2, Periodicity};
 
 use crate::progress::Progress;
 use crate::psd::{Psd, RadiusQueues};
@@ -107,6 +107,9 @@ struct HeadCache {
 /// Mutable state of a run; shared with the improvement strategies.
 pub(crate) struct AfState<'a> {
     pub domain: &'a dyn Domain2,
+    /// How the plane wraps (the domain's): in a periodic cell centres are kept inside it
+    /// and every pair is taken by the minimum image.
+    pub cell: Periodicity<2>,
     pub params: &'a AfParams,
     pub centers: Vec<DVec2>,
     pub radii: Vec<f64>,
@@ -152,6 +155,11 @@ pub(crate) struct AfState<'a> {
     pub fixed: u32,
 }
 
+/// A periodic cell is at least this many largest radii wide on every axis: contacts are
+/// then far shorter than half the cell (the minimum image of the mesh's directions), and no
+/// disk can touch two images of one particle (the mesh is a simple graph).
+pub const PERIODIC_MIN_SIDE_RADII: f64 = 8.0;
+
 /// Random seed placement: points that fit kept before choosing the roomiest.
 const SEED_CANDIDATES: usize = 32;
 /// Random seed placement: draws in the bounding box at most.
@@ -166,13 +174,15 @@ impl<'a> AfState<'a> {
     pub(crate) fn new(domain: &'a dyn Domain2, psd: &Psd, params: &'a AfParams) -> Self {
         let r_max = psd.r_max();
         let bounds = domain.bounding_box();
+        let cell = domain.periodicity();
         AfState {
             domain,
+            cell,
             params,
             centers: Vec::new(),
             radii: Vec::new(),
-            grid: HashGrid2::new(bounds, 2.0 * r_max),
-            mesh: ContactMesh::new(),
+            grid: HashGrid2::in_cell(bounds, 2.0 * r_max, cell),
+            mesh: ContactMesh::in_cell(cell),
             fronts: VecDeque::new(),
             rejections: Vec::new(),
             queues: RadiusQueues::default(),
@@ -218,11 +228,27 @@ impl<'a> AfState<'a> {
     fn clear_of_particles(&self, p: DVec2, r: f64) -> bool {
         let half = DVec2::splat(r + self.r_max);
         let mut clear = true;
-        self.grid.for_each_in_box(p - half, p + half, |q| {
+        self.grid.for_each_image_in_box(p - half, p + half, |q, shift| {
             let lim = r + self.radii[q as usize] - self.eps;
-            clear &= (self.centers[q as usize] - p).length_squared() >= lim * lim;
+            clear &= (self.centers[q as usize] + shift - p).length_squared() >= lim * lim;
         });
         clear
+    }
+
+    /// `a - b`, by the minimum image in a periodic cell.
+    #[inline]
+    pub(crate) fn rel(&self, a: DVec2, b: DVec2) -> DVec2 {
+        self.cell.delta2(a, b)
+    }
+
+    /// The image of `p` nearest `of` (`p` itself in open space).
+    #[inline]
+    pub(crate) fn image_near(&self, p: DVec2, of: DVec2) -> DVec2 {
+        if self.cell.is_periodic() {
+            of + self.cell.delta2(p, of)
+        } else {
+            p
+        }
     }
 
     /// How deep `p` lies in the container and the tile's region: every centre within this
@@ -237,6 +263,8 @@ impl<'a> AfState<'a> {
     }
 
     pub(crate) fn push_particle(&mut self, p: DVec2, r: f64) -> u32 {
+        // candidates beside a periodic cell's side are placed by their image inside it
+        let p = self.cell.wrap2(p);
         let id = self.centers.len() as u32;
         self.centers.push(p);
         self.radii.push(r);
@@ -490,7 +518,8 @@ impl<'a> AfState<'a> {
         } else {
             InsertPreview { host: OUTER, contacts: contacts.len(), new_polygons: 0, max_sides: 0 }
         };
-        let df = self.region.as_ref().and_then(|g| g.growth_distance(p)).unwrap_or_else(|| (p - first_c).length());
+        let df =
+            self.region.as_ref().and_then(|g| g.growth_distance(p)).unwrap_or_else(|| self.rel(p, first_c).length());
         Some(Candidate { p, contacts, df, preview })
     }
 
@@ -692,19 +721,43 @@ pub fn pack_advancing_front(
     if psd.dimension() != 2 {
         return Err(CoreError::param("dimension", "the advancing front packs disks: dimension must be 2"));
     }
+    let cell = domain.periodicity();
+    let narrow = cell.lengths().iter().copied().fold(f64::INFINITY, f64::min);
+    if cell.is_periodic() && narrow < PERIODIC_MIN_SIDE_RADII * psd.r_max() {
+        return Err(CoreError::param(
+            "domain.max",
+            format!(
+                "the periodic cell is {narrow} wide, under {PERIODIC_MIN_SIDE_RADII} largest radii ({}): a disk would \
+                 touch two images of one particle",
+                PERIODIC_MIN_SIDE_RADII * psd.r_max()
+            ),
+        ));
+    }
     let mut st = AfState::new(domain, psd, params);
     st.place_seeds(psd, rng)?;
     let expected = (domain.area() * 0.9 / psd.mean_measure()).ceil() as u64;
     let mut interrupted = st.generate(psd, rng, progress, expected);
-    if !interrupted && params.reseed {
+    // a torus has no necks for the front to stop behind: nothing to reseed
+    if !interrupted && params.reseed && !st.cell.is_periodic() {
         interrupted = st.reseed(psd, rng, progress, expected);
     }
     progress.update("generation", st.centers.len() as u64, st.centers.len() as u64);
+    st.close_periodic_mesh();
     let interrupted = st.post_passes(psd, interrupted, progress);
     Ok(st.finish(interrupted))
 }
 
 impl AfState<'_> {
+    /// In a periodic cell, the voids left in the outer region once the pack wraps around
+    /// the cell become polygons (their holes registered when IS or densification keeps
+    /// them), so that the contact mesh tiles the torus.
+    pub(crate) fn close_periodic_mesh(&mut self) {
+        let created = self.mesh.close_outer_walks(&self.centers, &self.radii);
+        if self.track_holes && !created.is_empty() {
+            self.update_holes(&created, &[]);
+        }
+    }
+
     /// After generation: the boundary strategy and densification the parameters ask for.
     /// Returns whether the run was (or is now) interrupted.
     pub(crate) fn post_passes(&mut self, psd: &Psd, mut interrupted: bool, progress: &dyn Progress) -> bool {

@@ -38,7 +38,8 @@ struct WallDisk {
 impl AfState<'_> {
     /// The centre of the disk of radius `r` tangent to `a` and `b` on the left of `a -> b`.
     fn left_center(&self, a: u32, b: u32, r: f64) -> Option<DVec2> {
-        let (ca, cb) = (self.centers[a as usize], self.centers[b as usize]);
+        let ca = self.centers[a as usize];
+        let cb = self.image_near(self.centers[b as usize], ca);
         match halo_intersection(ca, self.radii[a as usize] + r, cb, self.radii[b as usize] + r, 0.0) {
             HaloIntersection::Two(p, _) => Some(p),
             HaloIntersection::One(p) => Some(p),
@@ -52,7 +53,8 @@ impl AfState<'_> {
     /// overlaps a particle, or it would not lie in the outer region.
     fn wall_disk(&mut self, a: u32, b: u32, face: u32, r_lo: f64) -> Option<WallDisk> {
         let r_hi = self.r_max;
-        let (ca, cb) = (self.centers[a as usize], self.centers[b as usize]);
+        let ca = self.centers[a as usize];
+        let cb = self.image_near(self.centers[b as usize], ca);
         let d = (cb - ca).length();
         // the halos meet when r >= (d - ra - rb) / 2
         let r_meet = 0.5 * (d - self.radii[a as usize] - self.radii[b as usize]);

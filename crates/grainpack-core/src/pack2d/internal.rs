@@ -149,11 +149,12 @@ impl AfState<'_> {
     pub(crate) fn disk_is_free(&self, p: DVec2, r: f64) -> bool {
         let mut free = true;
         let (centers, radii, alive, eps) = (&self.centers, &self.radii, &self.alive, self.eps);
-        self.grid.for_each_near(p, r + self.r_max + eps, |q| {
+        let reach = DVec2::splat(r + self.r_max + eps);
+        self.grid.for_each_image_in_box(p - reach, p + reach, |q, shift| {
             let q = q as usize;
             if free && alive[q] {
                 let lo = r + radii[q] - eps;
-                if lo > 0.0 && (centers[q] - p).length_squared() < lo * lo {
+                if lo > 0.0 && (centers[q] + shift - p).length_squared() < lo * lo {
                     free = false;
                 }
             }
@@ -175,7 +176,13 @@ impl AfState<'_> {
             return None;
         }
         let walk: SmallVec<[u32; 16]> = f.verts.iter().copied().collect();
-        let poly: SmallVec<[DVec2; 16]> = walk.iter().map(|&v| self.centers[v as usize]).collect();
+        // the polygon's corners unwrapped along its walk (in a periodic cell it may cross a
+        // side; in open space, the centres themselves)
+        let mut poly: SmallVec<[DVec2; 16]> = SmallVec::new();
+        for &v in &walk {
+            let c = self.centers[v as usize];
+            poly.push(poly.last().map_or(c, |&prev| self.image_near(c, prev)));
+        }
         let mut uniq: SmallVec<[u32; 16]> = SmallVec::new();
         for &v in &walk {
             if !uniq.contains(&v) {
@@ -188,9 +195,17 @@ impl AfState<'_> {
         }
         let mut cands = std::mem::take(&mut self.holes.cands);
         cands.clear();
-        let (centers, radii) = (&self.centers, &self.radii);
+        let radii = &self.radii;
+        let (centers, periodic) = (&self.centers, self.cell.is_periodic());
+        let at = |v: u32| {
+            if periodic {
+                poly[walk.iter().position(|&u| u == v).expect("a vertex of the walk")]
+            } else {
+                centers[v as usize]
+            }
+        };
         let mut consider = |t: [u32; 3]| {
-            let c = t.map(|v| (centers[v as usize], radii[v as usize]));
+            let c = t.map(|v| (at(v), radii[v as usize]));
             for (x, r) in tangent_circles(c) {
                 if r >= min_r && polygon_contains(&poly, x) {
                     cands.push((r, x, t));
@@ -280,7 +295,8 @@ impl AfState<'_> {
         let t = h.triplet;
         for (i, j) in [(0, 1), (1, 2), (2, 0)] {
             let (a, b) = (t[i], t[j]);
-            let (ca, cb) = (self.centers[a as usize], self.centers[b as usize]);
+            let ca = self.image_near(self.centers[a as usize], h.center);
+            let cb = self.image_near(self.centers[b as usize], ca);
             for p in
                 halo_intersection(ca, self.radii[a as usize] + r, cb, self.radii[b as usize] + r, self.eps).points()
             {

@@ -45,9 +45,11 @@ impl Neighborhood {
         self.pos.clear();
         self.rad.clear();
         let half = reach + r_max;
-        grid.for_each_in_box(center - DVec2::splat(half), center + DVec2::splat(half), |q| {
+        // in a periodic cell the particles across a side come at their image beside `center`
+        grid.for_each_image_in_box(center - DVec2::splat(half), center + DVec2::splat(half), |q, shift| {
             if q != skip {
                 let (c, r) = (centers[q as usize], radii[q as usize]);
+                let c = if shift == DVec2::ZERO { c } else { c + shift };
                 let lim = reach + r;
                 if (c - center).length_squared() <= lim * lim {
                     self.ids.push(q);

@@ -221,13 +221,14 @@ impl AfState<'_> {
                 }
                 let rx = self.radii[x.limbo];
                 let lo = rx + r - eps;
-                (x.p - pl).length_squared() >= lo * lo
+                // candidates of fronts across a periodic cell's side: by the minimum image
+                self.rel(x.p, pl).length_squared() >= lo * lo
             });
             // candidates touching the new particle gain it as a contact
             for x in cands.iter_mut() {
                 let sum = self.radii[x.limbo] + r;
                 let hi = sum + (rel * sum).min(cap);
-                if (x.p - pl).length_squared() < hi * hi && !x.contacts.contains(&l) {
+                if self.rel(x.p, pl).length_squared() < hi * hi && !x.contacts.contains(&l) {
                     x.contacts.push(l);
                     let host = self.mesh.host_and_filter(x.p, &mut x.contacts, &self.centers);
                     x.np = new_polygons(host, x.contacts.len());
@@ -271,7 +272,7 @@ impl AfState<'_> {
                     }
                     let host = self.mesh.host_and_filter(p, &mut contacts, &self.centers);
                     let np = new_polygons(host, contacts.len());
-                    out.push(LocalCandidate { limbo: l as usize, p, contacts, np, df: (p - first_c).length() });
+                    out.push(LocalCandidate { limbo: l as usize, p, contacts, np, df: self.rel(p, first_c).length() });
                 }
             }
         }
@@ -280,6 +281,7 @@ impl AfState<'_> {
     /// Put withdrawn particle `l` back at `p` (pack, grid, mesh).
     pub(crate) fn place_existing(&mut self, l: u32, p: DVec2, contacts: &[u32]) {
         self.epoch += 1;
+        let p = self.cell.wrap2(p);
         self.centers[l as usize] = p;
         self.alive[l as usize] = true;
         self.grid.insert(l, p);

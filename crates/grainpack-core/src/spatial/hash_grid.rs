@@ -8,6 +8,7 @@
 //! allocate per cell. (No crate offers this exact trade-off for dynamic disk sets with
 //! removals, which OLS needs; kiddo/rstar are static or tree-based.)
 
+use super::Periodicity;
 use crate::geometry::{Aabb2, DVec2};
 use rustc_hash::FxHashMap;
 
@@ -42,6 +43,9 @@ pub struct HashGrid2 {
     next: Vec<u32>,
     len: usize,
     journal: Option<Box<GridJournal>>,
+    /// How the plane wraps: in a periodic cell the centres are stored inside it and the
+    /// queries of [`Self::for_each_image_in_box`] see them across the faces too.
+    wrap: Periodicity<2>,
 }
 
 impl HashGrid2 {
@@ -58,7 +62,30 @@ impl HashGrid2 {
         } else {
             Cells::Sparse(FxHashMap::default())
         };
-        HashGrid2 { origin, inv_cell: 1.0 / cell, cell, cells, next: Vec::new(), len: 0, journal: None }
+        HashGrid2 {
+            origin,
+            inv_cell: 1.0 / cell,
+            cell,
+            cells,
+            next: Vec::new(),
+            len: 0,
+            journal: None,
+            wrap: Periodicity::open(),
+        }
+    }
+
+    /// A grid over the periodic cell `wrap` (its bounds), or over `bounds` in open space.
+    pub fn in_cell(bounds: Aabb2, cell: f64, wrap: Periodicity<2>) -> Self {
+        let bounds = match wrap.bounds() {
+            Some((lo, hi)) => Aabb2::new(DVec2::from_array(lo), DVec2::from_array(hi)),
+            None => bounds,
+        };
+        HashGrid2 { wrap, ..Self::new(bounds, cell) }
+    }
+
+    /// How the plane wraps.
+    pub fn periodicity(&self) -> &Periodicity<2> {
+        &self.wrap
     }
 
     /// Side of a cell.
@@ -244,6 +271,31 @@ impl HashGrid2 {
         }
     }
 
+    /// Call `f(id, shift)` for every particle whose centre, moved by `shift` (a whole number
+    /// of periods; zero in open space), lies in a cell meeting the box `[lo, hi]`: in a
+    /// periodic cell the particles across the sides come with the shift that brings them
+    /// into the box. The box may stick out of the cell; narrower than the cell, it meets
+    /// each particle at one image at most.
+    #[inline]
+    pub fn for_each_image_in_box(&self, lo: DVec2, hi: DVec2, mut f: impl FnMut(u32, DVec2)) {
+        let Some((clo, chi)) = self.wrap.bounds() else {
+            self.for_each_in_box(lo, hi, |q| f(q, DVec2::ZERO));
+            return;
+        };
+        let (clo, chi) = (DVec2::from_array(clo), DVec2::from_array(chi));
+        let len = chi - clo;
+        // the shifts by -1, 0 or +1 period per axis whose pull-back of the box meets the cell
+        let range = |a: f64, b: f64, c0: f64, c1: f64, l: f64| {
+            [-1.0f64, 0.0, 1.0].into_iter().filter(move |k| a - k * l <= c1 && b - k * l >= c0).map(move |k| k * l)
+        };
+        for sy in range(lo.y, hi.y, clo.y, chi.y, len.y) {
+            for sx in range(lo.x, hi.x, clo.x, chi.x, len.x) {
+                let s = DVec2::new(sx, sy);
+                self.for_each_in_box(lo - s, hi - s, |q| f(q, s));
+            }
+        }
+    }
+
     /// Call `f` for every particle whose centre may lie within `r` of `p`.
     #[inline]
     pub fn for_each_near(&self, p: DVec2, r: f64, f: impl FnMut(u32)) {
@@ -263,6 +315,47 @@ impl HashGrid2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Images found in a periodic cell are exactly the brute-force ones: every particle
+    /// whose image (shift by -1, 0 or 1 period per axis) lies in the query box, once.
+    #[test]
+    fn periodic_queries_see_across_the_sides() {
+        let (lo, hi) = (DVec2::new(-2.0, 1.0), DVec2::new(8.0, 7.0));
+        let wrap = Periodicity::cell(lo.to_array(), hi.to_array()).unwrap();
+        let mut g = HashGrid2::in_cell(Aabb2::new(lo, hi), 0.8, wrap);
+        let pts: Vec<DVec2> = (0..400u32)
+            .map(|i| lo + DVec2::new((i * 37 % 101) as f64 / 101.0, (i * 53 % 97) as f64 / 97.0) * (hi - lo))
+            .collect();
+        for (i, &p) in pts.iter().enumerate() {
+            g.insert(i as u32, p);
+        }
+        let len = hi - lo;
+        for q in [DVec2::new(-1.9, 1.2), DVec2::new(7.9, 6.8), DVec2::new(3.0, 4.0), DVec2::new(-2.5, 7.3)] {
+            let half = DVec2::splat(1.3);
+            let mut found: Vec<(u32, i64, i64)> = Vec::new();
+            g.for_each_image_in_box(q - half, q + half, |id, s| {
+                let c = pts[id as usize] + s;
+                if (c - q).abs().cmple(half).all() {
+                    found.push((id, (s.x / len.x).round() as i64, (s.y / len.y).round() as i64));
+                }
+            });
+            let mut expect = Vec::new();
+            for (i, &p) in pts.iter().enumerate() {
+                for ky in -1..=1i64 {
+                    for kx in -1..=1i64 {
+                        let c = p + DVec2::new(kx as f64 * len.x, ky as f64 * len.y);
+                        if (c - q).abs().cmple(half).all() {
+                            expect.push((i as u32, kx, ky));
+                        }
+                    }
+                }
+            }
+            found.sort_unstable();
+            expect.sort_unstable();
+            assert!(!expect.is_empty());
+            assert_eq!(found, expect, "query at {q}");
+        }
+    }
 
     #[test]
     fn rollback_restores_exactly() {

@@ -8,6 +8,7 @@
 //! its neighbours on the other side with their image centres. Neighbour search, the
 //! relaxation's forces, the packers and the metrics all take the same value.
 
+use crate::geometry::DVec2;
 use crate::CoreError;
 
 /// Open space, or a periodic cell.
@@ -142,6 +143,28 @@ impl<const D: usize> Periodicity<D> {
     /// Measure (area, volume) of the cell; `None` when open.
     pub fn measure(&self) -> Option<f64> {
         self.periodic.then(|| self.len.iter().product())
+    }
+}
+
+/// The plane's forms of the same operations, on [`DVec2`] (the 2D advancing front's type).
+impl Periodicity<2> {
+    /// `a - b` by the minimum image (the plain difference in open space, to the bit).
+    #[inline]
+    pub fn delta2(&self, a: DVec2, b: DVec2) -> DVec2 {
+        if !self.periodic {
+            return a - b;
+        }
+        let d = self.delta(&a.to_array(), &b.to_array());
+        DVec2::new(d[0], d[1])
+    }
+
+    /// `p` moved into the cell by whole periods (unchanged in open space).
+    #[inline]
+    pub fn wrap2(&self, p: DVec2) -> DVec2 {
+        if !self.periodic {
+            return p;
+        }
+        DVec2::from_array(self.wrap(&p.to_array()))
     }
 }
 

@@ -174,14 +174,15 @@ pub fn packing_picture(view: &PackingView<'_>, opts: &PictureOptions) -> io::Res
         if let Some(polys) = view.polygons {
             let mut by_sides: Vec<Vec<Vec<(f32, f32)>>> = vec![Vec::new(); POLYGON_FILLS.len()];
             for poly in polys {
-                let pts: Vec<(f32, f32)> = poly
-                    .iter()
-                    .map(|&v| {
-                        let p = view.centers[v as usize];
-                        f.map(p[0], p[1])
-                    })
-                    .collect();
-                by_sides[poly.len().clamp(3, 7) - 3].push(pts);
+                // in a periodic cell, a polygon across a side shows on both sides
+                let corners = view.polygon_corners(poly);
+                let (lo, hi) = corners.iter().fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(lo, hi), p| {
+                    ([lo[0].min(p[0]), lo[1].min(p[1])], [hi[0].max(p[0]), hi[1].max(p[1])])
+                });
+                for s in view.images_in_cell(lo, hi) {
+                    let pts: Vec<(f32, f32)> = corners.iter().map(|p| f.map(p[0] + s[0], p[1] + s[1])).collect();
+                    by_sides[poly.len().clamp(3, 7) - 3].push(pts);
+                }
             }
             for (k, group) in by_sides.iter().enumerate() {
                 c.fill_polygons(group.iter().map(|p| p.as_slice()), polygon_fill(k + 3));
@@ -189,8 +190,16 @@ pub fn packing_picture(view: &PackingView<'_>, opts: &PictureOptions) -> io::Res
         }
     }
     let (rmin, rmax) = radius_range(view.radii);
-    let disks: Vec<(f64, f64, f64, f64)> =
-        view.centers.iter().zip(view.radii).map(|(p, &r)| (p[0], p[1], r, r)).collect();
+    // in a periodic cell, a disk across a side shows on both sides
+    let disks: Vec<(f64, f64, f64, f64)> = view
+        .centers
+        .iter()
+        .zip(view.radii)
+        .flat_map(|(p, &r)| {
+            let shifts = view.images_in_cell([p[0] - r, p[1] - r], [p[0] + r, p[1] + r]);
+            shifts.into_iter().map(move |s| (p[0] + s[0], p[1] + s[1], r, r))
+        })
+        .collect();
     draw_disks(&mut c, &f, &disks, rmin, rmax);
     if let Some(o) = &opts.outline {
         draw_outline(&mut c, &f, o);

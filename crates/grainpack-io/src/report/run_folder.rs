@@ -266,7 +266,7 @@ impl RunFolder {
         let dom = self.metrics.get("scenario")?.get("domain")?;
         let nums = |v: &Value| -> Option<Vec<f64>> { v.as_array()?.iter().map(Value::as_f64).collect() };
         match dom.get("type")?.as_str()? {
-            "box" => {
+            "box" | "periodic" => {
                 let (a, b) = (nums(dom.get("min")?)?, nums(dom.get("max")?)?);
                 (a.len() >= 2 && b.len() >= 2)
                     .then(|| crate::pictures::Outline::Rect { min: [a[0], a[1]], max: [b[0], b[1]] })

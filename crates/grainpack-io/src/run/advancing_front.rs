@@ -15,6 +15,7 @@ use grainpack_core::metrics;
 use grainpack_core::pack2d::{pack_components, AfParams, AfStats, ComponentResult, Packing2, MIN_COMPONENT_PARTICLES};
 use grainpack_core::progress::Progress;
 use grainpack_core::psd::Psd;
+use grainpack_core::spatial::Periodicity;
 use grainpack_core::{Aabb2, DVec2};
 use std::time::Instant;
 
@@ -76,7 +77,9 @@ pub fn run_advancing_front(
         }),
         voxels: None,
     };
-    let mut out = measure_af(scenario, domain, bb, psd, &packed, params.contact_tolerance);
+    // a periodic cell is one domain: its pairs by the minimum image
+    let cell = refs[0].periodicity();
+    let mut out = measure_af(scenario, domain, bb, psd, &packed, params.contact_tolerance, &cell);
     let metrics_s = t_metrics.elapsed().as_secs_f64();
     if parts.outline.is_some() {
         out.metrics.distance_field = Some(distance_field(&field_stats, psd));
@@ -195,7 +198,7 @@ struct Assembled {
     partial: bool,
 }
 
-fn assemble(parts: &[(u32, Packing2)], contact_rel: f64) -> Assembled {
+fn assemble(parts: &[(u32, Packing2)], contact_rel: f64, cell: &Periodicity<2>) -> Assembled {
     let n: usize = parts.iter().map(|(_, p)| p.centers.len()).sum();
     let mut a = Assembled {
         centers: Vec::with_capacity(n),
@@ -211,7 +214,8 @@ fn assemble(parts: &[(u32, Packing2)], contact_rel: f64) -> Assembled {
     for (k, p) in parts {
         let off = a.centers.len() as u32;
         let c: Vec<[f64; 2]> = p.centers.iter().map(|c| [c.x, c.y]).collect();
-        a.contacts.extend(metrics::contacts(&c, &p.radii, contact_rel).into_iter().map(|(i, j)| (i + off, j + off)));
+        let pairs = metrics::contacts_in(&c, &p.radii, contact_rel, cell);
+        a.contacts.extend(pairs.into_iter().map(|(i, j)| (i + off, j + off)));
         a.centers.extend(c);
         a.radii.extend_from_slice(&p.radii);
         a.component.extend(std::iter::repeat_n(*k, p.centers.len()));
@@ -273,10 +277,10 @@ fn measure_af(
     psd: &Psd,
     parts: &[(u32, Packing2)],
     contact_rel: f64,
+    cell: &Periodicity<2>,
 ) -> RunOutput {
-    let mut a = assemble(parts, contact_rel);
-    let (mut m, per) =
-        measure::common(&a.centers, &a.radii, &a.contacts, domain, Some(psd), contact_rel, &Default::default());
+    let mut a = assemble(parts, contact_rel, cell);
+    let (mut m, per) = measure::common(&a.centers, &a.radii, &a.contacts, domain, Some(psd), contact_rel, cell);
     fill_counters(&mut a.section, &a.stats, &a.radii, psd, m.radius.mean);
     m.name = Some(scenario.name.clone());
     m.seed = Some(scenario.seed);

@@ -8,7 +8,7 @@ use crate::metrics::{SdfMetrics, VoxelMetrics};
 use crate::readers::mesh::{apply_fit_scale, read_mesh};
 use crate::readers::volume::SolidVoxels;
 use crate::scenario::{DomainSpec, MethodSpec, Scenario, VolumeSpec, XpsSpec};
-use grainpack_core::domain::{Box2, Circle, Domain2, Outline, PolygonDomain};
+use grainpack_core::domain::{Box2, Circle, Domain2, Outline, PeriodicCell2, PolygonDomain};
 use grainpack_core::domain3::{
     Box3, Cylinder3, Domain3, InsideTest, MeshDefect, MeshReport, MeshSdf, Sphere3, VoxelVolume,
 };
@@ -45,26 +45,27 @@ pub fn build_domain_2d(scenario: &Scenario) -> Result<Box<dyn Domain2>, Grainpac
             Ok(Box::new(Circle::new(DVec2::new(center[0], center[1]), *radius).map_err(core)?))
         }
         DomainSpec::Polygon { .. } | DomainSpec::Image { .. } => Ok(Box::new(build_polygon_domain(scenario)?)),
-        DomainSpec::Periodic { .. } => Err(periodic_refused(&file)),
+        DomainSpec::Periodic { min, max } => {
+            Ok(Box::new(PeriodicCell2::new(DVec2::new(min[0], min[1]), DVec2::new(max[0], max[1])).map_err(core)?))
+        }
         other => Err(GrainpackError::unsupported(
             &file,
             "domain.type",
             format!(
-                "domain type '{}' is a 3D container; 2D packings take box, circle, polygon or image",
+                "domain type '{}' is a 3D container; 2D packings take box, circle, polygon, image or periodic",
                 other.type_name()
             ),
         )),
     }
 }
 
-/// The message for a periodic cell given to a packer that has no periodic form (the 2D
-/// advancing front; XProtoSphere and the 3D front pack periodic cells).
+/// The message for a periodic cell reaching the 3D container builder (the packers that
+/// take periodic cells build them themselves; this is a mistake of the caller).
 fn periodic_refused(file: &str) -> GrainpackError {
     GrainpackError::unsupported(
         file,
         "domain.type",
-        "a periodic cell is packed by method.algorithm = \"xprotosphere\" (2D, 3D) or the 3D advancing front; the 2D advancing front has no periodic form yet"
-            .to_string(),
+        "a periodic cell has no walls for this packer to follow: it is packed by method.algorithm = \"xprotosphere\" or \"advancing-front\"".to_string(),
     )
 }
 

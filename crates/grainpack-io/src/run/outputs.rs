@@ -8,11 +8,11 @@ use crate::writers;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
-/// The PNG picture's title and container outline (box and circle domains).
+/// The PNG picture's title and container outline (box, periodic cell and circle domains).
 fn picture_options(scenario: &Scenario, out: &RunOutput) -> crate::pictures::PictureOptions {
     use crate::pictures::Outline;
     let outline = match &scenario.domain.spec {
-        DomainSpec::Box { min, max } if min.len() == 2 => {
+        DomainSpec::Box { min, max } | DomainSpec::Periodic { min, max } if min.len() == 2 => {
             Some(Outline::Rect { min: [min[0], min[1]], max: [max[0], max[1]] })
         }
         DomainSpec::Circle { center, radius } => Some(Outline::Circle { center: *center, radius: *radius }),

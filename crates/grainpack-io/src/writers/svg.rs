@@ -43,25 +43,34 @@ pub fn write_svg(path: &Path, view: &PackingView<'_>) -> io::Result<()> {
             writeln!(w, r#"<g id="polygons" stroke="none">"#)?;
             for poly in polys {
                 let fill = polygon_fill(poly.len()).hex();
-                write!(w, r#"<polygon fill="{fill}" points=""#)?;
-                for &v in poly {
-                    let c = view.centers[v as usize];
-                    write!(w, "{},{} ", c[0], fy(c[1]))?;
+                // in a periodic cell a polygon across a side shows on both sides (the view
+                // box is the cell)
+                let corners = view.polygon_corners(poly);
+                let (plo, phi) = corners.iter().fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(a, b), p| {
+                    ([a[0].min(p[0]), a[1].min(p[1])], [b[0].max(p[0]), b[1].max(p[1])])
+                });
+                for s in view.images_in_cell(plo, phi) {
+                    write!(w, r#"<polygon fill="{fill}" points=""#)?;
+                    for c in &corners {
+                        write!(w, "{},{} ", c[0] + s[0], fy(c[1] + s[1]))?;
+                    }
+                    writeln!(w, r#""/>"#)?;
                 }
-                writeln!(w, r#""/>"#)?;
             }
             writeln!(w, "</g>")?;
         }
         let stroke = (rmin * 0.08).max(wx * 1e-5);
         writeln!(w, r##"<g id="disks" stroke="#202020" stroke-width="{stroke}" fill-opacity="0.85">"##)?;
         for (c, &r) in view.centers.iter().zip(view.radii) {
-            writeln!(
-                w,
-                r#"<circle cx="{}" cy="{}" r="{r}" fill="{}"/>"#,
-                c[0],
-                fy(c[1]),
-                radius_colour((r - rmin) / span)
-            )?;
+            for s in view.images_in_cell([c[0] - r, c[1] - r], [c[0] + r, c[1] + r]) {
+                writeln!(
+                    w,
+                    r#"<circle cx="{}" cy="{}" r="{r}" fill="{}"/>"#,
+                    c[0] + s[0],
+                    fy(c[1] + s[1]),
+                    radius_colour((r - rmin) / span)
+                )?;
+            }
         }
         writeln!(w, "</g>\n</svg>")?;
         Ok(())
