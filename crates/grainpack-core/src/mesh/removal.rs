@@ -109,20 +109,14 @@ impl ContactMesh {
             if done.contains(&(a, b)) {
                 continue;
             }
-            let verts = self.trace(a, b);
-            let n = verts.len();
-            for i in 0..n {
-                done.insert((verts[i], verts[(i + 1) % n]));
-            }
-            let (area, solid) = self.measure(&verts, pts, radii);
-            if n >= 3 && area > 0.0 && self.walk_closes(&verts, pts) {
-                let id = self.alloc_face(Face { verts, area, solid });
-                self.label_cycle(id);
-                created.push(id);
-            } else {
-                // the boundary of a fragment cut loose: it faces the outer region
-                for i in 0..n {
-                    self.set_face(verts[i], verts[(i + 1) % n], OUTER);
+            match self.walk_to_polygon(a, b, pts, radii, &mut done) {
+                Ok(id) => created.push(id),
+                Err(verts) => {
+                    // the boundary of a fragment cut loose: it faces the outer region
+                    let n = verts.len();
+                    for i in 0..n {
+                        self.set_face(verts[i], verts[(i + 1) % n], OUTER);
+                    }
                 }
             }
         }
@@ -145,20 +139,38 @@ impl ContactMesh {
                 if e.face != OUTER || seen.contains(&(u, e.to)) {
                     continue;
                 }
-                let verts = self.trace(u, e.to);
-                let n = verts.len();
-                for i in 0..n {
-                    seen.insert((verts[i], verts[(i + 1) % n]));
-                }
-                let (area, solid) = self.measure(&verts, pts, radii);
-                if n >= 3 && area > 0.0 && self.walk_closes(&verts, pts) {
-                    let id = self.alloc_face(Face { verts, area, solid });
-                    self.label_cycle(id);
+                if let Ok(id) = self.walk_to_polygon(u, e.to, pts, radii, &mut seen) {
                     created.push(id);
                 }
             }
         }
         created
+    }
+
+    /// Walk the face on the left of `u -> v` (its directed edges added to `seen`) and make
+    /// it a polygon if it bounds one: at least three sides, positive area, and closing
+    /// without going around a periodic cell. Returns the new polygon's id, or the walk.
+    fn walk_to_polygon(
+        &mut self,
+        u: u32,
+        v: u32,
+        pts: &[DVec2],
+        radii: &[f64],
+        seen: &mut FxHashSet<(u32, u32)>,
+    ) -> Result<u32, Vec<u32>> {
+        let verts = self.trace(u, v);
+        let n = verts.len();
+        for i in 0..n {
+            seen.insert((verts[i], verts[(i + 1) % n]));
+        }
+        let (area, solid) = self.measure(&verts, pts, radii);
+        if n >= 3 && area > 0.0 && self.walk_closes(&verts, pts) {
+            let id = self.alloc_face(Face { verts, area, solid });
+            self.label_cycle(id);
+            Ok(id)
+        } else {
+            Err(verts)
+        }
     }
 
     /// The mesh with vertex `v` renamed `map[v]`; vertices mapped to `u32::MAX` must have no
