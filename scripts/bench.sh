@@ -12,7 +12,8 @@
 #                containers, the small XProtoSphere and 3D-front cases (a few minutes on two
 #                cores)
 #   --full       also the slow rows: the full bunnies, the small armadillo, the every-mesh
-#                sweep (hours), the DEM clients and the Box2D stability table
+#                sweep (hours), the peers in periodic cells (YADE, spheropack), the DEM
+#                clients and the Box2D stability table
 #   --runs N     runs a case, the median wall time is written (default 1)
 #   --only TEXT  only the rows whose case name contains TEXT (implies --full's rows); a
 #                whole case name selects that case alone
@@ -21,7 +22,8 @@
 #   --list       print the rows and their commands, run nothing
 #
 # Wall time, user time and peak memory come from /usr/bin/time -v, the packing's figures
-# from its metrics.json. Time the rows on an otherwise idle machine.
+# from its metrics.json (the periodic-cell table: from ../shared/tools/verify.py, for
+# grainpack and the peers alike). Time the rows on an otherwise idle machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --locked -q -p grainpack-cli
@@ -35,6 +37,7 @@ import subprocess
 import sys
 import shutil
 import tempfile
+import tomllib
 from pathlib import Path
 
 ROOT = Path.cwd()
@@ -133,6 +136,22 @@ ROWS = [
     row("tiles", "tiles-2d-hundred-million", "next/tiles-2d-hundred-million", [],
         "2D front 123,000 disks/s on one core; target: every process <= 4 GB", slow=True),
     row("tiles", "tiles-3d-ten-million", "next/tiles-3d-ten-million", [], "target: every process <= 4 GB", slow=True),
+    # periodic cells and targets (issue 31), beside peers on the same size distribution
+    row("peri", "periodic-2d", "next/periodic-2d"),
+    row("peri", "periodic-3d", "next/periodic-3d"),
+    row("peri", "periodic-3d-A", "next/periodic-3d-A"),
+    row("peri", "target-2d", "next/target-2d"),
+    row("peri", "target-3d", "next/target-3d"),
+    # peers on the same size distribution: a command with {scen} and {out} filled in, writing
+    # particles.csv and peer.json (scripts/peers/; --phi: the solid fraction YADE reaches)
+    dict(row("peri", "periodic-3d YADE", "next/periodic-3d", slow=True),
+         peer="yade -n -x scripts/peers/yade_periodic.py {scen} {out} --phi 0.62"),
+    dict(row("peri", "periodic-3d-A YADE", "next/periodic-3d-A", slow=True),
+         peer="yade -n -x scripts/peers/yade_periodic.py {scen} {out} --phi 0.64"),
+    dict(row("peri", "periodic-3d spheropack", "next/periodic-3d", slow=True),
+         peer="scripts/peers/spheropack_periodic.sh {scen} {out}"),
+    dict(row("peri", "periodic-3d-A spheropack", "next/periodic-3d-A", slow=True),
+         peer="scripts/peers/spheropack_periodic.sh {scen} {out} --timeout 1200"),
 ] + [
     row("mesh", m, None, slow=True, text=SWEEP)
     for m in ("bunny.obj", "armadillo.obj", "bunny_xprotosphere.obj", "penguin.obj", "spot.obj",
@@ -143,6 +162,8 @@ ROWS = [
 def command(r):
     if r["table"] == "mesh":
         return f"`scripts/bench.sh --only {r['case']}`"
+    if r.get("peer"):
+        return f"`{r['peer'].format(scen=r['scenario'] + '.toml', out='OUT')}`"
     sets = "".join(f" --set {s}" if " " not in s else f" --set '{s}'" for s in r["sets"])
     return f"`grainpack run {r['scenario']}.toml{sets}`"
 
@@ -153,26 +174,54 @@ def timed(r, out, runs):
     if r["text"]:
         out.mkdir(parents=True, exist_ok=True)
         scen.write_text(r["text"].format(mesh=SHARED / "data" / "meshes" / r["case"]))
-    walls, users, peaks = [], [], []
+    walls, users, peaks, packs = [], [], [], []
     for _ in range(runs):
         # a fresh folder each time: a tiled run resumes from the tiles it finds
         shutil.rmtree(out / "run", ignore_errors=True)
         cmd = ["/usr/bin/time", "-v", str(BIN), "run", str(scen), "--out", str(out / "run"), "--quiet"]
+        if r.get("peer"):
+            cmd = ["/usr/bin/time", "-v", *r["peer"].format(scen=scen, out=out / "run").split()]
         for s in r["sets"]:
             cmd += ["--set", s]
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode != 0:
             lines = [ln for ln in p.stderr.splitlines() if not ln.startswith("\t") and "exit status" not in ln]
-            # the first problem, without the file, key and mesh path in front of it
+            # a peer's own message, else grainpack's first problem without the file, key and mesh path
+            lines = [ln for ln in lines if "_periodic: " in ln] or lines
             msg = re.sub(r"^grainpack: error: \S+: [\w.]+: (\S+: )?", "", lines[0] if lines else "")
             return None, re.split(r" \(|; ", msg)[0], 0, 0
+        if r.get("peer"):
+            packs.append(json.loads((out / "run" / "peer.json").read_text())["wall_s"])
         t = p.stderr
         wall = re.search(r"Elapsed \(wall clock\) time.*: (\S+)", t).group(1)
         walls.append(sum(float(x) * 60**i for i, x in enumerate(reversed(wall.split(":")))))
         users.append(float(re.search(r"User time \(seconds\): (\S+)", t).group(1)))
         peaks.append(int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", t).group(1)))
-    m = json.loads((out / "run" / "metrics.json").read_text())
+    if r.get("peer"):  # the peer's own figures, in metrics.json's keys
+        m = json.loads((out / "run" / "peer.json").read_text())
+        m["time_s"] = {"packing": statistics.median(packs)}
+    else:
+        m = json.loads((out / "run" / "metrics.json").read_text())
     return m, statistics.median(walls), statistics.median(users), statistics.median(peaks)
+
+
+def verified(r, out):
+    """verify.py's figures for the row's particles.csv (the periodic-cell table)."""
+    scen = SHARED / "scenarios" / f"{r['scenario']}.toml"
+    p = subprocess.run([PY, str(SHARED / "tools" / "verify.py"), str(scen), str(out / "run" / "particles.csv")],
+                       capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"bench.sh: verify.py failed on {r['case']}: {p.stderr.strip()[-300:]}")
+    return json.loads(p.stdout)
+
+
+def reference(r):
+    """The scenario's jammed solid fraction ([reference]) or its [target]."""
+    sc = tomllib.loads((SHARED / "scenarios" / f"{r['scenario']}.toml").read_text())
+    jam, tgt = sc.get("reference", {}).get("jammed_solid_fraction"), sc.get("target", {})
+    if jam:
+        return f"jammed {jam}"
+    return "".join(f"target {k.replace('_', ' ')} {v}" for k, v in tgt.items() if k in ("porosity", "solid_fraction"))
 
 
 def paired(r, out, runs):
@@ -219,6 +268,12 @@ def cells(r, m, wall, user, peak):
         return [f"{n:,}", f"{dens:.4f}", f"{z:.3f}", r["ref"]]
     if t == "cx":
         return [f"{n:,}", f"{dens:.4f}", f"{z:.3f}", f"{wall:.2f}", r["ref"]]
+    if t == "peri":
+        v = m["verify"]
+        return [f"{v['n']:,}", f"{v['density']:.4f}", sci(v["overlap"]["max_rel"]), f"{v['psd']['chi2_over_noise']:.2f}",
+                f"{get(m, 'radius_scale', default=1.0):.4f}", f"{wall:,.1f} ({user:,.1f})",
+                reference(r) + ("" if m.get("status", "jammed") == "jammed" else
+                                f"; stopped by {m['status']} at median reduced pressure {m['median_pressure']:.0e}")]
     if t == "tp":
         return [f"{n:,}", f"{wall:.2f}", f"{pack:.2f}", f"{peak / 1024:.0f}", f"{peak * 1024 / n:.0f}", r["ref"]]
     por = get(m, "porosity", default=1.0 - dens)
@@ -304,11 +359,15 @@ def main():
                 print(f"{r['case']}: {' | '.join(new)}", flush=True)
                 continue
             m, wall, user, peak = timed(r, Path(tmp) / str(k), a.runs)
-            if m is None:
+            if m is None and r["table"] == "peri":  # a capability still being written: say so
+                new = [f"fails: {wall}", "", "", "", "", "", reference(r)]
+            elif m is None:
                 if r["table"] != "mesh":
                     sys.exit(f"bench.sh: {r['case']} failed: {wall}")
                 new = [f"refused: {wall}", "", "", "", ""]
             else:
+                if r["table"] == "peri":
+                    m = dict(m, verify=verified(r, Path(tmp) / str(k)))
                 new = cells(r, m, wall, user, peak)
             replace_row(doc, r["case"], new, command(r))
             print(f"{r['case']}: {' | '.join(new)}", flush=True)
