@@ -16,6 +16,8 @@
 //! * [`dem`]: the discrete-element relaxation of overlapping spheres (disks);
 //! * [`compact`]: growth and relaxation of a constructive packing towards jamming, the
 //!   radii kept to the distribution;
+//! * [`shake`]: hard-particle Monte Carlo with a density-evening drift, the radii kept
+//!   (`[target]`'s loose specimens);
 //! * [`tiles`]: one packing cut into tiles packed as tasks (layout, schedule, halos);
 //! * [`xps`]: XProtoSphere, size-distribution-driven sphere (disk) packing in 3D (2D), with
 //!   the relaxation of [`dem`].
@@ -39,6 +41,7 @@ pub mod pack3d;
 pub mod polygon_contains;
 pub mod progress;
 pub mod psd;
+pub mod shake;
 pub mod spatial;
 pub mod tiles;
 pub mod tolerance;
