@@ -96,6 +96,7 @@ fn complete(sdf: SdfMetrics) -> Metrics {
         xprotosphere: Some(XpsStats::default()),
         front3d: Some(grainpack_core::pack3d::Af3dStats::default()),
         compaction: Some(grainpack_core::compact::CompactStats::default()),
+        target: Some(TargetMetrics { shake: Some(ShakeMetrics::default()), ..Default::default() }),
         tiles: Some(TilesMetrics {
             polygons: [(3, 1)].into_iter().collect(),
             workers: Some(1),
@@ -154,6 +155,21 @@ min = 0.2
 max = 0.4
 "#;
 
+const AF_BOX_TARGET: &str = r#"
+name = "schema-af-target"
+[domain]
+type = "box"
+min = [0.0, 0.0]
+max = [8.0, 8.0]
+[radii]
+type = "uniform"
+min = 0.2
+max = 0.4
+[target]
+porosity = 0.3
+shake = 20
+"#;
+
 const XPS_BOX_3D: &str = r#"
 name = "schema-xps"
 dimension = 3
@@ -208,7 +224,7 @@ const SHARED: [&str; 13] = [
 fn runs_write_documented_keys_and_share_them() {
     let doc = documented();
     let mut seen = Vec::new();
-    for text in [AF_BOX, XPS_BOX_3D, XPS_BOX_2D] {
+    for text in [AF_BOX, XPS_BOX_3D, XPS_BOX_2D, AF_BOX_TARGET] {
         let sc = parse_scenario(text, None, Path::new("."), &[]).unwrap();
         let out = run_scenario(&sc, &grainpack_core::progress::NoProgress).unwrap();
         let k = keys(&out.metrics);

@@ -123,3 +123,32 @@ pub enum SdfMetrics {
         cell: f64,
     },
 }
+
+/// `[target]`: the dense pass that was shrunk and the shake that evened it out.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct TargetMetrics {
+    /// The solid fraction asked for.
+    pub solid_fraction: f64,
+    /// The factor every radius of the dense pass was multiplied by.
+    pub scale: f64,
+    /// Dense passes packed (each corrects the scale from the density the last one reached).
+    pub passes: u32,
+    /// The shake (absent with `shake = 0`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shake: Option<ShakeMetrics>,
+}
+
+/// What the shake of a `[target]` specimen did.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct ShakeMetrics {
+    /// Sweeps run.
+    pub sweeps: u32,
+    /// Share of the moves kept.
+    pub accepted: f64,
+    /// Drift field solves.
+    pub drift_solves: u32,
+    /// Root mean square displacement of the particles, over their mean radius.
+    pub rms_displacement_rel: f64,
+    /// Wall-clock seconds (the container built again included).
+    pub seconds: f64,
+}

@@ -11,7 +11,7 @@ pub mod methods;
 pub mod record;
 
 pub use measure::{measure, measure_with_contacts, Container, Measured, CONTACT_ANGLE_BINS_2D};
-pub use methods::{AdvancingFrontMetrics, DistanceFieldMetrics, SdfMetrics};
+pub use methods::{AdvancingFrontMetrics, DistanceFieldMetrics, SdfMetrics, ShakeMetrics, TargetMetrics};
 pub use record::{
     AdvancingFrontTimes, ComponentMetrics, ContactAngles, DomainMetrics, Metrics, RadiusSummary, TilesMetrics, Times,
     VoxelMetrics, XpsTimes,

@@ -1,6 +1,6 @@
 //! The `metrics.json` record: the keys every run has, whatever its method and dimension.
 
-use super::methods::{AdvancingFrontMetrics, DistanceFieldMetrics, SdfMetrics};
+use super::methods::{AdvancingFrontMetrics, DistanceFieldMetrics, SdfMetrics, TargetMetrics};
 use grainpack_core::compact::CompactStats;
 use grainpack_core::domain3::MeshReport;
 use grainpack_core::metrics::OverlapStats;
@@ -78,6 +78,9 @@ pub struct Metrics {
     /// The 3D advancing front with `compact = true`: the growth towards jamming.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub compaction: Option<CompactStats>,
+    /// `[target]`: the shrink and the shake.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target: Option<TargetMetrics>,
     /// A tiled run (`[parallel]`): the layout, the engine and what each tile did.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tiles: Option<TilesMetrics>,

@@ -12,7 +12,16 @@ pub struct TargetSpec {
     /// The key it was written with (`porosity` or `solid_fraction`) and its value, for messages.
     pub key: &'static str,
     pub written: f64,
+    /// Sweeps of the shake that evens out the shrunk specimen (`shake`, 0: none).
+    pub shake: u32,
 }
+
+/// Sweeps of the shake by default (`[target] shake`): the drift evens out the density of
+/// the shared target scenarios (a box and a periodic cell) within 100 to 200 sweeps, and
+/// the wall layers of a 3D box within about 500 (docs/scenarios.md, "Target").
+pub const SHAKE_SWEEPS_DEFAULT: u32 = 500;
+/// The most sweeps `[target] shake` takes.
+pub const SHAKE_SWEEPS_MAX: i64 = 1_000_000;
 
 /// How near the packing's solid fraction must come to its target.
 pub const TARGET_TOLERANCE: f64 = 0.002;
@@ -43,10 +52,11 @@ pub fn reachable(method: &MethodSpec, dim: u8) -> f64 {
     }
 }
 
-/// Reads `[target]`: exactly one of `porosity` and `solid_fraction`.
+/// Reads `[target]`: exactly one of `porosity` and `solid_fraction`, and `shake`.
 pub(crate) fn parse(mut s: Section<'_>, p: &mut Problems) -> Option<TargetSpec> {
     let porosity = s.f64(p, "porosity");
     let solid = s.f64(p, "solid_fraction");
+    let shake = s.int(p, "shake", 0, SHAKE_SWEEPS_MAX).map_or(SHAKE_SWEEPS_DEFAULT, |v| v as u32);
     let out = match (porosity, solid) {
         (Some(_), Some(_)) => {
             p.push(s.key("porosity"), "give porosity or solid_fraction, not both");
@@ -58,8 +68,8 @@ pub(crate) fn parse(mut s: Section<'_>, p: &mut Problems) -> Option<TargetSpec> 
             }
             None
         }
-        (Some(v), None) => Some(TargetSpec { solid_fraction: 1.0 - v, key: "porosity", written: v }),
-        (None, Some(v)) => Some(TargetSpec { solid_fraction: v, key: "solid_fraction", written: v }),
+        (Some(v), None) => Some(TargetSpec { solid_fraction: 1.0 - v, key: "porosity", written: v, shake }),
+        (None, Some(v)) => Some(TargetSpec { solid_fraction: v, key: "solid_fraction", written: v, shake }),
     };
     s.finish(p);
     let t = out?;

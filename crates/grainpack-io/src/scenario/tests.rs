@@ -701,6 +701,8 @@ fn targets_parse_and_the_unreachable_ones_are_refused() {
     let t = with("porosity = 0.3").unwrap().target.unwrap();
     assert!((t.solid_fraction - 0.7).abs() < 1e-15 && t.key == "porosity");
     assert_eq!(with("solid_fraction = 0.6").unwrap().target.unwrap().solid_fraction, 0.6);
+    assert_eq!(t.shake, super::target::SHAKE_SWEEPS_DEFAULT);
+    assert_eq!(with("porosity = 0.3\nshake = 0").unwrap().target.unwrap().shake, 0);
     let message = |t: &str| with(t).unwrap_err().to_string();
     assert!(message("porosity = 0.3\nsolid_fraction = 0.7").contains("not both"));
     assert!(message("porosity = 1.5").contains("strictly between 0 and 1"));
@@ -709,4 +711,6 @@ fn targets_parse_and_the_unreachable_ones_are_refused() {
     assert!(dense.contains("solid fraction 0.05 .. 0.8"), "{dense}");
     assert!(message("porosity = 0.99").contains("looser than"));
     assert!(message("zzz = 1").contains("target.zzz: unknown key"));
+    assert!(message("porosity = 0.3\nshake = -1").contains("target.shake"));
+    assert!(message("porosity = 0.3\nshake = 0.5").contains("target.shake"));
 }
