@@ -155,20 +155,8 @@ min = 0.2
 max = 0.4
 "#;
 
-const AF_BOX_TARGET: &str = r#"
-name = "schema-af-target"
-[domain]
-type = "box"
-min = [0.0, 0.0]
-max = [8.0, 8.0]
-[radii]
-type = "uniform"
-min = 0.2
-max = 0.4
-[target]
-porosity = 0.3
-shake = 20
-"#;
+/// AF_BOX to a target porosity (the `target` section), briefly shaken.
+const AF_BOX_TARGET: &str = "[target]\nporosity = 0.3\nshake = 20\n";
 
 const XPS_BOX_3D: &str = r#"
 name = "schema-xps"
@@ -224,7 +212,8 @@ const SHARED: [&str; 13] = [
 fn runs_write_documented_keys_and_share_them() {
     let doc = documented();
     let mut seen = Vec::new();
-    for text in [AF_BOX, XPS_BOX_3D, XPS_BOX_2D, AF_BOX_TARGET] {
+    let target = format!("{}{AF_BOX_TARGET}", AF_BOX.replace("schema-af", "schema-af-target"));
+    for text in [AF_BOX, XPS_BOX_3D, XPS_BOX_2D, target.as_str()] {
         let sc = parse_scenario(text, None, Path::new("."), &[]).unwrap();
         let out = run_scenario(&sc, &grainpack_core::progress::NoProgress).unwrap();
         let k = keys(&out.metrics);
