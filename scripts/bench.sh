@@ -137,7 +137,8 @@ ROWS = [
         "2D front 123,000 disks/s on one core; target: every process <= 4 GB", slow=True),
     row("tiles", "tiles-3d-ten-million", "next/tiles-3d-ten-million", [], "target: every process <= 4 GB", slow=True),
     # periodic cells and targets (issue 31), beside peers on the same size distribution
-    row("peri", "periodic-2d", "next/periodic-2d"),
+    row("peri", "periodic-2d", "next/periodic-2d",
+        ref="the thesis packs no periodic cell; the same run in a box of the same size: 0.8226"),
     row("peri", "periodic-3d", "next/periodic-3d"),
     row("peri", "periodic-3d-A", "next/periodic-3d-A"),
     row("peri", "target-2d", "next/target-2d"),
@@ -216,12 +217,13 @@ def verified(r, out):
 
 
 def reference(r):
-    """The scenario's jammed solid fraction ([reference]) or its [target]."""
+    """The scenario's jammed solid fraction ([reference]) or its [target], else the row's own."""
     sc = tomllib.loads((SHARED / "scenarios" / f"{r['scenario']}.toml").read_text())
     jam, tgt = sc.get("reference", {}).get("jammed_solid_fraction"), sc.get("target", {})
     if jam:
         return f"jammed {jam}"
-    return "".join(f"target {k.replace('_', ' ')} {v}" for k, v in tgt.items() if k in ("porosity", "solid_fraction"))
+    t = "".join(f"target {k.replace('_', ' ')} {v}" for k, v in tgt.items() if k in ("porosity", "solid_fraction"))
+    return t or r["ref"]
 
 
 def paired(r, out, runs):
