@@ -6,14 +6,15 @@
 //! * every sphere is inside, by the container's exact geometry computed here: the signed
 //!   distance of its centre is at least `r - 1e-9 r_min`;
 //! * the radii follow the distribution (Kolmogorov-Smirnov distance within noise);
-//! * the same seed gives the same packing bit for bit, and components packed in parallel
-//!   give the same bits on one thread and on two.
+//! * the same seed gives the same packing bit for bit, with or without the helper thread
+//!   that takes half of each candidate scan, and components packed in parallel give the
+//!   same bits on one thread and on two.
 //!
 //! Cases per property: `PROPTEST_CASES` when set, else a few dozen (a few seconds).
 
 use grainpack_core::domain3::{Box3, Cylinder3, Domain3, MeshSdf, Sphere3, TriMesh};
 use grainpack_core::field::{Field, Field3};
-use grainpack_core::pack3d::{self, Af3dComponent, Af3dPacking, Af3dParams};
+use grainpack_core::pack3d::{self, Af3dComponent, Af3dPacking, Af3dParams, Ranking3};
 use grainpack_core::progress::NoProgress;
 use grainpack_core::psd::{fidelity, Basis, Psd, PsdSpec, RadiusDistribution};
 use grainpack_core::rng_from_seed;
@@ -148,6 +149,27 @@ proptest! {
         let (dom, _) = container(&shape, psd.r_min());
         let run = || pack3d::pack(&Field3(dom.as_ref()), &psd, &Af3dParams::default(), &mut rng_from_seed(seed), &NoProgress).unwrap();
         prop_assert_eq!(bits(&run()), bits(&run()));
+    }
+
+    #[test]
+    fn the_scan_helper_changes_no_bit(
+        shape in shape_strategy(),
+        ratio in 1.2f64..10.0,
+        seed in 0u64..1000,
+        wall in any::<bool>(),
+        contacts in any::<bool>(),
+    ) {
+        let psd = uniform(1.0 / ratio, 1.0);
+        let (dom, _) = container(&shape, psd.r_min());
+        let ranking = if contacts { Ranking3::Contacts } else { Ranking3::Df };
+        let run = |scan_helper: bool| {
+            let params = Af3dParams { wall_candidates: wall, ranking, scan_helper, ..Af3dParams::default() };
+            pack3d::pack(&Field3(dom.as_ref()), &psd, &params, &mut rng_from_seed(seed), &NoProgress).unwrap()
+        };
+        let (alone, helped) = (run(false), run(true));
+        prop_assert_eq!(&alone.stats.candidates, &helped.stats.candidates);
+        // the invariants follow from the other properties: the same bits
+        prop_assert_eq!(bits(&alone), bits(&helped));
     }
 }
 

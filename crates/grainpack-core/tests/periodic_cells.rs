@@ -187,4 +187,8 @@ fn the_3d_front_packs_a_cell() {
     assert!(fraction > 0.55, "solid fraction {fraction}");
     let z = 2.0 * contacts_in(&p.centers, &p.radii, 0.05, &cell).len() as f64 / p.centers.len() as f64;
     assert!(z > 5.0, "coordination {z}");
+    // half of each scan on a helper thread: the same packing
+    let helped = Af3dParams { scan_helper: true, ..Af3dParams::default() };
+    let q = pack3d::pack(&field, &psd, &helped, &mut rng_from_seed(2), &NoProgress).unwrap();
+    assert_eq!((&p.centers, &p.radii, p.stats.candidates), (&q.centers, &q.radii, q.stats.candidates));
 }

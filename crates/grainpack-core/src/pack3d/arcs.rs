@@ -28,6 +28,30 @@ use super::vec3::{axpy, dot, scale};
 /// candidate (the two spheres barely meet; the arcs' thresholds divide by the radius).
 const MIN_CIRCLE_REL: f64 = 1e-9;
 
+/// Which circles a scan works on: those of the neighbours `j` with `j % count == index`,
+/// so that one scan can run on two cores.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Part {
+    index: usize,
+    count: usize,
+}
+
+impl Part {
+    /// Every circle.
+    pub const ALL: Part = Part { index: 0, count: 1 };
+
+    /// The even (`0`) or odd (`1`) neighbours' circles.
+    pub const fn half(index: usize) -> Part {
+        Part { index, count: 2 }
+    }
+
+    /// The neighbours below `n` in this part.
+    #[inline]
+    pub fn of(self, n: usize) -> std::iter::StepBy<std::ops::Range<usize>> {
+        (self.index..n).step_by(self.count)
+    }
+}
+
 /// The arc of a circle that neighbour `k` blocks: where `a cos t + b sin t > c_eps`; its
 /// ends (the tangent points) where `a cos t + b sin t = c`.
 #[derive(Debug, Clone, Copy)]
@@ -194,10 +218,27 @@ impl FrontArcs {
     /// another arc): the union of their caps on that sphere then has no boundary, and is
     /// the whole sphere. `false` where that is not shown (a circle with a clear point, or
     /// with no arc at all), which says nothing.
+    #[cfg(test)]
     pub(crate) fn covered_by_first(&self, m: usize, out: &mut CircleArcs) -> bool {
+        self.covered_by_first_part(m, Part::ALL, out, &|| false)
+    }
+
+    /// [`FrontArcs::covered_by_first`] on the circles of `part` alone (true: every one of
+    /// them lies in the others' arcs); `stop` is asked before each circle, and a `true`
+    /// from it ends the work with `false` (nothing shown).
+    pub(crate) fn covered_by_first_part(
+        &self,
+        m: usize,
+        part: Part,
+        out: &mut CircleArcs,
+        stop: &dyn Fn() -> bool,
+    ) -> bool {
         let m = m.min(self.gx.len());
         let d0 = self.d0;
-        for j in 0..m {
+        for j in part.of(m) {
+            if stop() {
+                return false;
+            }
             let l = (self.gx[j].powi(2) + self.gy[j].powi(2) + self.gz[j].powi(2)).sqrt();
             // d_j^2 = l^2 + d0^2 - q_j; the same with d_j - eps from qe_j
             let dje2 = l * l + d0 * d0 - self.qe[j];
@@ -219,7 +260,9 @@ impl FrontArcs {
             if out.arcs.is_empty() {
                 return false;
             }
-            for i in 0..out.arcs.len() {
+            // the ends of an earlier neighbour's arc were tested on its own circle (the
+            // same points of the front's sphere), or that circle is covered, and so are they
+            for i in out.later..out.arcs.len() {
                 let Some(ends) = out.arcs[i].ends() else { return false };
                 if ends.iter().any(|q| out.clear(q)) {
                     return false;

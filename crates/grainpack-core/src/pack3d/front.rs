@@ -1,8 +1,9 @@
 //! The front loop: the state of a run and the placement of one radius at one front.
 
 use super::arcs::{CircleArcs, FrontArcs};
-use super::candidates::Scan;
+use super::candidates::{Scan, ScanSpec};
 use super::grid::SphereGrid;
+use super::helper::{serve, Channel, Helper};
 use super::overlap::{clear_of, inside, nearness};
 use super::params::{Af3dParams, Ranking3};
 use super::stats::{Af3dPacking, Af3dStats};
@@ -90,6 +91,8 @@ pub(super) struct Front<'a, F: Field<3> + ?Sized> {
     /// The head front's neighbours prepared for the circles' arcs, and one circle's arcs.
     arcs: FrontArcs,
     scratch: CircleArcs,
+    /// A second thread for half of each scan ([`Af3dParams::scan_helper`]).
+    helper: Option<Helper<'a>>,
 }
 
 impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
@@ -121,6 +124,7 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
             fixed: 0,
             arcs: FrontArcs::default(),
             scratch: Default::default(),
+            helper: None,
         }
     }
 
@@ -137,6 +141,24 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         self.fronts.push_back(id);
         self.epoch += 1;
         id
+    }
+
+    /// [`Front::insert`] a sphere placed at the head front `cur` (centre `p` as found,
+    /// near the head's): it joins the head's gathered neighbours (it touches the head)
+    /// rather than have them gathered again.
+    fn insert_at_head(&mut self, cur: u32, p: [f64; 3], r: f64, lower: f64) {
+        let key = Some((cur, self.epoch));
+        let id = self.insert(p, r, lower);
+        if self.near_key == key {
+            let s0 = self.spheres[cur as usize];
+            let c0 = [s0[0], s0[1], s0[2]];
+            let e = [p[0], p[1], p[2], r, self.wall[id as usize]];
+            let d2 = (p[0] - c0[0]).powi(2) + (p[1] - c0[1]).powi(2) + (p[2] - c0[2]).powi(2);
+            let ne = nearness(&e, &c0);
+            let at = self.near.partition_point(|(s, _)| nearness(s, &c0) <= ne);
+            self.near.insert(at, (e, d2));
+            self.near_key = Some((cur, self.epoch));
+        }
     }
 
     /// The placed spheres within `gap` of the sphere `(p, r)`'s surface into `self.nb`
@@ -196,10 +218,8 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         self.arcs.prepare(c0, d0, &self.nb, r, self.eps);
         let tol = self.r_min * WALL_TANGENCY_REL;
         let w0 = self.wall[cur as usize];
-        let scan = Scan {
-            field: self.field,
-            nb: &self.nb,
-            arcs: &self.arcs,
+        let spec = ScanSpec {
+            c0,
             r,
             d0,
             w0,
@@ -212,7 +232,11 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
             contacts: self.params.ranking == Ranking3::Contacts,
             any,
         };
-        let found = scan.run(&mut self.scratch);
+        let scan = Scan { field: self.field, nb: &self.nb, arcs: &self.arcs, s: spec };
+        let found = match &mut self.helper {
+            Some(h) => h.run(&scan, &mut self.scratch),
+            None => scan.run(&mut self.scratch),
+        };
         self.stats.candidates += found.tried;
         match found.wall {
             Some((_, p)) => Some(Placement { p, lower: r, wall: true }),
@@ -293,7 +317,7 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
             let placed = if r >= self.head.fail_r { None } else { self.place(cur, r, false) };
             match placed {
                 Some(Placement { p, lower, wall }) => {
-                    self.insert(p, r, lower);
+                    self.insert_at_head(cur, p, r, lower);
                     self.queues.flush();
                     if wall {
                         self.stats.wall_placements += 1;
@@ -346,7 +370,41 @@ pub fn pack<F: Field<3> + ?Sized>(
         return Err(CoreError::param("dimension", "the 3D advancing front packs spheres: dimension must be 3"));
     }
     params.validate()?;
+    if !params.scan_helper {
+        return front_run(field, psd, params, rng, progress, None);
+    }
+    let chan = Channel::default();
+    std::thread::scope(|s| {
+        let spawned = std::thread::Builder::new().name("grainpack-scan".into()).spawn_scoped(s, || serve(&chan, field));
+        let Ok(handle) = spawned else {
+            // no second thread to be had: the same packing on this one
+            return front_run(field, psd, params, rng, progress, None);
+        };
+        let _stop = StopHelper(&chan, handle.thread().clone());
+        front_run(field, psd, params, rng, progress, Some(Helper::new(&chan, handle.thread().clone())))
+    })
+}
+
+/// Stops the helper thread when the front is done (or unwinds).
+struct StopHelper<'c>(&'c Channel, std::thread::Thread);
+
+impl Drop for StopHelper<'_> {
+    fn drop(&mut self) {
+        self.0.stop(&self.1);
+    }
+}
+
+/// Seed, run and reseed the front (with `helper` for half of each scan).
+fn front_run<'a, F: Field<3> + ?Sized>(
+    field: &'a F,
+    psd: &Psd,
+    params: &'a Af3dParams,
+    rng: &mut Rng,
+    progress: &dyn Progress,
+    helper: Option<Helper<'a>>,
+) -> Result<Af3dPacking, CoreError> {
     let mut st = Front::new(field, psd, params);
+    st.helper = helper;
     let start = st.first_seed(psd, rng)?;
     st.start_at(start, psd, rng);
     let mut cancelled = st.run(psd, rng, progress);

@@ -42,15 +42,32 @@ impl SphereGrid {
         self.head[c] = id;
     }
 
-    /// Every sphere whose centre may lie within `reach` of `p` (a superset), by id.
+    /// Every sphere whose centre may lie within `reach` of `p` (a superset), by id: the
+    /// spheres of the cells that reach into the ball.
     #[inline]
     pub fn for_each_near(&self, p: &[f64; 3], reach: f64, mut f: impl FnMut(u32)) {
         let lo: [usize; 3] = std::array::from_fn(|a| self.coord(p[a] - reach, a));
         let hi: [usize; 3] = std::array::from_fn(|a| self.coord(p[a] + reach, a));
+        // the squared distance from p to cell c along axis a (0 in the cell holding p)
+        let h = 1.0 / self.inv_h;
+        let gap2 = |c: usize, a: usize| {
+            let x = p[a] - (self.origin[a] + c as f64 * h);
+            let d = if x < 0.0 { -x } else { (x - h).max(0.0) };
+            d * d
+        };
+        let reach2 = reach * reach;
         for k in lo[2]..=hi[2] {
+            let dz = gap2(k, 2);
             for j in lo[1]..=hi[1] {
+                let dyz = dz + gap2(j, 1);
+                if dyz > reach2 {
+                    continue;
+                }
                 let row = (k * self.n[1] + j) * self.n[0];
                 for i in lo[0]..=hi[0] {
+                    if dyz + gap2(i, 0) > reach2 {
+                        continue;
+                    }
                     let mut id = self.head[row + i];
                     while id != NONE {
                         f(id);

@@ -38,6 +38,7 @@ mod candidates;
 mod components;
 mod front;
 mod grid;
+mod helper;
 mod overlap;
 mod params;
 mod pilot;

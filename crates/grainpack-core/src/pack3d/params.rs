@@ -55,6 +55,12 @@ pub struct Af3dParams {
     /// slides along; false: at the centre of the box. Either falls back to the roomiest of
     /// random points.
     pub seed_at_wall: bool,
+    /// Run half of each candidate scan on a second thread (how the packing is computed,
+    /// not what it is: the same bits either way). For a front that runs alone on a machine
+    /// with a core to spare; fronts already run side by side (components, tiles) leave it
+    /// off.
+    #[serde(skip)]
+    pub scan_helper: bool,
 }
 
 impl Default for Af3dParams {
@@ -67,6 +73,7 @@ impl Default for Af3dParams {
             reseed: true,
             seed_position: None,
             seed_at_wall: true,
+            scan_helper: false,
         }
     }
 }

@@ -12,7 +12,7 @@ use crate::error::GrainpackError;
 use crate::scenario::{Af3dSpec, DomainSpec, Scenario, XpsSpec};
 use grainpack_core::compact;
 use grainpack_core::field::{Field, Field3, PeriodicField};
-use grainpack_core::pack3d::{self, Af3dPacking};
+use grainpack_core::pack3d::{self, Af3dPacking, Af3dParams};
 use grainpack_core::progress::Progress;
 use grainpack_core::psd::Psd;
 use grainpack_core::rng_from_seed;
@@ -95,8 +95,10 @@ fn pack_front<F: Field<3>>(
     };
     let packed_psd =
         if shrink < 1.0 { psd.scaled(shrink).map_err(|e| GrainpackError::core(&file, e))? } else { psd.clone() };
-    let packing = pack3d::pack(field, &packed_psd, &spec.params, &mut rng, progress)
-        .map_err(|e| GrainpackError::core(&file, e))?;
+    // one front alone: half of each scan on a second core where there is one
+    let params = Af3dParams { scan_helper: rayon::current_num_threads() >= 2, ..spec.params.clone() };
+    let packing =
+        pack3d::pack(field, &packed_psd, &params, &mut rng, progress).map_err(|e| GrainpackError::core(&file, e))?;
     let Af3dPacking { centers, radii, stats, mut partial } = packing;
     let mut compaction = None;
     let (centers, radii) = match spec.compact {
