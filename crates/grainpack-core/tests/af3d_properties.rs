@@ -5,7 +5,8 @@
 //! * no pair overlaps by more than `1e-9 r_min`;
 //! * every sphere is inside, by the container's exact geometry computed here: the signed
 //!   distance of its centre is at least `r - 1e-9 r_min`;
-//! * the radii follow the distribution (Kolmogorov-Smirnov distance within noise);
+//! * the radii follow the distribution (Kolmogorov-Smirnov distance within noise, plus
+//!   the share of the radii left waiting in the rejected-radius queues);
 //! * the same seed gives the same packing bit for bit, with or without the helper thread
 //!   that takes half of each candidate scan, and components packed in parallel give the
 //!   same bits on one thread and on two.
@@ -122,8 +123,13 @@ fn check(p: &Af3dPacking, psd: &Psd, exact: &dyn Fn([f64; 3]) -> f64) -> Result<
     }
     let f = fidelity(psd, &p.radii).expect("a continuous target");
     let ks = f.ks_number.expect("a KS distance");
-    let bound = KS_SQRT_N / (p.radii.len() as f64).sqrt();
-    prop_assert!(ks <= bound, "KS distance {ks} over {bound} for {} spheres", p.radii.len());
+    // the radii still waiting in the rejected-radius queues at the end were drawn and not
+    // placed (the largest, mostly): each moves the placed radii's distribution by at most
+    // one sphere's share, which a small packing feels
+    let n = p.radii.len() as f64;
+    let waiting = (p.stats.queue_prev + p.stats.queue_new) as f64;
+    let bound = KS_SQRT_N / n.sqrt() + waiting / n;
+    prop_assert!(ks <= bound, "KS distance {ks} over {bound} for {n} spheres ({waiting} radii waiting)");
     Ok(())
 }
 
