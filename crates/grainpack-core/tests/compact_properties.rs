@@ -145,3 +145,12 @@ fn compaction_densifies_a_box() {
     // the front alone reaches about 0.56 in so small a box
     assert!(phi > 0.58, "{phi}");
 }
+
+/// A case the property above found: compaction in this box ends below the front alone
+/// (0.490 against 0.531), on this build and the one before the two-core scans. Kept as a
+/// known failure until the compaction is fixed.
+#[test]
+#[ignore = "known: compaction loses density in this box (open under issue 30)"]
+fn compaction_beats_the_front_in_a_box_of_side_12_1() {
+    check(false, 12.102787535049123, 1.7323030658535759, 386).unwrap();
+}
