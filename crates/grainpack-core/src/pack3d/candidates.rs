@@ -55,7 +55,7 @@ pub(super) struct Scan<'s, F: Field<3> + ?Sized> {
 /// touching the front ([`FrontArcs::covered_by_first`]): most radii that fail at a
 /// buried front are shown to fail by these alone, at a fraction of the full scan's cost
 /// (which grows as the square of the neighbours).
-pub(super) const PROOF_NEIGHBOURS: usize = 16;
+const PROOF_NEIGHBOURS: usize = 16;
 
 /// The best candidates found.
 #[derive(Debug, Clone, Copy, Default)]
@@ -121,7 +121,12 @@ impl<F: Field<3> + ?Sized> Scan<'_, F> {
     /// `part` ([`FrontArcs::covered_by_first_part`]; `false` when there are too few of them
     /// for the proof to pay, or when `stop` says so).
     pub fn covered(&self, part: Part, arcs: &mut CircleArcs, stop: &dyn Fn() -> bool) -> bool {
-        self.nb.len() > PROOF_NEIGHBOURS && self.arcs.covered_by_first_part(PROOF_NEIGHBOURS, part, arcs, stop)
+        self.has_proof() && self.arcs.covered_by_first_part(PROOF_NEIGHBOURS, part, arcs, stop)
+    }
+
+    /// Whether the front has neighbours enough for the covering proof to be tried.
+    pub fn has_proof(&self) -> bool {
+        self.nb.len() > PROOF_NEIGHBOURS
     }
 
     /// Scan the circles of `part`.

@@ -14,7 +14,7 @@
 //! add the waking cost this avoids.
 
 use super::arcs::{CircleArcs, FrontArcs, Part};
-use super::candidates::{Found, Scan, ScanSpec, PROOF_NEIGHBOURS};
+use super::candidates::{Found, Scan, ScanSpec};
 use super::Field;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
@@ -200,7 +200,7 @@ impl<'c> Helper<'c> {
             return scan.run(arcs);
         }
         let mut copied = false;
-        if scan.nb.len() > PROOF_NEIGHBOURS {
+        if scan.has_proof() {
             self.post(Task::Covered, scan, true);
             copied = true;
             let mine = scan.covered(Part::half(0), arcs, &|| false);
