@@ -78,9 +78,8 @@ def test_af3d_box_compact(binary, shared, tmp_path):
     scen = shared / "scenarios" / "next" / "af3d-box.toml"
     run_grainpack(binary, scen, tmp_path, "method.compact=true")
     v = check_compact(shared, scen, tmp_path)
-    # the front alone reaches 0.58 here; the compaction's jammed end in this box is 0.61
-    # (issue 30 asks 0.62: see BENCHMARKS.md)
-    assert v["density"] >= 0.605
+    # the front alone reaches 0.58 here; issue 30 asks 0.62 (XProtoSphere: 0.622)
+    assert v["density"] >= 0.62
 
 
 def test_af3d_bunny_compact_small(binary, shared, tmp_path):

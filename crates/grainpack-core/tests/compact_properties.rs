@@ -7,7 +7,7 @@
 //!   [`CONTAINMENT_SLACK`] of its radius;
 //! * every radius is a drawn one (given up at most the unload's share) and inside the
 //!   distribution's bounds, and the radii follow the distribution (Kolmogorov-Smirnov);
-//! * the solid fraction is not below the front's at the drawn radii, nor the packing
+//! * the solid fraction is above the front's at the drawn radii, nor the packing
 //!   partial;
 //! * the same seed gives the same bits, on one thread and on two.
 //!
@@ -66,7 +66,9 @@ fn run(sphere: bool, size: f64, ratio: f64, seed: u64) -> (f64, compact::Compact
     // the front alone, at the drawn radii
     let alone = pack3d::pack(&field, &psd, &Af3dParams::default(), &mut rng_from_seed(seed), &NoProgress).unwrap();
     let front_fraction = solid_fraction::<3>(&alone.radii, field.measure());
-    let c = compact::compact(p.centers, p.radii, s, (psd.r_min(), psd.r_max()), &field, &params, &mut rng, &NoProgress);
+    let holes = pack3d::FrontFill { field: &field, params: &Af3dParams::default() };
+    let bounds = (psd.r_min(), psd.r_max());
+    let c = compact::compact(p.centers, p.radii, s, bounds, &field, &params, Some(&holes), &mut rng, &NoProgress);
     (front_fraction, c, psd)
 }
 
@@ -146,11 +148,11 @@ fn compaction_densifies_a_box() {
     assert!(phi > 0.58, "{phi}");
 }
 
-/// A case the property above found: compaction in this box ends below the front alone
-/// (0.490 against 0.531), on this build and the one before the two-core scans. Kept as a
-/// known failure until the compaction is fixed.
+/// A case the property above found: the last relaxation did not settle below the
+/// clean-up's bound, and removing the smaller sphere of every pair over it took 58 of 472
+/// spheres (0.490, the front alone 0.531). The clean-up now takes the fewest spheres that
+/// clear the bound and the holes take back what fits.
 #[test]
-#[ignore = "known: compaction loses density in this box (open under issue 30)"]
 fn compaction_beats_the_front_in_a_box_of_side_12_1() {
     check(false, 12.102787535049123, 1.7323030658535759, 386).unwrap();
 }

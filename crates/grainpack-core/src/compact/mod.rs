@@ -7,12 +7,14 @@
 //!
 //! Where the packing is jammed (a settling relaxation stalls with overlaps left), the
 //! spheres that cannot be held go, by radius strata ([`removal`]), so that the radii still
-//! follow the distribution, and it settles again. Near the end, the residual pressure of
-//! the jammed packing goes by an unload (every radius gives up a few times the mean
-//! overlap, at most [`UNLOAD_MAX`]), then a last relaxation with exact walls and the strict
-//! clean-up of XProtoSphere (spheres across the wall pushed in, pairs overlapping by more
-//! than [`crate::xps::FINAL_OVERLAP_MAX`] relieved of a sphere) make containment and the
-//! overlap bound invariants of the result.
+//! follow the distribution, and it settles again; with a [`HoleFill`], the holes the
+//! settling leaves around them then take back those of the removed radii that fit, as a
+//! [`crate::psd::RadiusBalance`] allows. Near the end, the residual pressure of the jammed
+//! packing goes by an unload (every radius gives up a few times the mean overlap, at most
+//! [`UNLOAD_MAX`]), then a last relaxation with exact walls and the strict clean-up
+//! (spheres across the wall pushed in, then the fewest spheres that leave no pair
+//! overlapping by more than [`crate::xps::FINAL_OVERLAP_MAX`]) make containment and the
+//! overlap bound invariants of the result; a last fill of the whole packing follows.
 //!
 //! ```
 //! use grainpack_core::compact::{self, CompactParams};
@@ -27,7 +29,7 @@
 //! }}}
 //! let radii = vec![0.09; centers.len()];
 //! let mut rng = grainpack_core::rng_from_seed(1);
-//! let c = compact::compact(centers, radii, 0.9, (0.1, 0.1), &Field3(&cube), &CompactParams::default(), &mut rng, &NoProgress);
+//! let c = compact::compact(centers, radii, 0.9, (0.1, 0.1), &Field3(&cube), &CompactParams::default(), None, &mut rng, &NoProgress);
 //! assert!(c.radii.iter().all(|&r| (r - 0.1).abs() < 1e-12));
 //! assert!(!c.partial && c.stats.max_overlap_end < 1e-4);
 //! ```
@@ -36,23 +38,42 @@ mod params;
 pub(crate) mod removal;
 mod stats;
 
-pub use params::{shrink_for, CompactParams, AIM_DEFAULT, UNLOAD_MAX};
+pub use params::{shrink_for, CompactParams, AIM_DEFAULT, SETTLE_STALL_STEPS, UNLOAD_MAX};
 pub use stats::CompactStats;
 
 use params::{
-    FINAL_STOP, GROW_STEP, REMOVE_PER_OVERLAP, REMOVE_SHARE_MAX, REMOVE_SHARE_MIN, SETTLE_MAX, STAGE_STEPS, STAGE_STOP,
-    SWAP_EASED, SWAP_TRIES, UNLOAD_FACTOR, UNLOAD_FROM,
+    FILL_SLACK, FILL_STRATA, FINAL_STOP, GROW_STEP, REMOVE_PER_OVERLAP, REMOVE_SHARE_MAX, REMOVE_SHARE_MIN, SETTLE_MAX,
+    STAGE_STEPS, STAGE_STOP, SWAP_EASED, SWAP_TRIES, UNLOAD_FACTOR, UNLOAD_FROM,
 };
-use removal::{retain_unmarked, strata_to_remove};
+use removal::{cover_overlaps, retain_unmarked, strata_to_remove};
 
 use crate::dem::{DemParams, RelaxStats, Relaxation, EXACT_TAIL_STEPS};
 use crate::field::Field;
 use crate::metrics::solid_fraction;
 use crate::progress::Progress;
+use crate::psd::RadiusBalance;
 use crate::xps::swap::swap_sweep;
-use crate::xps::{push_inside, remove_overlapping_in, RemovalPolicy, FINAL_OVERLAP_MAX};
+use crate::xps::{push_inside, FINAL_OVERLAP_MAX};
 use crate::Rng;
 use std::time::Instant;
+
+/// Puts spheres of given radii back into the holes of a packing, inside the container (the
+/// 3D front's [`crate::pack3d::FrontFill`]): how the compaction gives back the spheres it
+/// removed at jamming.
+pub trait HoleFill<const D: usize>: Sync {
+    /// Place as many of the `spare` radii as fit among the spheres `centers`, `radii`
+    /// (those placed taken out of `spare`), without overlap and each allowed by `balance`
+    /// (which records it): near the holes the spheres `around` (centre, radius) left, or
+    /// anywhere when `around` is empty. The new spheres `(centre, radius)`.
+    fn fill(
+        &self,
+        centers: &[[f64; D]],
+        radii: &[f64],
+        spare: &mut Vec<f64>,
+        around: &[([f64; D], f64)],
+        balance: &mut RadiusBalance,
+    ) -> Vec<([f64; D], f64)>;
+}
 
 /// A compacted packing.
 #[derive(Debug, Clone, PartialEq)]
@@ -69,6 +90,7 @@ pub struct Compacted<const D: usize> {
 /// drawn radii in `field`, relaxing after every stage (see the module's documentation).
 /// `bounds` is the distribution's `(r_min, r_max)`: a drawn radius recovered by dividing by
 /// `scale` is clamped into it (a last-digit rounding must not leave the distribution).
+/// With `holes`, the spheres removed at jamming go back into the holes where they fit.
 #[allow(clippy::too_many_arguments)]
 pub fn compact<const D: usize, F: Field<D>>(
     centers: Vec<[f64; D]>,
@@ -77,17 +99,23 @@ pub fn compact<const D: usize, F: Field<D>>(
     bounds: (f64, f64),
     field: &F,
     params: &CompactParams,
+    holes: Option<&dyn HoleFill<D>>,
     rng: &mut Rng,
     progress: &dyn Progress,
 ) -> Compacted<D> {
     let t = Instant::now();
+    let drawn: Vec<f64> = radii.iter().map(|r| (r / scale).clamp(bounds.0, bounds.1)).collect();
     let mut g = Growth {
-        drawn: radii.iter().map(|r| (r / scale).clamp(bounds.0, bounds.1)).collect(),
+        balance: RadiusBalance::new(&drawn, D as i32, FILL_STRATA, FILL_SLACK),
+        drawn,
         centers,
         scale,
         field,
         relax: params.relax,
         bounds,
+        holes,
+        spare: Vec::new(),
+        removed_at: Vec::new(),
         stats: CompactStats {
             scale_start: scale,
             solid_fraction_start: solid_fraction::<D>(&radii, field.measure()),
@@ -116,6 +144,13 @@ struct Growth<'a, const D: usize, F: Field<D>> {
     relax: DemParams,
     /// The distribution's `(r_min, r_max)`.
     bounds: (f64, f64),
+    /// What puts removed spheres back into holes; the drawn radii of the removed spheres
+    /// not put back, and the spheres removed since the last fill.
+    holes: Option<&'a dyn HoleFill<D>>,
+    spare: Vec<f64>,
+    removed_at: Vec<([f64; D], f64)>,
+    /// The removals and put-backs per stratum of radii (the distribution kept).
+    balance: RadiusBalance,
     stats: CompactStats,
 }
 
@@ -138,13 +173,41 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
         st
     }
 
+    /// Take out the spheres marked in `gone` (at the drawn radii: the scale is 1), keeping
+    /// them as spare; the number taken.
+    fn take_out(&mut self, gone: &[bool]) -> u64 {
+        for ((c, &r), _) in self.centers.iter().zip(&self.drawn).zip(gone).filter(|(_, g)| **g) {
+            self.spare.push(r);
+            self.removed_at.push((*c, r));
+            self.balance.removed(r);
+        }
+        retain_unmarked(&mut self.centers, gone);
+        retain_unmarked(&mut self.drawn, gone);
+        gone.iter().filter(|&&g| g).count() as u64
+    }
+
     /// Remove `share` of the spheres by radius strata.
     fn remove(&mut self, share: f64, rng: &mut Rng) {
         let count = ((share * self.centers.len() as f64).ceil() as usize).max(1);
         let gone = strata_to_remove(&self.centers, &self.current(), count, &self.field.periodicity(), rng);
-        retain_unmarked(&mut self.centers, &gone);
-        retain_unmarked(&mut self.drawn, &gone);
-        self.stats.removed += gone.iter().filter(|&&g| g).count() as u64;
+        self.stats.removed += self.take_out(&gone);
+    }
+
+    /// Put spare spheres back into holes (at the drawn radii: the scale is 1): near the
+    /// spheres removed since the last fill (`local`), or anywhere.
+    fn refill(&mut self, local: bool) {
+        let around = std::mem::take(&mut self.removed_at);
+        let Some(h) = self.holes else { return };
+        if local && around.is_empty() {
+            return;
+        }
+        let around = if local { &around[..] } else { &[] };
+        let new = h.fill(&self.centers, &self.drawn, &mut self.spare, around, &mut self.balance);
+        self.stats.refilled += new.len() as u64;
+        for (c, r) in new {
+            self.centers.push(c);
+            self.drawn.push(r);
+        }
     }
 
     /// The growth stages up to the drawn radii. False when interrupted (the state is then
@@ -166,8 +229,9 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
         true
     }
 
-    /// At the drawn radii: settle (removing by strata while jammed), unload, a last
-    /// relaxation with exact walls, and the strict clean-up.
+    /// At the drawn radii: settle (removing by strata while jammed, and putting spheres
+    /// back where the removals left room), unload, a last relaxation with exact walls, and
+    /// the strict clean-up.
     fn finish(&mut self, rng: &mut Rng, progress: &dyn Progress) {
         let dem = DemParams { stop_overlap: FINAL_STOP, ..self.relax };
         let mut st = self.relax(dem, 0, true, progress);
@@ -193,6 +257,9 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
                 self.remove((REMOVE_PER_OVERLAP * st.mean_overlap_end).clamp(REMOVE_SHARE_MIN, REMOVE_SHARE_MAX), rng);
             }
             st = self.relax(dem, 0, true, progress);
+            // the relaxation closed the removed spheres' holes around the jam; what room
+            // is left there takes spare spheres
+            self.refill(true);
         }
         if st.max_overlap_end > 2.0 * FINAL_STOP && !progress.cancelled() {
             let u = (UNLOAD_FACTOR * st.mean_overlap_end).min(UNLOAD_MAX);
@@ -201,14 +268,18 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
             self.stats.unload = u;
         }
         st = self.relax(dem, EXACT_TAIL_STEPS, true, progress);
-        // the strict clean-up (the drawn radii are the radii now: the scale is 1)
+        // the strict clean-up (the drawn radii are the radii now: the scale is 1): spheres
+        // across the wall pushed in (or removed), then the fewest spheres that leave no
+        // pair overlapping by more than the bound
         let (c, r, outside, gone) =
             push_inside(std::mem::take(&mut self.centers), std::mem::take(&mut self.drawn), self.field);
-        let (c, r, removed, _) =
-            remove_overlapping_in(c, r, FINAL_OVERLAP_MAX, RemovalPolicy::Smaller, &self.field.periodicity());
         (self.centers, self.drawn) = (c, r);
+        let over = cover_overlaps(&self.centers, &self.drawn, FINAL_OVERLAP_MAX, &self.field.periodicity());
+        let covered = self.take_out(&over);
+        // and the last holes take spare spheres without overlap
+        self.refill(false);
         self.stats.pushed_inside = outside;
-        self.stats.removed_cleanup = gone + removed;
+        self.stats.removed_cleanup = gone + covered as u32;
         self.stats.max_overlap_end = st.max_overlap_end;
         self.stats.mean_overlap_end = st.mean_overlap_end;
     }

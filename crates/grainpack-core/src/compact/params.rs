@@ -4,10 +4,13 @@ use crate::dem::DemParams;
 use crate::error::CoreError;
 use serde::Serialize;
 
-/// Solid fraction the packer's spheres are shrunk to aim at by default: above what the
-/// growth reaches before jamming in a container, so that the compaction ends at jamming
-/// (the spheres the jam cannot hold go, by radius strata, see [`super::removal`]).
-pub const AIM_DEFAULT: f64 = 0.68;
+/// Solid fraction the packer's spheres are shrunk to aim at by default: well above what
+/// the growth reaches before jamming in a container, so that the compaction starts far
+/// past jamming and ends at it (the spheres the jam cannot hold go, by radius strata, see
+/// [`super::removal`], and the holes they leave take back what fits). A deeper start
+/// jams denser: aims of 0.68, 0.72 and 0.75 ended the unit box of af3d-box at about
+/// 0.619, 0.621 and 0.621-0.623 (docs/af3d.md).
+pub const AIM_DEFAULT: f64 = 0.75;
 /// Radius growth of one growth stage (relative): larger than any shrink [`shrink_for`]
 /// gives from a front's solid fraction, so the spheres reach their drawn radii in one
 /// stage. Growing in small stages, each relaxed, jammed at the same solid fraction
@@ -34,8 +37,21 @@ pub(crate) const SWAP_TRIES: u32 = 32;
 pub(crate) const SWAP_EASED: f64 = 0.7;
 /// Smallest share of the spheres one removal takes.
 pub(crate) const REMOVE_SHARE_MIN: f64 = 1e-4;
-/// Largest share of the spheres one removal takes.
-pub(crate) const REMOVE_SHARE_MAX: f64 = 0.05;
+/// Largest share of the spheres one removal takes (far past jamming the first removals
+/// take many; the fills give back what the holes hold).
+pub(crate) const REMOVE_SHARE_MAX: f64 = 0.2;
+/// Default of the compaction's `relax.stall_steps`: a settling relaxation is jammed once
+/// its largest overlap has not fallen by 2 % over this many steps (the removals and fills
+/// that follow do more than longer waits; 200 steps cost half as many steps again for the
+/// same density).
+pub const SETTLE_STALL_STEPS: u32 = 50;
+/// Quantiles by number, and as many by volume, that cut the radii into the strata whose
+/// removals and put-backs are kept in balance ([`crate::psd::RadiusBalance`]): as many as
+/// the bins of the PSD fidelity metric.
+pub(crate) const FILL_STRATA: usize = 40;
+/// How far a stratum's put-backs may run ahead of the others, in square roots of its
+/// count: within the sampling noise of the stratum's count.
+pub(crate) const FILL_SLACK: f64 = 1.0;
 /// Settling relaxations at most (each up to `relax.steps` steps).
 pub(crate) const SETTLE_MAX: u32 = 30;
 /// Once the settling's largest overlap is below this, the packing unloads (below).
@@ -57,7 +73,7 @@ pub struct CompactParams {
 
 impl Default for CompactParams {
     fn default() -> Self {
-        CompactParams { aim: AIM_DEFAULT, relax: DemParams::default() }
+        CompactParams { aim: AIM_DEFAULT, relax: DemParams { stall_steps: SETTLE_STALL_STEPS, ..DemParams::default() } }
     }
 }
 

@@ -8,7 +8,10 @@
 use crate::dem::NeighborList;
 use crate::spatial::Periodicity;
 use crate::Rng;
+use ordered_float::OrderedFloat;
 use rand::Rng as _;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 /// Which `count` spheres (at most all) go: one per stratum of consecutive radii, the most
 /// pressed of each (`true`: removed).
@@ -37,6 +40,56 @@ pub(crate) fn strata_to_remove<const D: usize>(
         if let Some(i) = pick {
             gone[i] = true;
         }
+    }
+    gone
+}
+
+/// Which spheres go so that no pair overlaps by more than `max_rel` (relative to
+/// `r_i + r_j`), fewest first: while such a pair is left, the sphere in the most of them
+/// goes (ties: the larger sum of their overlaps, then the lower index). Removing the
+/// smaller sphere of every such pair, as XProtoSphere's clean-up does, takes a sphere per
+/// pair where one sphere pressed by its whole cage would do.
+pub(crate) fn cover_overlaps<const D: usize>(
+    centers: &[[f64; D]],
+    radii: &[f64],
+    max_rel: f64,
+    cell: &Periodicity<D>,
+) -> Vec<bool> {
+    let pairs = crate::xps::cleanup::overlapping_pairs(centers, radii, max_rel, cell);
+    let n = centers.len();
+    let mut gone = vec![false; n];
+    // per sphere: its bad pairs (the other sphere, the overlap)
+    let mut bad: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
+    for &(rel, i, j) in &pairs {
+        bad[i as usize].push((j, rel));
+        bad[j as usize].push((i, rel));
+    }
+    // (count, overlap sum, lower index first): the most involved sphere on top
+    let key = |bad: &[(u32, f64)], gone: &[bool]| {
+        bad.iter().filter(|(k, _)| !gone[*k as usize]).fold((0u32, 0.0f64), |(c, s), (_, rel)| (c + 1, s + rel))
+    };
+    let mut heap: BinaryHeap<(u32, OrderedFloat<f64>, Reverse<u32>)> = BinaryHeap::new();
+    for (i, b) in bad.iter().enumerate() {
+        if !b.is_empty() {
+            let (c, s) = key(b, &gone);
+            heap.push((c, OrderedFloat(s), Reverse(i as u32)));
+        }
+    }
+    while let Some((c, s, Reverse(i))) = heap.pop() {
+        let i = i as usize;
+        if gone[i] {
+            continue;
+        }
+        let now = key(&bad[i], &gone);
+        if now.0 == 0 {
+            continue;
+        }
+        if (now.0, OrderedFloat(now.1)) != (c, s) {
+            // stale: a neighbour went since this entry was pushed
+            heap.push((now.0, OrderedFloat(now.1), Reverse(i as u32)));
+            continue;
+        }
+        gone[i] = true;
     }
     gone
 }

@@ -21,6 +21,8 @@ pub struct CompactStats {
     pub swapped: u64,
     /// Spheres removed at jamming (by radius strata).
     pub removed: u64,
+    /// Removed spheres put back into holes ([`super::HoleFill`]).
+    pub refilled: u64,
     /// Spheres the strict clean-up found across the wall (and moved inside), and those it
     /// removed (still across, or overlapping by more than the clean-up's bound).
     pub pushed_inside: u32,

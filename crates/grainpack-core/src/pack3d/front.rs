@@ -33,10 +33,10 @@ const EXPECTED_FRACTION: f64 = 0.58;
 
 /// Where a sphere goes: its centre, a lower bound of the centre's distance to the wall,
 /// and whether it rests on the wall.
-struct Placement {
-    p: [f64; 3],
-    lower: f64,
-    wall: bool,
+pub(super) struct Placement {
+    pub p: [f64; 3],
+    pub lower: f64,
+    pub wall: bool,
 }
 
 /// What is known about the head front since the last placement: a radius at least
@@ -97,21 +97,26 @@ pub(super) struct Front<'a, F: Field<3> + ?Sized> {
 
 impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
     pub fn new(field: &'a F, psd: &Psd, params: &'a Af3dParams) -> Self {
+        Self::for_radii(field, psd.r_min(), psd.r_max(), params)
+    }
+
+    /// A run for radii in `[r_min, r_max]` (every sphere it will hold, placed or given).
+    pub fn for_radii(field: &'a F, r_min: f64, r_max: f64, params: &'a Af3dParams) -> Self {
         let (lo, hi) = field.bounds();
         Front {
             field,
             params,
             spheres: Vec::new(),
             wall: Vec::new(),
-            wall_reach: WALL_REACH_PER_RMAX * psd.r_max(),
-            grid: SphereGrid::new(lo, hi, 2.0 * psd.r_max()),
+            wall_reach: WALL_REACH_PER_RMAX * r_max,
+            grid: SphereGrid::new(lo, hi, 2.0 * r_max),
             fronts: VecDeque::new(),
             rejections: Vec::new(),
             queues: RadiusQueues::default(),
             seed: [0.0; 3],
-            r_min: psd.r_min(),
-            r_max: psd.r_max(),
-            eps: psd.r_min() * OVERLAP_REL,
+            r_min,
+            r_max,
+            eps: r_min * OVERLAP_REL,
             stats: Af3dStats::default(),
             epoch: 0,
             head: HeadCache { front: u32::MAX, epoch: u64::MAX, fail_r: f64::INFINITY, room: None },
@@ -146,7 +151,7 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
     /// [`Front::insert`] a sphere placed at the head front `cur` (centre `p` as found,
     /// near the head's): it joins the head's gathered neighbours (it touches the head)
     /// rather than have them gathered again.
-    fn insert_at_head(&mut self, cur: u32, p: [f64; 3], r: f64, lower: f64) {
+    pub(super) fn insert_at_head(&mut self, cur: u32, p: [f64; 3], r: f64, lower: f64) {
         let key = Some((cur, self.epoch));
         let id = self.insert(p, r, lower);
         if self.near_key == key {
@@ -210,7 +215,7 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
     /// whether it rests on the wall. Candidates tangent to the front, a neighbour and the
     /// wall come first: a valid one is placed before any tangent to three spheres, which
     /// builds the layer along the wall ([`Scan`]).
-    fn place(&mut self, cur: u32, r: f64, any: bool) -> Option<Placement> {
+    pub(super) fn place(&mut self, cur: u32, r: f64, any: bool) -> Option<Placement> {
         let s0 = self.spheres[cur as usize];
         let c0 = [s0[0], s0[1], s0[2]];
         let d0 = s0[3] + r;

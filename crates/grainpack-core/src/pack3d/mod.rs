@@ -36,6 +36,7 @@ mod apollonius;
 mod arcs;
 mod candidates;
 mod components;
+mod fill;
 mod front;
 mod grid;
 mod helper;
@@ -53,6 +54,7 @@ pub(crate) use crate::vector as vec3;
 
 pub use apollonius::{tangent_circle, tangent_to_three, TangentCircle};
 pub use components::{pack_components, Af3dComponent};
+pub use fill::{fill_holes, FrontFill};
 pub use front::pack;
 pub use params::{Af3dParams, Ranking3};
 pub use pilot::{pilot_solid_fraction, PILOT_MARGIN, PILOT_SPHERES};

@@ -15,7 +15,7 @@ use crate::psd::Psd;
 use crate::Rng;
 
 /// Spheres the pilot cube holds, about.
-pub const PILOT_SPHERES: f64 = 6000.0;
+pub const PILOT_SPHERES: f64 = 3000.0;
 /// The inner cube's distance from the faces, in largest radii.
 pub const PILOT_MARGIN: f64 = 3.0;
 /// Solid fraction the cube's side is sized with.

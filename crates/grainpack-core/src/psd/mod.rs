@@ -6,6 +6,7 @@
 
 mod spec;
 
+mod balance;
 mod fidelity;
 mod math;
 mod queues;
@@ -14,6 +15,7 @@ mod sampler;
 mod tests;
 mod validate;
 
+pub use balance::RadiusBalance;
 pub use fidelity::{fidelity, BinLayout, PsdFidelity, TargetBins};
 pub(crate) use queues::RadiusQueues;
 pub use sampler::Psd;

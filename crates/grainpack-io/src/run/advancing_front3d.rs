@@ -87,7 +87,8 @@ fn pack_front<F: Field<3>>(
     let shrink = match spec.compact {
         Some(c) => {
             let mut pilot_rng = rng_from_seed(scenario.seed ^ PILOT_SEED_MIX);
-            let front = pack3d::pilot_solid_fraction(psd, &spec.params, &mut pilot_rng)
+            let pilot = Af3dParams { scan_helper: rayon::current_num_threads() >= 2, ..spec.params.clone() };
+            let front = pack3d::pilot_solid_fraction(psd, &pilot, &mut pilot_rng)
                 .map_err(|e| GrainpackError::core(&file, e))?;
             compact::shrink_for(front, c.aim, 3)
         }
@@ -104,7 +105,8 @@ fn pack_front<F: Field<3>>(
     let (centers, radii) = match spec.compact {
         Some(cp) if !partial => {
             let bounds = (psd.r_min(), psd.r_max());
-            let c = compact::compact(centers, radii, shrink, bounds, field, &cp, &mut rng, progress);
+            let holes = pack3d::FrontFill { field, params: &spec.params };
+            let c = compact::compact(centers, radii, shrink, bounds, field, &cp, Some(&holes), &mut rng, progress);
             partial = c.partial;
             compaction = Some(c.stats);
             (c.centers, c.radii)

@@ -1,0 +1,276 @@
+//! Filling the holes of a finished packing with given radii: every sphere of the packing
+//! (or every one near given points) is a front, and at each front the largest of the
+//! spare radii that still finds a place tangent to it (to three spheres, or two and the
+//! wall, as the front places them) goes there, until no spare radius fits. The compaction
+//! ([`crate::compact`]) puts back the spheres it removed at jamming this way, into the
+//! holes their leaving and the relaxation opened.
+
+use super::front::{Front, Placement};
+use super::grid::SphereGrid;
+use super::params::{Af3dParams, Ranking3};
+use super::Field;
+use crate::psd::RadiusBalance;
+
+/// A fill near removed spheres: the fronts are the spheres centred within the removed
+/// sphere's radius plus this many largest radii of its centre (its cage, and what the
+/// relaxation moved into its hole since).
+const AROUND_REACH_RMAX: f64 = 1.5;
+/// A placement lies within two largest radii of its front, and what it may overlap within
+/// two more: a fill near removed spheres holds only the spheres within this many largest
+/// radii of a front's reach (new spheres are no fronts there, so nothing farther matters).
+const AROUND_KEEP_RMAX: f64 = 4.0;
+
+/// Place as many of the `spare` radii (any order; those placed are taken out, the rest
+/// left ascending) as fit in the holes of the packing of `centers` and `radii` in `field`,
+/// each with no overlap beyond the front's tolerance, inside the container and allowed by
+/// `balance` (which records it). With `around`, the holes left by spheres `(centre,
+/// radius)` that went: only the spheres around them are fronts, and the spheres placed are
+/// not; empty: every sphere is a front, the placed ones too. Returns the new spheres
+/// `(centre, radius)` in placement order: the same for the same input.
+///
+/// ```
+/// use grainpack_core::domain3::Box3;
+/// use grainpack_core::field::Field3;
+/// use grainpack_core::pack3d::{fill_holes, Af3dParams};
+/// use grainpack_core::psd::RadiusBalance;
+/// // eight spheres of radius 0.25 in the corners of a unit cube leave its centre free
+/// let cube = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+/// let centers: Vec<[f64; 3]> = (0..8)
+///     .map(|k| [0.25 + 0.5 * (k & 1) as f64, 0.25 + 0.5 * (k >> 1 & 1) as f64, 0.25 + 0.5 * (k >> 2) as f64])
+///     .collect();
+/// let mut spare = vec![0.2, 0.15];
+/// let mut any = RadiusBalance::unlimited();
+/// let new = fill_holes(&Field3(&cube), &centers, &[0.25; 8], &mut spare, &[], &mut any, &Af3dParams::default());
+/// // the largest that fits in the central hole (a sphere of (√3 − 1)/4 ≈ 0.183 at the
+/// // centre) is 0.15, placed tangent to four of the eight; 0.2 fits nowhere
+/// assert_eq!(new.len(), 1);
+/// assert_eq!(new[0].1, 0.15);
+/// let off_centre = new[0].0.iter().map(|&x| (x - 0.5) * (x - 0.5)).sum::<f64>().sqrt();
+/// assert!(off_centre < 0.07, "{off_centre}");
+/// assert_eq!(spare, [0.2]);
+/// ```
+pub fn fill_holes<F: Field<3> + ?Sized>(
+    field: &F,
+    centers: &[[f64; 3]],
+    radii: &[f64],
+    spare: &mut Vec<f64>,
+    around: &[([f64; 3], f64)],
+    balance: &mut RadiusBalance,
+    params: &Af3dParams,
+) -> Vec<([f64; 3], f64)> {
+    spare.sort_by(f64::total_cmp);
+    let Some(&r_min) = spare.first() else {
+        return Vec::new();
+    };
+    let r_max = radii.iter().chain(spare.iter()).copied().fold(r_min, f64::max);
+    // a hole is best filled by the sphere that touches the most of its walls
+    let params = Af3dParams { ranking: Ranking3::Contacts, scan_helper: false, ..params.clone() };
+    let mut st = Front::for_radii(field, r_min, r_max, &params);
+    let local = !around.is_empty();
+    let (fronts, kept) = if local { near(field, centers, around, r_max) } else { (Vec::new(), Vec::new()) };
+    // (in a local fill the spheres kept, renumbered; the fronts by their new numbers)
+    let mut front_ids = Vec::with_capacity(fronts.len());
+    let mut next_front = fronts.iter().peekable();
+    for (i, (c, &r)) in centers.iter().zip(radii).enumerate() {
+        if local && !kept[i] {
+            continue;
+        }
+        let id = st.insert(*c, r, f64::NEG_INFINITY);
+        if next_front.peek() == Some(&&(i as u32)) {
+            next_front.next();
+            front_ids.push(id);
+        }
+    }
+    let given = st.spheres.len();
+    if local {
+        st.fronts = front_ids.into();
+    }
+    while let Some(cur) = st.fronts.pop_front() {
+        loop {
+            // the largest spare radius the balance allows at or below index `k`
+            let allowed_below = |k: usize, spare: &[f64]| (0..=k).rev().find(|&q| balance.allows(spare[q]));
+            let Some(smallest) = spare.first().copied() else { break };
+            if st.place(cur, smallest, true).is_none() {
+                break;
+            }
+            // fitting is monotone in the radius: the largest spare radius that fits, by
+            // bisection (`lo` fits, `hi` does not or is past the end)
+            let (mut lo, mut hi) = (0, spare.len());
+            while hi - lo > 1 {
+                let mid = (lo + hi) / 2;
+                if st.place(cur, spare[mid], true).is_some() {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let Some(k) = allowed_below(lo, spare) else { break };
+            // (the best of the valid places: one exists, the bisection found it)
+            let Some(Placement { p, lower, .. }) = st.place(cur, spare[k], false) else {
+                break;
+            };
+            let r = spare.remove(k);
+            balance.put_back(r);
+            st.insert_at_head(cur, p, r, lower);
+            if local {
+                // (a placed sphere is no front in a local fill: its placements could reach
+                // spheres the fill does not hold)
+                st.fronts.pop_back();
+            }
+        }
+    }
+    st.spheres[given..].iter().map(|s| ([s[0], s[1], s[2]], s[3])).collect()
+}
+
+/// For a fill around the holes `around`: the spheres that are its fronts (ascending), and
+/// per sphere whether the fill holds it.
+fn near<F: Field<3> + ?Sized>(
+    field: &F,
+    centers: &[[f64; 3]],
+    around: &[([f64; 3], f64)],
+    r_max: f64,
+) -> (Vec<u32>, Vec<bool>) {
+    let (lo, hi) = field.bounds();
+    let reach_of = |r: f64| r + AROUND_REACH_RMAX * r_max;
+    let widest = around.iter().map(|a| reach_of(a.1)).fold(0.0, f64::max) + AROUND_KEEP_RMAX * r_max;
+    let mut holes = SphereGrid::new(lo, hi, widest);
+    for (k, (c, _)) in around.iter().enumerate() {
+        holes.insert(k as u32, c);
+    }
+    let cell = field.periodicity();
+    let mut fronts = Vec::new();
+    let mut kept = vec![false; centers.len()];
+    for (i, c) in centers.iter().enumerate() {
+        let (mut front, mut keep) = (false, false);
+        let mut visit = |q: &[f64; 3]| {
+            holes.for_each_near(q, widest, |k| {
+                let (p, r) = around[k as usize];
+                let d2 = (0..3).map(|a| (q[a] - p[a]).powi(2)).sum::<f64>();
+                let reach = reach_of(r);
+                front |= d2 < reach * reach;
+                let far = reach + AROUND_KEEP_RMAX * r_max;
+                keep |= d2 < far * far;
+            });
+        };
+        visit(c);
+        // (in a periodic cell, the holes across the faces too; every sphere is held there)
+        cell.for_each_image(c, widest, |q| visit(&q));
+        if front {
+            fronts.push(i as u32);
+        }
+        kept[i] = keep || cell.is_periodic();
+    }
+    (fronts, kept)
+}
+
+/// [`fill_holes`] in a container with the front's settings, for the compaction.
+pub struct FrontFill<'a, F: Field<3> + ?Sized> {
+    pub field: &'a F,
+    pub params: &'a Af3dParams,
+}
+
+impl<F: Field<3> + ?Sized> crate::compact::HoleFill<3> for FrontFill<'_, F> {
+    fn fill(
+        &self,
+        centers: &[[f64; 3]],
+        radii: &[f64],
+        spare: &mut Vec<f64>,
+        around: &[([f64; 3], f64)],
+        balance: &mut RadiusBalance,
+    ) -> Vec<([f64; 3], f64)> {
+        fill_holes(self.field, centers, radii, spare, around, balance, self.params)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::domain3::Box3;
+    use crate::field::Field3;
+    use crate::progress::NoProgress;
+    use crate::psd::{Basis, Psd, PsdSpec, RadiusDistribution};
+    use crate::rng_from_seed;
+    use crate::tolerance::OVERLAP_REL;
+
+    /// Spheres `(centre, radius)`.
+    type Spheres = Vec<([f64; 3], f64)>;
+
+    /// A front's packing of a box of side 8 with every fifth sphere taken out.
+    fn holed() -> (Box3, Vec<[f64; 3]>, Vec<f64>, Spheres) {
+        let b = Box3::new([0.0; 3], [8.0; 3]).unwrap();
+        let spec = PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.5, max: 1.0 }, basis: Basis::Number };
+        let psd = Psd::new(spec, 3).unwrap();
+        let p =
+            super::super::pack(&Field3(&b), &psd, &Af3dParams::default(), &mut rng_from_seed(5), &NoProgress).unwrap();
+        let (mut c, mut r, mut gone) = (Vec::new(), Vec::new(), Vec::new());
+        for (i, (ci, &ri)) in p.centers.iter().zip(&p.radii).enumerate() {
+            if i % 5 == 2 {
+                gone.push((*ci, ri));
+            } else {
+                c.push(*ci);
+                r.push(ri);
+            }
+        }
+        (b, c, r, gone)
+    }
+
+    fn assert_valid(c: &[[f64; 3]], r: &[f64], new: &[([f64; 3], f64)]) {
+        let eps = 0.5 * OVERLAP_REL * 1.01;
+        let all: Vec<([f64; 3], f64)> = c.iter().copied().zip(r.iter().copied()).chain(new.iter().copied()).collect();
+        for (k, &(p, rp)) in new.iter().enumerate() {
+            assert!((0..3).all(|a| p[a] >= rp - eps && p[a] <= 8.0 - rp + eps), "new sphere {k} crosses the wall");
+            for &(q, rq) in &all {
+                if q == p {
+                    continue;
+                }
+                let d = (0..3).map(|a| (p[a] - q[a]).powi(2)).sum::<f64>().sqrt();
+                assert!(d >= rp + rq - eps, "new sphere {k} overlaps by {}", rp + rq - d);
+            }
+        }
+    }
+
+    #[test]
+    fn the_removed_go_back_without_overlap_anywhere_and_around_their_holes() {
+        let (b, c, r, gone) = holed();
+        let field = Field3(&b);
+        let radii: Vec<f64> = gone.iter().map(|g| g.1).collect();
+        let mut spare = radii.clone();
+        let all = fill_holes(&field, &c, &r, &mut spare, &[], &mut RadiusBalance::unlimited(), &Af3dParams::default());
+        assert!(all.len() > gone.len() / 2, "{} of {} back", all.len(), gone.len());
+        assert_eq!(all.len() + spare.len(), gone.len());
+        assert_valid(&c, &r, &all);
+        let mut spare = radii;
+        let local =
+            fill_holes(&field, &c, &r, &mut spare, &gone, &mut RadiusBalance::unlimited(), &Af3dParams::default());
+        assert!(local.len() > gone.len() / 2, "{} of {} back", local.len(), gone.len());
+        assert_valid(&c, &r, &local);
+        // the same input, the same spheres
+        let mut again: Vec<f64> = gone.iter().map(|g| g.1).collect();
+        let twice =
+            fill_holes(&field, &c, &r, &mut again, &gone, &mut RadiusBalance::unlimited(), &Af3dParams::default());
+        assert_eq!(local, twice);
+    }
+
+    #[test]
+    fn the_balance_holds_back_the_small_end() {
+        let (b, c, r, gone) = holed();
+        let field = Field3(&b);
+        let mut balance = RadiusBalance::new(&r, 3, 4, 0.0);
+        for g in &gone {
+            balance.removed(g.1);
+        }
+        let mut spare: Vec<f64> = gone.iter().map(|g| g.1).collect();
+        let free = fill_holes(
+            &field,
+            &c,
+            &r,
+            &mut spare.clone(),
+            &[],
+            &mut RadiusBalance::unlimited(),
+            &Af3dParams::default(),
+        );
+        let held = fill_holes(&field, &c, &r, &mut spare, &[], &mut balance, &Af3dParams::default());
+        assert!(held.len() < free.len(), "{} held, {} free", held.len(), free.len());
+        assert_valid(&c, &r, &held);
+    }
+}
