@@ -113,7 +113,7 @@ ROWS = [
     row("xps", "xps-bunny-B", "xps-bunny-B", [], "387k; 0.352; 6.1e-3; 571.0 s", slow=True),
     row("xps", "xps-bunny-C", "xps-bunny-C", [], "206k; 0.38; 2.79e-2; 278.3 s", slow=True),
     # the 3D advancing front (issue 30's targets in the reference column)
-    row("af3d", "af3d-box", "next/af3d-box", [], "pacgen 0.528; xps-box-3d 0.6218 in 25 s user; target >= 0.57"),
+    row("af3d", "af3d-box", "next/af3d-box", [], "pacgen 0.528; xps-box-3d 0.6218 (XProtoSphere table); target >= 0.57"),
     row("af3d", "af3d-box side 1.3", "next/af3d-box", ["domain.max=[1.3, 1.3, 1.3]"]),
     row("af3d", "af3d-box side 2.8", "next/af3d-box", ["domain.max=[2.8, 2.8, 2.8]"]),
     row("af3d", "af3d-bunny-million", "next/af3d-bunny-million", [], "target <= 40 s, <= 600 B/sphere, >= 0.57",
@@ -124,7 +124,7 @@ ROWS = [
         "the whole volume", slow=True),
     # the 3D front with compaction (issue 30's targets in the reference column)
     row("af3dc", "af3d-box compact", "next/af3d-box", ["method.compact=true"],
-        "xps-box-3d 0.6218 in 25 s user; spheropack 0.6174; target >= 0.62 in 3 s"),
+        "xps-box-3d 0.6218 (XProtoSphere table); spheropack 0.6174; target >= 0.62 in 3 s"),
     row("af3dc", "af3d-bunny-A", "next/af3d-bunny-A", [],
         "xps-bunny-A 0.3341 in 1,010 s; paper 0.31 in 384.5 s; target <= 0.340, BHD <= 3.5e-3 in 150 s",
         slow=True),
