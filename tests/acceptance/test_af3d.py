@@ -2,8 +2,10 @@
 
 ``next/af3d-box.toml`` as written: solid fraction at least 0.57, no overlap beyond
 1e-9 r_min, nothing outside, the size distribution at noise level (chi2 over noise at most
-3). The mesh path runs on the bunny of ``next/af3d-bunny-million.toml`` with radii five
-times larger (about 7,000 spheres instead of a million, which ``scripts/bench.sh`` times).
+3). ``next/af3d-bunny-million.toml`` as written (about a million spheres in the bunny mesh;
+``scripts/bench.sh`` times it and measures its memory), the same checks, and a small
+version of it with radii five times larger. ``next/af3d-bunny-A.toml`` runs in
+``scripts/bench.sh`` (two to three minutes); here its distribution packs a smaller bunny.
 """
 import json
 
@@ -34,6 +36,14 @@ def test_af3d_box_as_written(binary, shared, tmp_path):
     scen = shared / "scenarios" / "next" / "af3d-box.toml"
     run_grainpack(binary, scen, tmp_path)
     v = check(shared, scen, tmp_path, r_min=0.02)
+    assert v["density"] >= SOLID_FRACTION_MIN
+
+
+def test_af3d_bunny_million_as_written(binary, shared, tmp_path):
+    scen = shared / "scenarios" / "next" / "af3d-bunny-million.toml"
+    run_grainpack(binary, scen, tmp_path)
+    v = check(shared, scen, tmp_path, r_min=0.002)
+    assert v["n"] >= 900_000
     assert v["density"] >= SOLID_FRACTION_MIN
 
 
