@@ -165,11 +165,13 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
 
     /// Relax at the current radii with `dem`, ending with `tail` exact-wall steps.
     fn relax(&mut self, dem: DemParams, tail: u32, stall: bool, progress: &dyn Progress) -> RelaxStats {
+        let t = Instant::now();
         let radii = self.current();
         let mut r = Relaxation::new(std::mem::take(&mut self.centers), &radii, self.field, dem);
         let st = r.run_with_tail(progress, tail, stall);
         self.centers = r.x;
         self.stats.steps += u64::from(st.steps);
+        self.stats.time_relax_s += t.elapsed().as_secs_f64();
         st
     }
 
@@ -201,8 +203,10 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
         if local && around.is_empty() {
             return;
         }
+        let t = Instant::now();
         let around = if local { &around[..] } else { &[] };
         let new = h.fill(&self.centers, &self.drawn, &mut self.spare, around, &mut self.balance);
+        self.stats.time_fill_s += t.elapsed().as_secs_f64();
         self.stats.refilled += new.len() as u64;
         for (c, r) in new {
             self.centers.push(c);
@@ -244,8 +248,10 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
                 // first the compressed spheres trade radii with smaller neighbours where that
                 // lowers the overlap energy (the radii's multiset kept); only if that does not
                 // unjam the packing do spheres go
+                let t = Instant::now();
                 let sw = swap_sweep(&self.centers, &mut self.drawn, self.field, SWAP_TRIES, rng);
                 self.stats.swapped += u64::from(sw.swapped);
+                self.stats.time_swap_s += t.elapsed().as_secs_f64();
                 let after = self.relax(dem, 0, true, progress);
                 let eased =
                     after.max_overlap_end <= UNLOAD_FROM || after.mean_overlap_end < SWAP_EASED * st.mean_overlap_end;

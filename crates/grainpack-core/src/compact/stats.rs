@@ -34,4 +34,8 @@ pub struct CompactStats {
     pub mean_overlap_end: f64,
     /// Seconds spent.
     pub time_s: f64,
+    /// Of those: in relaxations, in radius swaps and in refills.
+    pub time_relax_s: f64,
+    pub time_swap_s: f64,
+    pub time_fill_s: f64,
 }
