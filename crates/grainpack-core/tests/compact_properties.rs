@@ -7,7 +7,7 @@
 //!   [`CONTAINMENT_SLACK`] of its radius;
 //! * every radius is a drawn one (given up at most the unload's share) and inside the
 //!   distribution's bounds, and the radii follow the distribution (Kolmogorov-Smirnov);
-//! * the solid fraction is above the front's at the drawn radii, nor the packing
+//! * the solid fraction is above the front's at the drawn radii, and the packing is not
 //!   partial;
 //! * the same seed gives the same bits, on one thread and on two.
 //!
@@ -149,9 +149,9 @@ fn compaction_densifies_a_box() {
 }
 
 /// A case the property above found: the last relaxation did not settle below the
-/// clean-up's bound, and removing the smaller sphere of every pair over it took 58 of 472
-/// spheres (0.490, the front alone 0.531). The clean-up now takes the fewest spheres that
-/// clear the bound and the holes take back what fits.
+/// clean-up's bound, and removing the smaller sphere of every pair over it left the
+/// packing below the front alone. The clean-up now takes the fewest spheres that clear
+/// the bound and the holes take back what fits.
 #[test]
 fn compaction_beats_the_front_in_a_box_of_side_12_1() {
     check(false, 12.102787535049123, 1.7323030658535759, 386).unwrap();

@@ -8,8 +8,7 @@ use serde::Serialize;
 /// the growth reaches before jamming in a container, so that the compaction starts far
 /// past jamming and ends at it (the spheres the jam cannot hold go, by radius strata, see
 /// [`super::removal`], and the holes they leave take back what fits). A deeper start
-/// jams denser: aims of 0.68, 0.72 and 0.75 ended the unit box of af3d-box at about
-/// 0.619, 0.621 and 0.621-0.623 (docs/af3d.md).
+/// jams denser (docs/af3d.md has the measurements).
 pub const AIM_DEFAULT: f64 = 0.75;
 /// Radius growth of one growth stage (relative): larger than any shrink [`shrink_for`]
 /// gives from a front's solid fraction, so the spheres reach their drawn radii in one
@@ -42,8 +41,7 @@ pub(crate) const REMOVE_SHARE_MIN: f64 = 1e-4;
 pub(crate) const REMOVE_SHARE_MAX: f64 = 0.2;
 /// Default of the compaction's `relax.stall_steps`: a settling relaxation is jammed once
 /// its largest overlap has not fallen by 2 % over this many steps (the removals and fills
-/// that follow do more than longer waits; 200 steps cost half as many steps again for the
-/// same density).
+/// that follow do more than longer waits: docs/af3d.md).
 pub const SETTLE_STALL_STEPS: u32 = 50;
 /// Quantiles by number, and as many by volume, that cut the radii into the strata whose
 /// removals and put-backs are kept in balance ([`crate::psd::RadiusBalance`]): as many as

@@ -11,8 +11,9 @@
 pub struct RadiusBalance {
     /// The inner edges between the strata (ascending).
     edges: Vec<f64>,
-    /// Per stratum: the radii the packing started with.
+    /// Per stratum: the radii the packing started with; and all of them.
     count: Vec<f64>,
+    n: f64,
     /// Per stratum: spheres removed less spheres put back.
     net: Vec<i64>,
     /// How far a stratum's net loss may fall below its share, in square roots of its
@@ -60,12 +61,12 @@ impl RadiusBalance {
         for &r in &sorted {
             count[edges.partition_point(|&e| e <= r)] += 1.0;
         }
-        RadiusBalance { net: vec![0; count.len()], edges, count, slack }
+        RadiusBalance { net: vec![0; count.len()], edges, count, n: n as f64, slack }
     }
 
     /// No strata: every sphere may come back.
     pub fn unlimited() -> Self {
-        RadiusBalance { edges: Vec::new(), count: vec![1.0], net: vec![0], slack: f64::INFINITY }
+        RadiusBalance { edges: Vec::new(), count: vec![1.0], n: 1.0, net: vec![0], slack: f64::INFINITY }
     }
 
     fn stratum(&self, r: f64) -> usize {
@@ -81,10 +82,9 @@ impl RadiusBalance {
     /// Whether a sphere of radius `r` may come back: its stratum's net loss, less one, stays
     /// within the slack of its share of the total net loss after it.
     pub fn allows(&self, r: f64) -> bool {
-        let n: f64 = self.count.iter().sum();
         let s = self.stratum(r);
         let total: i64 = self.net.iter().sum();
-        let share = (total - 1) as f64 * self.count[s] / n;
+        let share = (total - 1) as f64 * self.count[s] / self.n;
         (self.net[s] - 1) as f64 >= share - self.slack * self.count[s].sqrt()
     }
 

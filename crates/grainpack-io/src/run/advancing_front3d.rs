@@ -82,13 +82,14 @@ fn pack_front<F: Field<3>>(
     let file = scenario.display_file();
     let mut rng = rng_from_seed(scenario.seed);
     let t_pack = Instant::now();
+    // one front alone (and its pilot): half of each scan on a second core where there is one
+    let params = Af3dParams { scan_helper: rayon::current_num_threads() >= 2, ..spec.params.clone() };
     // with compaction the front packs the radii shrunk so that, grown back, they aim at
     // the compaction's solid fraction
     let shrink = match spec.compact {
         Some(c) => {
             let mut pilot_rng = rng_from_seed(scenario.seed ^ PILOT_SEED_MIX);
-            let pilot = Af3dParams { scan_helper: rayon::current_num_threads() >= 2, ..spec.params.clone() };
-            let front = pack3d::pilot_solid_fraction(psd, &pilot, &mut pilot_rng)
+            let front = pack3d::pilot_solid_fraction(psd, &params, &mut pilot_rng)
                 .map_err(|e| GrainpackError::core(&file, e))?;
             compact::shrink_for(front, c.aim, 3)
         }
@@ -96,8 +97,6 @@ fn pack_front<F: Field<3>>(
     };
     let packed_psd =
         if shrink < 1.0 { psd.scaled(shrink).map_err(|e| GrainpackError::core(&file, e))? } else { psd.clone() };
-    // one front alone: half of each scan on a second core where there is one
-    let params = Af3dParams { scan_helper: rayon::current_num_threads() >= 2, ..spec.params.clone() };
     let packing =
         pack3d::pack(field, &packed_psd, &params, &mut rng, progress).map_err(|e| GrainpackError::core(&file, e))?;
     let Af3dPacking { centers, radii, stats, mut partial } = packing;
