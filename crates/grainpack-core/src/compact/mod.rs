@@ -14,7 +14,7 @@
 //! [`UNLOAD_MAX`]), then a last relaxation with exact walls and the strict clean-up
 //! (spheres across the wall pushed in, then the fewest spheres that leave no pair
 //! overlapping by more than [`crate::xps::FINAL_OVERLAP_MAX`]) make containment and the
-//! overlap bound invariants of the result; a last fill of the whole packing follows.
+//! overlap bound invariants of the result; a last fill of the holes it left follows.
 //!
 //! ```
 //! use grainpack_core::compact::{self, CompactParams};
@@ -282,8 +282,11 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
         (self.centers, self.drawn) = (c, r);
         let over = cover_overlaps(&self.centers, &self.drawn, FINAL_OVERLAP_MAX, &self.field.periodicity());
         let covered = self.take_out(&over);
-        // and the last holes take spare spheres without overlap
-        self.refill(false);
+        // and the holes the clean-up left take spare spheres without overlap: around the
+        // spheres it removed (the room the unload opens elsewhere seldom holds a sphere, and
+        // a fill of the whole packing costs as much as the largest local one: docs/af3d.md),
+        // or everywhere when a sphere across the wall went (its hole is not on record)
+        self.refill(gone == 0);
         self.stats.pushed_inside = outside;
         self.stats.removed_cleanup = gone + covered as u32;
         self.stats.max_overlap_end = st.max_overlap_end;

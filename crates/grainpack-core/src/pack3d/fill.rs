@@ -69,33 +69,29 @@ pub fn fill_holes<F: Field<3> + ?Sized>(
     let local = !around.is_empty();
     let (fronts, kept) = if local { near(field, centers, around, r_max) } else { (Vec::new(), Vec::new()) };
     // (in a local fill the spheres kept, renumbered; the fronts by their new numbers)
-    let mut front_ids = Vec::with_capacity(fronts.len());
-    let mut next_front = fronts.iter().peekable();
-    for (i, (c, &r)) in centers.iter().zip(radii).enumerate() {
-        if local && !kept[i] {
-            continue;
-        }
-        let id = st.insert(*c, r, f64::NEG_INFINITY);
-        if next_front.peek() == Some(&&(i as u32)) {
-            next_front.next();
-            front_ids.push(id);
-        }
-    }
+    let held: Vec<u32> = (0..centers.len() as u32).filter(|&i| !local || kept[i as usize]).collect();
+    st.insert_all(held.iter().map(|&i| (centers[i as usize], radii[i as usize])).collect());
     let given = st.spheres.len();
     if local {
-        st.fronts = front_ids.into();
+        // (the spheres held are numbered in order: a front's number is its rank among them)
+        st.fronts = fronts.iter().map(|f| held.partition_point(|h| h < f) as u32).collect();
     }
-    while let Some(cur) = st.fronts.pop_front() {
+    // most fronts have no room even for the smallest spare radius: they go at once, found
+    // in parallel (the spare radii only grow and the room only shrinks as the fill goes)
+    let all: Vec<u32> = st.fronts.drain(..).collect();
+    let room = st.rooms(&all, r_min);
+    st.fronts = all.iter().zip(&room).filter(|(_, &ok)| ok).map(|(&f, _)| f).collect();
+    'fronts: while let Some(cur) = st.fronts.pop_front() {
         loop {
-            // the largest spare radius the balance allows at or below index `k`
-            let allowed_below = |k: usize, spare: &[f64]| (0..=k).rev().find(|&q| balance.allows(spare[q]));
-            let Some(smallest) = spare.first().copied() else { break };
-            if st.place(cur, smallest, true).is_none() {
+            // the smallest spare radius the balance allows (none: none is allowed until a
+            // sphere is put back, so the fill is done)
+            let Some(first) = balance.smallest_allowed(spare) else { break 'fronts };
+            if st.place(cur, spare[first], true).is_none() {
                 break;
             }
             // fitting is monotone in the radius: the largest spare radius that fits, by
             // bisection (`lo` fits, `hi` does not or is past the end)
-            let (mut lo, mut hi) = (0, spare.len());
+            let (mut lo, mut hi) = (first, spare.len());
             while hi - lo > 1 {
                 let mid = (lo + hi) / 2;
                 if st.place(cur, spare[mid], true).is_some() {
@@ -104,7 +100,8 @@ pub fn fill_holes<F: Field<3> + ?Sized>(
                     hi = mid;
                 }
             }
-            let Some(k) = allowed_below(lo, spare) else { break };
+            // (`first` is allowed and fits: so does one at or below `lo`)
+            let Some(k) = balance.largest_allowed(spare, lo) else { break };
             // (the best of the valid places: one exists, the bisection found it)
             let Some(Placement { p, lower, .. }) = st.place(cur, spare[k], false) else {
                 break;

@@ -30,6 +30,8 @@ const WALL_REACH_PER_RMAX: f64 = 3.0;
 const PROGRESS_EVERY: u64 = 4096;
 /// Expected solid fraction, for the progress estimate only.
 const EXPECTED_FRACTION: f64 = 0.58;
+/// Fronts per parallel job of [`Front::rooms`] (each job tests on a copy of the spheres).
+const ROOMS_PER_JOB: usize = 4096;
 
 /// Where a sphere goes: its centre, a lower bound of the centre's distance to the wall,
 /// and whether it rests on the wall.
@@ -133,6 +135,33 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         }
     }
 
+    /// A copy of the placed spheres with scratch of its own, which tests places (a probe
+    /// places nothing: its spheres are those of `self` when it was made).
+    fn probe(&self) -> Self {
+        let mut p = Self::for_radii(self.field, self.r_min, self.r_max, self.params);
+        p.spheres.clone_from(&self.spheres);
+        p.wall.clone_from(&self.wall);
+        p.grid = self.grid.clone();
+        p.seed = self.seed;
+        p.region = self.region;
+        p.fixed = self.fixed;
+        p.epoch = self.epoch;
+        p
+    }
+
+    /// Whether radius `r` finds a place at each of the `fronts`, with the spheres placed
+    /// now, tested in parallel (the same answers whatever the thread count). A placement
+    /// only takes room, and fitting is monotone in the radius: a front without room for
+    /// `r` now has none for `r` or more later.
+    pub(super) fn rooms(&self, fronts: &[u32], r: f64) -> Vec<bool> {
+        use rayon::prelude::*;
+        fronts
+            .par_iter()
+            .with_min_len(ROOMS_PER_JOB)
+            .map_init(|| self.probe(), |p, &f| p.place(f, r, true).is_some())
+            .collect()
+    }
+
     /// Place sphere `(p, r)` and make it a front; `lower` bounds its centre's distance to
     /// the wall from below (`f64::NEG_INFINITY` when nothing is known).
     pub fn insert(&mut self, p: [f64; 3], r: f64, lower: f64) -> u32 {
@@ -146,6 +175,30 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
         self.fronts.push_back(id);
         self.epoch += 1;
         id
+    }
+
+    /// [`Front::insert`] every sphere `(centre, radius)` of `given`, in order, nothing known
+    /// of their wall distances (found in parallel).
+    pub fn insert_all(&mut self, given: Vec<([f64; 3], f64)>) {
+        use rayon::prelude::*;
+        let reach = self.wall_reach;
+        let (field, cell) = (self.field, self.cell);
+        let placed: Vec<([f64; 3], f64, f64)> = given
+            .into_par_iter()
+            .map(|(p, r)| {
+                let p = cell.wrap(&p);
+                (p, r, field.sdf_within(&p, reach).0.min(reach))
+            })
+            .collect();
+        for (p, r, w) in placed {
+            let id = self.spheres.len() as u32;
+            self.spheres.push([p[0], p[1], p[2], r]);
+            self.wall.push(w);
+            self.grid.insert(id, &p);
+            self.rejections.push(0);
+            self.fronts.push_back(id);
+            self.epoch += 1;
+        }
     }
 
     /// [`Front::insert`] a sphere placed at the head front `cur` (centre `p` as found,

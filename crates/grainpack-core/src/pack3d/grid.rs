@@ -7,6 +7,7 @@ const MAX_CELLS: usize = 1 << 26;
 const NONE: u32 = u32::MAX;
 
 /// Spheres `[x, y, z, r]` bucketed by centre.
+#[derive(Clone)]
 pub(crate) struct SphereGrid {
     origin: [f64; 3],
     inv_h: f64,

@@ -14,8 +14,9 @@ pub struct RadiusBalance {
     /// Per stratum: the radii the packing started with; and all of them.
     count: Vec<f64>,
     n: f64,
-    /// Per stratum: spheres removed less spheres put back.
+    /// Per stratum: spheres removed less spheres put back; and their sum.
     net: Vec<i64>,
+    total: i64,
     /// How far a stratum's net loss may fall below its share, in square roots of its
     /// count (the sampling noise of the count).
     slack: f64,
@@ -61,12 +62,12 @@ impl RadiusBalance {
         for &r in &sorted {
             count[edges.partition_point(|&e| e <= r)] += 1.0;
         }
-        RadiusBalance { net: vec![0; count.len()], edges, count, n: n as f64, slack }
+        RadiusBalance { net: vec![0; count.len()], total: 0, edges, count, n: n as f64, slack }
     }
 
     /// No strata: every sphere may come back.
     pub fn unlimited() -> Self {
-        RadiusBalance { edges: Vec::new(), count: vec![1.0], n: 1.0, net: vec![0], slack: f64::INFINITY }
+        RadiusBalance { edges: Vec::new(), count: vec![1.0], n: 1.0, net: vec![0], total: 0, slack: f64::INFINITY }
     }
 
     fn stratum(&self, r: f64) -> usize {
@@ -77,27 +78,94 @@ impl RadiusBalance {
     pub fn removed(&mut self, r: f64) {
         let s = self.stratum(r);
         self.net[s] += 1;
+        self.total += 1;
     }
 
     /// Whether a sphere of radius `r` may come back: its stratum's net loss, less one, stays
     /// within the slack of its share of the total net loss after it.
     pub fn allows(&self, r: f64) -> bool {
-        let s = self.stratum(r);
-        let total: i64 = self.net.iter().sum();
-        let share = (total - 1) as f64 * self.count[s] / self.n;
+        self.allows_stratum(self.stratum(r))
+    }
+
+    fn allows_stratum(&self, s: usize) -> bool {
+        let share = (self.total - 1) as f64 * self.count[s] / self.n;
         (self.net[s] - 1) as f64 >= share - self.slack * self.count[s].sqrt()
+    }
+
+    /// The largest `q <= k` whose radius `ascending[q]` the balance [`allows`](Self::allows)
+    /// (`ascending` sorted ascending), skipping a stratum at a time.
+    ///
+    /// ```
+    /// use grainpack_core::psd::RadiusBalance;
+    /// let radii: Vec<f64> = (0..100).map(|i| if i % 2 == 0 { 1.0 } else { 2.0 }).collect();
+    /// let mut b = RadiusBalance::new(&radii, 3, 4, 0.1);
+    /// for r in [1.0, 1.0, 2.0] {
+    ///     b.removed(r);
+    /// }
+    /// b.put_back(2.0);
+    /// // the large stratum has its loss back: the largest allowed is the last small radius
+    /// assert_eq!(b.largest_allowed(&[1.0, 1.0, 2.0, 2.0], 3), Some(1));
+    /// assert_eq!(b.largest_allowed(&[2.0, 2.0], 1), None);
+    /// ```
+    pub fn largest_allowed(&self, ascending: &[f64], k: usize) -> Option<usize> {
+        let mut end = k.checked_add(1)?.min(ascending.len());
+        while end > 0 {
+            let s = self.stratum(ascending[end - 1]);
+            if self.allows_stratum(s) {
+                return Some(end - 1);
+            }
+            // every radius of stratum `s` is refused: on below its lower edge
+            end = match s.checked_sub(1) {
+                Some(below) => {
+                    let edge = self.edges[below];
+                    ascending[..end].partition_point(|&r| r < edge)
+                }
+                None => 0,
+            };
+        }
+        None
+    }
+    /// The smallest index whose radius `ascending[q]` the balance
+    /// [`allows`](Self::allows) (`ascending` sorted ascending), skipping a stratum at a time.
+    ///
+    /// ```
+    /// use grainpack_core::psd::RadiusBalance;
+    /// let radii: Vec<f64> = (0..100).map(|i| if i % 2 == 0 { 1.0 } else { 2.0 }).collect();
+    /// let mut b = RadiusBalance::new(&radii, 3, 4, 0.1);
+    /// for r in [1.0, 2.0, 2.0] {
+    ///     b.removed(r);
+    /// }
+    /// b.put_back(1.0);
+    /// // the small stratum has its loss back: the smallest allowed is the first large radius
+    /// assert_eq!(b.smallest_allowed(&[1.0, 1.0, 2.0, 2.0]), Some(2));
+    /// assert_eq!(b.smallest_allowed(&[1.0]), None);
+    /// ```
+    pub fn smallest_allowed(&self, ascending: &[f64]) -> Option<usize> {
+        let mut at = 0;
+        while at < ascending.len() {
+            let s = self.stratum(ascending[at]);
+            if self.allows_stratum(s) {
+                return Some(at);
+            }
+            // every radius of stratum `s` is refused: on from its upper edge
+            let edge = *self.edges.get(s)?;
+            at += ascending[at..].partition_point(|&r| r < edge);
+        }
+        None
     }
 
     /// A sphere of radius `r` came back.
     pub fn put_back(&mut self, r: f64) {
         let s = self.stratum(r);
         self.net[s] -= 1;
+        self.total -= 1;
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::Rng as _;
 
     #[test]
     fn the_large_end_gets_strata_of_its_own() {
@@ -120,5 +188,32 @@ mod tests {
         }
         assert_eq!(back, 6);
         assert!(b.allows(4.0));
+    }
+
+    #[test]
+    fn the_largest_allowed_is_the_one_a_scan_finds() {
+        // radii of 1 to 5 in steps, spheres removed and put back at random: the stratum
+        // skipping search agrees with testing every radius from `k` down
+        let mut rng = crate::rng_from_seed(3);
+        let radii: Vec<f64> = (0..400).map(|i| 1.0 + f64::from(i % 17) * 0.25).collect();
+        let mut b = RadiusBalance::new(&radii, 3, 8, 0.5);
+        let mut spare: Vec<f64> = Vec::new();
+        for _ in 0..300 {
+            let r = radii[rng.random_range(0..radii.len())];
+            b.removed(r);
+            spare.push(r);
+            spare.sort_by(f64::total_cmp);
+            let scan = (0..spare.len()).find(|&q| b.allows(spare[q]));
+            assert_eq!(b.smallest_allowed(&spare), scan);
+            for k in [0, spare.len() / 2, spare.len() - 1, spare.len() + 3] {
+                let scan = (0..=k.min(spare.len() - 1)).rev().find(|&q| b.allows(spare[q]));
+                assert_eq!(b.largest_allowed(&spare, k), scan, "k = {k}");
+            }
+            if rng.random_bool(0.5) {
+                if let Some(q) = b.largest_allowed(&spare, spare.len() - 1) {
+                    b.put_back(spare.remove(q));
+                }
+            }
+        }
     }
 }

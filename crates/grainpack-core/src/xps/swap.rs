@@ -40,8 +40,9 @@ struct Neighbourhood<'a, const D: usize> {
     index: SphereIndex<D>,
     /// Spheres that have grown since (the index would miss them) ...
     grown: Vec<bool>,
-    /// ... kept in a grid of their own.
+    /// ... kept in a grid of their own (none while the proposals are made).
     grown_grid: GrowingGrid<D>,
+    any_grown: bool,
     r_max: f64,
     /// Signed distance of each centre to the wall (positive inside).
     wall: Vec<f64>,
@@ -72,6 +73,9 @@ impl<const D: usize> Neighbourhood<'_, D> {
             }
             true
         });
+        if !self.any_grown {
+            return;
+        }
         self.grown_grid.for_each_near(c, r + self.r_max, |k| {
             let k = k as usize;
             if k != i && k != skip {
@@ -91,10 +95,17 @@ impl<const D: usize> Neighbourhood<'_, D> {
                 e += ((s - d) / s).powi(2);
             }
         }
+        e + self.wall_energy(i, r)
+    }
+
+    /// Energy of sphere `i` at radius `r` against the wall.
+    #[inline]
+    fn wall_energy(&self, i: usize, r: f64) -> f64 {
         if self.wall[i] < r {
-            e += ((r - self.wall[i]) / (2.0 * r)).powi(2);
+            ((r - self.wall[i]) / (2.0 * r)).powi(2)
+        } else {
+            0.0
         }
-        e
     }
 
     /// Energy of sphere `i` at radius `a` and at radius `b` against every sphere but `i`
@@ -137,6 +148,7 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
         index: SphereIndex::<D>::around_in(centers, radii, &cell, r_max),
         grown: vec![false; n],
         grown_grid: GrowingGrid::new_in(2.0 * r_max, &cell),
+        any_grown: false,
         cell,
         r_max,
         wall: centers.par_iter().map(|c| field.sdf(c).0).collect(),
@@ -156,16 +168,20 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
     let proposals: Vec<Option<usize>> = compressed
         .par_iter()
         .map_init(
-            || (Vec::new(), Vec::new()),
-            |(around, buf), &i| {
+            || (Vec::new(), Vec::new(), Vec::new()),
+            |(around, buf, bounds), &i| {
                 let i = i as usize;
                 let mut own = Rng::from_seed(key);
                 own.set_stream(i as u64);
                 let ri = frozen[i];
                 // i's overlaps at ri (a partner's smaller radius overlaps a subset of them)
                 hood.contacts(frozen, i, usize::MAX, ri, around);
-                let mut best: Option<(f64, usize)> = None;
-                for _ in 0..tries {
+                // each partner's change of energy is at least i's own change plus j's
+                // against the wall (j's overlaps with the others only grow with its
+                // radius): the partners by that bound, the most promising first, and the
+                // exact change only while the bound could beat the best so far
+                bounds.clear();
+                for draw in 0..tries {
                     let j = own.random_range(0..n);
                     let rj = frozen[j];
                     if rj >= ri || j == i {
@@ -173,13 +189,27 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
                     }
                     let ei_old = hood.energy_of(around, i, j, ri);
                     let ei_new = hood.energy_of(around, i, j, rj);
-                    let (ej_old, ej_new) = hood.energies(frozen, j, i, rj, ri, buf);
-                    let delta = (ei_new + ej_new) - (ei_old + ej_old);
-                    if delta < best.map_or(0.0, |b| b.0) {
-                        best = Some((delta, j));
+                    let lower = (ei_new - ei_old) + (hood.wall_energy(j, ri) - hood.wall_energy(j, rj));
+                    bounds.push((lower, draw, j, ei_new - ei_old));
+                }
+                bounds.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                // (the best: the lowest change, of equal ones the earliest drawn)
+                let mut best: Option<(f64, u32, usize)> = None;
+                for &(lower, draw, j, di) in bounds.iter() {
+                    if best.map_or(lower >= 0.0, |b| lower > b.0) {
+                        break;
+                    }
+                    let (ej_old, ej_new) = hood.energies(frozen, j, i, frozen[j], ri, buf);
+                    let delta = di + (ej_new - ej_old);
+                    let better = match best {
+                        None => delta < 0.0,
+                        Some((bd, bdraw, _)) => delta < bd || (delta == bd && draw < bdraw),
+                    };
+                    if better {
+                        best = Some((delta, draw, j));
                     }
                 }
-                best.map(|b| b.1)
+                best.map(|b| b.2)
             },
         )
         .collect();
@@ -198,6 +228,7 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
             if !hood.grown[j] {
                 hood.grown[j] = true;
                 hood.grown_grid.insert(j as u32, &centers[j]);
+                hood.any_grown = true;
             }
             stats.swapped += 1;
         }
