@@ -30,8 +30,12 @@ const WALL_REACH_PER_RMAX: f64 = 3.0;
 const PROGRESS_EVERY: u64 = 4096;
 /// Expected solid fraction, for the progress estimate only.
 const EXPECTED_FRACTION: f64 = 0.58;
-/// Fronts per parallel job of [`Front::rooms`] (each job tests on a copy of the spheres).
+/// Fronts per parallel job of [`Front::rooms`] at least (each job tests on a copy of the
+/// spheres) ...
 const ROOMS_PER_JOB: usize = 4096;
+/// ... and at most this many jobs per thread (so that a large packing is copied a few
+/// times, not once per few thousand fronts).
+const ROOM_JOBS_PER_THREAD: usize = 4;
 
 /// Where a sphere goes: its centre, a lower bound of the centre's distance to the wall,
 /// and whether it rests on the wall.
@@ -155,9 +159,10 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
     /// `r` now has none for `r` or more later.
     pub(super) fn rooms(&self, fronts: &[u32], r: f64) -> Vec<bool> {
         use rayon::prelude::*;
+        let per_job = ROOMS_PER_JOB.max(fronts.len() / (ROOM_JOBS_PER_THREAD * rayon::current_num_threads()));
         fronts
             .par_iter()
-            .with_min_len(ROOMS_PER_JOB)
+            .with_min_len(per_job)
             .map_init(|| self.probe(), |p, &f| p.place(f, r, true).is_some())
             .collect()
     }
