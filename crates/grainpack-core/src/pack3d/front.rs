@@ -171,10 +171,16 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
     /// the wall from below (`f64::NEG_INFINITY` when nothing is known).
     pub fn insert(&mut self, p: [f64; 3], r: f64, lower: f64) -> u32 {
         let p = self.cell.wrap(&p);
+        let reach = self.wall_reach;
+        let wall = if lower >= reach { reach } else { self.field.sdf_within(&p, reach).0.min(reach) };
+        self.push(p, r, wall)
+    }
+
+    /// Add sphere `(p, r)` (`p` in the cell) with wall distance bound `wall` as a front.
+    fn push(&mut self, p: [f64; 3], r: f64, wall: f64) -> u32 {
         let id = self.spheres.len() as u32;
         self.spheres.push([p[0], p[1], p[2], r]);
-        let reach = self.wall_reach;
-        self.wall.push(if lower >= reach { reach } else { self.field.sdf_within(&p, reach).0.min(reach) });
+        self.wall.push(wall);
         self.grid.insert(id, &p);
         self.rejections.push(0);
         self.fronts.push_back(id);
@@ -195,14 +201,8 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
                 (p, r, field.sdf_within(&p, reach).0.min(reach))
             })
             .collect();
-        for (p, r, w) in placed {
-            let id = self.spheres.len() as u32;
-            self.spheres.push([p[0], p[1], p[2], r]);
-            self.wall.push(w);
-            self.grid.insert(id, &p);
-            self.rejections.push(0);
-            self.fronts.push_back(id);
-            self.epoch += 1;
+        for (p, r, wall) in placed {
+            self.push(p, r, wall);
         }
     }
 
