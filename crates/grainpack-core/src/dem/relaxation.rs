@@ -90,6 +90,9 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     /// Per particle: held in place (an obstacle to the others that never moves; see
     /// [`Relaxation::holding`]).
     pub(super) held: Vec<bool>,
+    /// FIRE's sums of forces already gathered (into `forces`) at the current positions,
+    /// for the next step ([`Relaxation::run_with_tail`]'s checks gather them early).
+    pub(super) gathered: Option<[f64; 4]>,
 }
 
 impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
@@ -134,6 +137,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             fire_positive: 0,
             forces: Vec::new(),
             held,
+            gathered: None,
             x_at_build: x.clone(),
             x,
             v: vec![[0.0; D]; n],
@@ -244,7 +248,10 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     }
 
     fn step_inner(&mut self) {
-        let sums = self.gather();
+        let sums = match self.gathered.take() {
+            Some(sums) => sums,
+            None => self.gather(),
+        };
         let kick = match self.params.integrator {
             Integrator::Paper => Kick::Paper,
             Integrator::Fire => {
@@ -357,7 +364,10 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
                 self.step();
                 steps += 1;
                 if steps % CHECK_EVERY == 0 {
-                    let m = self.max_overlap();
+                    // the largest overlap from the next step's gathering of forces (the
+                    // same figure as `max_overlap`, without a pass of its own)
+                    let (sums, m) = self.gather_with::<true>();
+                    self.gathered = Some(sums);
                     if progress.cancelled() || m <= self.params.stop_overlap {
                         break;
                     }
@@ -378,6 +388,8 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             }
             steps += tail;
         }
+        // (forces gathered by a last check and not used: the caller may move the particles)
+        self.gathered = None;
         st.steps = steps;
         st.moving = self.held.iter().filter(|h| !**h).count() as u32;
         st.neighbor_rebuilds = self.rebuilds;

@@ -284,6 +284,30 @@ fn held_spheres_push_but_never_move() {
     assert_eq!(others.max(0.0).to_bits(), st.max_overlap_end.to_bits(), "{others} against {}", st.max_overlap_end);
 }
 
+/// The largest overlap the run's checks take from a step's gathering of forces is
+/// `max_overlap`'s, to the bit: open and periodic, with held spheres, as the packing moves.
+#[test]
+fn the_gathered_overlap_is_max_overlap() {
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let boxed = Field3(&b);
+    let cell = crate::field::PeriodicField::new([0.0; 3], [1.0; 3]).unwrap();
+    for seed in 1..4u64 {
+        let (x, r) = random_box_packing(0.45, seed);
+        let held: Vec<bool> = (0..x.len()).map(|i| (i as u64 + seed) % 5 == 0).collect();
+        let mut a = Relaxation::holding(x.clone(), &r, &boxed, with(Integrator::Fire, 100), held.clone());
+        let mut p = Relaxation::holding(x, &r, &cell, with(Integrator::Fire, 100), held);
+        for step in 0..40 {
+            for m in [a.max_overlap(), p.max_overlap()] {
+                assert!(m > 0.0, "seed {seed}, step {step}: nothing overlaps");
+            }
+            assert_eq!(a.gather_with::<true>().1.to_bits(), a.max_overlap().to_bits(), "seed {seed}, step {step}");
+            assert_eq!(p.gather_with::<true>().1.to_bits(), p.max_overlap().to_bits(), "seed {seed}, step {step}");
+            a.step();
+            p.step();
+        }
+    }
+}
+
 /// The unit cube as a mesh field and as the exact box.
 fn unit_cube_mesh_and_box() -> (MeshSdf, Box3) {
     let mut m = crate::domain3::tests::cube_mesh(1.0);
@@ -388,7 +412,7 @@ fn coincident_centres_stay_finite() {
     let r = vec![0.05, 0.04, 0.05];
     for integrator in [Integrator::Paper, Integrator::Fire] {
         let mut relax = Relaxation::new(x.clone(), &r, &f, with(integrator, 200));
-        let (force, touching) = relax.force_on(0);
+        let (force, touching, _) = relax.force_on::<false>(0);
         assert!(touching && force.iter().all(|c| c.is_finite()) && force[0] < 0.0, "{force:?}");
         for _ in 0..200 {
             relax.step();

@@ -53,6 +53,56 @@ struct Neighbourhood<'a, const D: usize> {
 /// A sphere's contacts: `(k, r_k, distance)` of each sphere it overlaps.
 type Contacts = Vec<(usize, f64, f64)>;
 
+/// Contacts kept per sphere for the partners' bound ([`growth_lower`]).
+const TIGHT: usize = 3;
+
+/// A sphere's [`TIGHT`] deepest contacts `(k, r_k, distance)`, the deepest first (by
+/// `distance - r_k`, how far its surface may reach); `k == usize::MAX` where it has fewer.
+type Tightest = [(usize, f64, f64); TIGHT];
+
+/// The deepest [`TIGHT`] of a sphere's contacts.
+fn tightest(contacts: &Contacts) -> Tightest {
+    let mut t = [(usize::MAX, 0.0, f64::INFINITY); TIGHT];
+    for &(k, rk, d) in contacts {
+        // insertion into the short sorted array (ties keep the earlier contact first)
+        let reach = d - rk;
+        if let Some(at) = t.iter().position(|&(_, r, dt)| reach < dt - r) {
+            t[at..].rotate_right(1);
+            t[at] = (k, rk, d);
+        }
+    }
+    t
+}
+
+/// Relative overlap energy `(δ / s)²` of a pair at radius sum `s` and distance `d`.
+#[inline]
+fn pair_energy(s: f64, d: f64) -> f64 {
+    if d < s {
+        ((s - d) / s).powi(2)
+    } else {
+        0.0
+    }
+}
+
+/// Share by which [`growth_lower`] is deflated, so that the rounding of the exact sums can
+/// never put the bound above them.
+const BOUND_SLACK: f64 = 1e-9;
+
+/// A lower bound on how much the energy of a sphere with deepest contacts `tight` rises
+/// when it grows from radius `from` to `to` against every sphere but `skip`: the rise
+/// against those contacts alone (every pair's energy grows with the radius, so the others
+/// only add to it).
+#[inline]
+fn growth_lower(tight: &Tightest, skip: usize, from: f64, to: f64) -> f64 {
+    let mut rise = 0.0;
+    for &(k, rk, d) in tight {
+        if k != skip && k != usize::MAX {
+            rise += pair_energy(to + rk, d) - pair_energy(from + rk, d);
+        }
+    }
+    rise * (1.0 - BOUND_SLACK)
+}
+
 impl<const D: usize> Neighbourhood<'_, D> {
     /// The spheres but `i` and `skip` that overlap sphere `i` at radius `r`, with the
     /// current `radii` (spheres grown since the sweep began included), into `out`.
@@ -90,9 +140,8 @@ impl<const D: usize> Neighbourhood<'_, D> {
     fn energy_of(&self, around: &[(usize, f64, f64)], i: usize, skip: usize, r: f64) -> f64 {
         let mut e = 0.0;
         for &(k, rk, d) in around {
-            let s = r + rk;
-            if k != skip && d < s {
-                e += ((s - d) / s).powi(2);
+            if k != skip {
+                e += pair_energy(r + rk, d);
             }
         }
         e + self.wall_energy(i, r)
@@ -136,6 +185,19 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
     tries: u32,
     rng: &mut Rng,
 ) -> SwapStats {
+    sweep(centers, radii, field, tries, rng, true)
+}
+
+/// [`swap_sweep`], with or without the contact bound on the partners (the same swaps
+/// either way: the bound only skips exact evaluations that could not win).
+pub(super) fn sweep<const D: usize, F: Field<D>>(
+    centers: &[[f64; D]],
+    radii: &mut [f64],
+    field: &F,
+    tries: u32,
+    rng: &mut Rng,
+    prune: bool,
+) -> SwapStats {
     let n = centers.len();
     let mut stats = SwapStats::default();
     if n < 2 {
@@ -153,13 +215,14 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
         r_max,
         wall: centers.par_iter().map(|c| field.sdf(c).0).collect(),
     };
-    let start: Vec<f64> = (0..n)
+    // each sphere's energy, and its tightest contacts (for the partners' bounds below)
+    let (start, tight): (Vec<f64>, Vec<Tightest>) = (0..n)
         .into_par_iter()
         .map_init(Vec::new, |buf, i| {
             hood.contacts(radii, i, usize::MAX, radii[i], buf);
-            hood.energy_of(buf, i, usize::MAX, radii[i])
+            (hood.energy_of(buf, i, usize::MAX, radii[i]), tightest(buf))
         })
-        .collect();
+        .unzip();
     let mut compressed: Vec<u32> = (0..n).filter(|&i| start[i] > 0.0).map(|i| i as u32).collect();
     compressed.sort_by(|&a, &b| start[b as usize].total_cmp(&start[a as usize]).then(a.cmp(&b)));
     stats.compressed = compressed.len() as u32;
@@ -177,9 +240,9 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
                 // i's overlaps at ri (a partner's smaller radius overlaps a subset of them)
                 hood.contacts(frozen, i, usize::MAX, ri, around);
                 // each partner's change of energy is at least i's own change plus j's
-                // against the wall (j's overlaps with the others only grow with its
-                // radius): the partners by that bound, the most promising first, and the
-                // exact change only while the bound could beat the best so far
+                // against the wall and against its tightest contacts (j's overlaps only
+                // grow with its radius): the partners by that bound, the most promising
+                // first, and the exact change only while the bound could beat the best so far
                 bounds.clear();
                 for draw in 0..tries {
                     let j = own.random_range(0..n);
@@ -189,7 +252,9 @@ pub fn swap_sweep<const D: usize, F: Field<D>>(
                     }
                     let ei_old = hood.energy_of(around, i, j, ri);
                     let ei_new = hood.energy_of(around, i, j, rj);
-                    let lower = (ei_new - ei_old) + (hood.wall_energy(j, ri) - hood.wall_energy(j, rj));
+                    let lower = (ei_new - ei_old)
+                        + (hood.wall_energy(j, ri) - hood.wall_energy(j, rj))
+                        + if prune { growth_lower(&tight[j], i, rj, ri) } else { 0.0 };
                     bounds.push((lower, draw, j, ei_new - ei_old));
                 }
                 bounds.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));

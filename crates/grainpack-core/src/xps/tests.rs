@@ -497,6 +497,30 @@ fn swaps_keep_the_radii_and_lower_the_energy() {
     }
 }
 
+/// The contact bound on the partners of a swap only skips evaluations that could not win:
+/// over random compressed clusters (many spheres, radii 1:4, with and without walls in
+/// reach), the same swaps with the bound as without it.
+#[test]
+fn the_swap_bound_keeps_the_swaps() {
+    let mut rng = rng_from_seed(29);
+    let mut swapped = 0;
+    for case in 0..24 {
+        let n = 150 + case * 20;
+        let side = 3.0 + 0.05 * case as f64;
+        let c: Vec<[f64; 3]> = (0..n).map(|_| std::array::from_fn(|_| rng.random::<f64>() * side)).collect();
+        let r0: Vec<f64> = (0..n).map(|_| 0.1 + 0.3 * rng.random::<f64>().powi(2)).collect();
+        let field = Field3(&Box3::new([0.0; 3], [side; 3]).unwrap());
+        let seed = rng.random::<u64>();
+        let (mut a, mut b) = (r0.clone(), r0.clone());
+        let sa = swap::sweep(&c, &mut a, &field, swap::SWAP_TRIES, &mut rng_from_seed(seed), true);
+        let sb = swap::sweep(&c, &mut b, &field, swap::SWAP_TRIES, &mut rng_from_seed(seed), false);
+        assert_eq!(a, b, "case {case}: the bound changed the swaps");
+        assert_eq!(sa.swapped, sb.swapped);
+        swapped += sa.swapped;
+    }
+    assert!(swapped > 100, "too few swaps to test the bound: {swapped}");
+}
+
 /// Regrowth: two spheres with a gap close it (each by half) up to their caps; over random
 /// clusters nothing grows past its cap or the wall, nothing shrinks, and no pair that did
 /// not overlap comes to overlap.
