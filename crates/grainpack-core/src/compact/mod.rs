@@ -168,6 +168,8 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
         let t = Instant::now();
         let radii = self.current();
         let mut r = Relaxation::new(std::mem::take(&mut self.centers), &radii, self.field, dem);
+        // (the energies go unread here: two passes over the lists saved per relaxation)
+        r.measure_energy(false);
         let st = r.run_with_tail(progress, tail, stall);
         self.centers = r.x;
         self.stats.steps += u64::from(st.steps);

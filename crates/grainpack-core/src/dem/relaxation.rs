@@ -93,6 +93,8 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     /// FIRE's sums of forces already gathered (into `forces`) at the current positions,
     /// for the next step ([`Relaxation::run_with_tail`]'s checks gather them early).
     pub(super) gathered: Option<[f64; 4]>,
+    /// Whether a run measures the energy at its start and end ([`Relaxation::measure_energy`]).
+    pub(super) energy: bool,
 }
 
 impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
@@ -138,6 +140,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             forces: Vec::new(),
             held,
             gathered: None,
+            energy: true,
             x_at_build: x.clone(),
             x,
             v: vec![[0.0; D]; n],
@@ -158,6 +161,12 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         };
         r.refresh_walls();
         r
+    }
+
+    /// Whether a run measures the energy at its start and end (on by default; off, the
+    /// stats' energies are NaN and a run saves two passes over the lists).
+    pub fn measure_energy(&mut self, on: bool) {
+        self.energy = on;
     }
 
     /// Time step.
@@ -231,6 +240,36 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     /// Mean relative overlap per particle, `Σ_pairs δ / (r_i + r_j) / n`.
     pub fn mean_overlap(&self) -> f64 {
         self.list.mean_overlap_in(&self.x, self.radii, &self.cell)
+    }
+
+    /// [`Relaxation::max_overlap`] and [`Relaxation::mean_overlap`] in one pass over the
+    /// lists (the same figures, to the bit).
+    pub fn overlaps(&self) -> (f64, f64) {
+        if self.x.is_empty() {
+            return (0.0, 0.0);
+        }
+        let rows: Vec<(f64, f64)> = (0..self.x.len())
+            .into_par_iter()
+            .map(|i| {
+                let (mut most, mut sum) = (0.0f64, 0.0);
+                let held = self.held[i];
+                for &j in self.list.neighbors(i) {
+                    let j = j as usize;
+                    let s = self.radii[i] + self.radii[j];
+                    if !(held && self.held[j]) {
+                        let dij = self.cell.delta(&self.x[j], &self.x[i]);
+                        most = most.max((s - dot(&dij, &dij).sqrt()) / s);
+                    }
+                    if j > i {
+                        sum += ((s - self.cell.distance(&self.x[j], &self.x[i])) / s).max(0.0);
+                    }
+                }
+                (most, sum)
+            })
+            .collect();
+        let most = rows.iter().fold(0.0f64, |m, r| m.max(r.0));
+        // (summed in order, as `mean_overlap` sums)
+        (most, rows.iter().map(|r| r.1).sum::<f64>() / self.x.len() as f64)
     }
 
     /// One step: forces (Eq. 7), damped accelerations (Eq. 8), advance, boundary (Eq. 9).
@@ -354,8 +393,11 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
     /// (`params.stall_steps`).
     pub fn run_with_tail(&mut self, progress: &dyn Progress, tail: u32, stall_stop: bool) -> RelaxStats {
         let mut st = RelaxStats { dt: self.dt, ..Default::default() };
-        st.max_overlap_start = self.max_overlap();
-        st.energy_start = self.energy();
+        // (the largest overlap from the first step's gathering of forces)
+        let (sums, start) = self.gather_with::<true>();
+        self.gathered = Some(sums);
+        st.max_overlap_start = start;
+        st.energy_start = if self.energy { self.energy() } else { f64::NAN };
         let mut steps = 0;
         if st.max_overlap_start > self.params.stop_overlap {
             // the best largest overlap so far, and when it last improved by STALL_GAIN
@@ -393,9 +435,8 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         st.steps = steps;
         st.moving = self.held.iter().filter(|h| !**h).count() as u32;
         st.neighbor_rebuilds = self.rebuilds;
-        st.max_overlap_end = self.max_overlap();
-        st.mean_overlap_end = self.mean_overlap();
-        st.energy_end = self.energy();
+        (st.max_overlap_end, st.mean_overlap_end) = self.overlaps();
+        st.energy_end = if self.energy { self.energy() } else { f64::NAN };
         st
     }
 }

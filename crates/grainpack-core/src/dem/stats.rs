@@ -15,6 +15,7 @@ pub struct RelaxStats {
     /// Mean over the particles of `Σ_pairs δ / (r_i + r_j)` at the end (the pressure a
     /// jammed packing keeps; each pair counted once).
     pub mean_overlap_end: f64,
+    /// Energies at the start and end (NaN where not measured: [`super::Relaxation::measure_energy`]).
     pub energy_start: f64,
     pub energy_end: f64,
 }

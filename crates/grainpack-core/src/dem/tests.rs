@@ -285,7 +285,8 @@ fn held_spheres_push_but_never_move() {
 }
 
 /// The largest overlap the run's checks take from a step's gathering of forces is
-/// `max_overlap`'s, to the bit: open and periodic, with held spheres, as the packing moves.
+/// `max_overlap`'s, and `overlaps` is `max_overlap` and `mean_overlap`, to the bit: open
+/// and periodic, with held spheres, as the packing moves.
 #[test]
 fn the_gathered_overlap_is_max_overlap() {
     let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
@@ -302,6 +303,15 @@ fn the_gathered_overlap_is_max_overlap() {
             }
             assert_eq!(a.gather_with::<true>().1.to_bits(), a.max_overlap().to_bits(), "seed {seed}, step {step}");
             assert_eq!(p.gather_with::<true>().1.to_bits(), p.max_overlap().to_bits(), "seed {seed}, step {step}");
+            for (both, max, mean) in
+                [(a.overlaps(), a.max_overlap(), a.mean_overlap()), (p.overlaps(), p.max_overlap(), p.mean_overlap())]
+            {
+                assert_eq!(
+                    (both.0.to_bits(), both.1.to_bits()),
+                    (max.to_bits(), mean.to_bits()),
+                    "seed {seed}, step {step}"
+                );
+            }
             a.step();
             p.step();
         }
