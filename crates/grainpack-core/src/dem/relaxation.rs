@@ -216,25 +216,37 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
 
     /// Largest relative overlap `δ / (r_i + r_j)` over all pairs.
     pub fn max_overlap(&self) -> f64 {
-        (0..self.x.len())
-            .into_par_iter()
-            .map(|i| {
-                let mut m = 0.0f64;
-                let held = self.held[i];
-                for &j in self.list.neighbors(i) {
-                    let j = j as usize;
-                    if held && self.held[j] {
-                        continue;
-                    }
-                    let s = self.radii[i] + self.radii[j];
-                    let dij = self.cell.delta(&self.x[j], &self.x[i]);
-                    // (no branch on touching: a pair apart has a negative overlap, which the
-                    // maximum, from 0, ignores)
-                    m = m.max((s - dot(&dij, &dij).sqrt()) / s);
-                }
-                m
-            })
-            .reduce(|| 0.0, f64::max)
+        (0..self.x.len()).into_par_iter().map(|i| self.overlaps_of::<false>(i).0).reduce(|| 0.0, f64::max)
+    }
+
+    /// Particle `i`'s share of [`Relaxation::max_overlap`] (the largest relative overlap
+    /// over its list, from 0, pairs of two held particles left out) and, with `SUM`, of
+    /// [`Relaxation::mean_overlap`] (the sum of its relative overlaps with the later
+    /// particles; 0 without `SUM`).
+    #[inline]
+    fn overlaps_of<const SUM: bool>(&self, i: usize) -> (f64, f64) {
+        let (mut most, mut sum) = (0.0f64, 0.0);
+        let held = self.held[i];
+        for &j in self.list.neighbors(i) {
+            let j = j as usize;
+            let pair_held = held && self.held[j];
+            if pair_held && !(SUM && j > i) {
+                continue;
+            }
+            let s = self.radii[i] + self.radii[j];
+            let dij = self.cell.delta(&self.x[j], &self.x[i]);
+            // (no branch on touching: a pair apart has a negative overlap, which the
+            // maximum, from 0, ignores)
+            let rel = (s - dot(&dij, &dij).sqrt()) / s;
+            if !pair_held {
+                most = most.max(rel);
+            }
+            if SUM && j > i {
+                // (the distance as `NeighborList::mean_overlap_in` measures it, to the bit)
+                sum += rel.max(0.0);
+            }
+        }
+        (most, sum)
     }
 
     /// Mean relative overlap per particle, `Σ_pairs δ / (r_i + r_j) / n`.
@@ -248,25 +260,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
         if self.x.is_empty() {
             return (0.0, 0.0);
         }
-        let rows: Vec<(f64, f64)> = (0..self.x.len())
-            .into_par_iter()
-            .map(|i| {
-                let (mut most, mut sum) = (0.0f64, 0.0);
-                let held = self.held[i];
-                for &j in self.list.neighbors(i) {
-                    let j = j as usize;
-                    let s = self.radii[i] + self.radii[j];
-                    if !(held && self.held[j]) {
-                        let dij = self.cell.delta(&self.x[j], &self.x[i]);
-                        most = most.max((s - dot(&dij, &dij).sqrt()) / s);
-                    }
-                    if j > i {
-                        sum += ((s - self.cell.distance(&self.x[j], &self.x[i])) / s).max(0.0);
-                    }
-                }
-                (most, sum)
-            })
-            .collect();
+        let rows: Vec<(f64, f64)> = (0..self.x.len()).into_par_iter().map(|i| self.overlaps_of::<true>(i)).collect();
         let most = rows.iter().fold(0.0f64, |m, r| m.max(r.0));
         // (summed in order, as `mean_overlap` sums)
         (most, rows.iter().map(|r| r.1).sum::<f64>() / self.x.len() as f64)
