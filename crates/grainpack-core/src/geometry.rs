@@ -3,6 +3,27 @@
 
 pub use glam::{DVec2, DVec3};
 
+/// Most pieces a [`PieceHint`] names.
+pub const PIECE_HINT_MAX: usize = 4;
+
+/// What a search for the nearest of a list of boundary pieces learnt for the next search
+/// of the same list from nearby (see [`crate::domain3::Domain3::nearest_piece_hinted`]):
+/// at `at`, every piece of the list but the first `count` of `near` (places in the list)
+/// was farther than `clear`. The default names none.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PieceHint<const D: usize> {
+    pub at: [f64; D],
+    pub near: [u32; PIECE_HINT_MAX],
+    pub count: u32,
+    pub clear: f64,
+}
+
+impl<const D: usize> Default for PieceHint<D> {
+    fn default() -> Self {
+        PieceHint { at: [0.0; D], near: [0; PIECE_HINT_MAX], count: 0, clear: f64::NEG_INFINITY }
+    }
+}
+
 /// An axis-aligned rectangle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Aabb2 {

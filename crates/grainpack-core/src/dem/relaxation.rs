@@ -8,6 +8,7 @@ use super::params::{DemParams, Integrator};
 use super::stats::RelaxStats;
 use super::walls::{WallLists, WALL_KEEP_REL, WALL_MARGIN_REL};
 use crate::field::Field;
+use crate::geometry::PieceHint;
 use crate::progress::Progress;
 use crate::spatial::Periodicity;
 use crate::vector::{axpy, dot, norm, sub};
@@ -75,6 +76,8 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     pub(super) clear_at: Vec<[f64; D]>,
     /// The wall lists (a Verlet list against the boundary's pieces, meshes only).
     pub(super) walls: WallLists<D>,
+    /// Per particle: what the last search of its wall list learnt.
+    pub(super) wall_hints: Vec<PieceHint<D>>,
     /// Wall lists kept through the rebuilds so far (summed over the rebuilds).
     pub(super) walls_kept: u64,
     /// How far (a multiple of the skin) a particle may be from where its wall list was
@@ -132,6 +135,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             clearance: vec![f64::NEG_INFINITY; n],
             clear_at: x.clone(),
             walls: WallLists::default(),
+            wall_hints: vec![PieceHint::default(); n],
             walls_kept: 0,
             wall_keep: WALL_KEEP_REL,
             fire_dt: dt,
@@ -293,23 +297,25 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             }
         };
         let (mut xs, mut vs) = (std::mem::take(&mut self.x), std::mem::take(&mut self.v));
+        let mut hints = std::mem::take(&mut self.wall_hints);
         let this = &*self;
         // advance, walls (Eq. 9), and the two largest moves since the Verlet list
         let (m1, m2) = xs
             .par_iter_mut()
             .zip(vs.par_iter_mut())
+            .zip(hints.par_iter_mut())
             .enumerate()
-            .map(|(i, (x, v))| {
+            .map(|(i, ((x, v), hint))| {
                 if this.held[i] {
                     return (0.0, 0.0);
                 }
                 let (mut xn, mut vn) = this.advance(kick, i, x, v);
-                this.wall(i, &mut xn, &mut vn);
+                this.wall(i, &mut xn, &mut vn, hint);
                 (*x, *v) = (xn, vn);
                 (norm(&sub(&xn, &this.x_at_build[i])), 0.0)
             })
             .reduce(|| (0.0, 0.0), top_two);
-        (self.x, self.v) = (xs, vs);
+        (self.x, self.v, self.wall_hints) = (xs, vs, hints);
         // a pair the list lacks was a skin beyond contact and has closed by at most the sum
         // of its two moves (rather than twice the largest move: the fastest sphere alone,
         // often one just inserted, no longer forces a rebuild for all; those past half the

@@ -5,6 +5,7 @@
 use super::params::Integrator;
 use super::relaxation::Relaxation;
 use crate::field::Field;
+use crate::geometry::PieceHint;
 use crate::vector::{axpy, dot, norm, sub};
 use rayon::prelude::*;
 
@@ -54,7 +55,12 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
                 }
                 let mut kept = *c - norm(&sub(p, at));
                 if kept <= half {
-                    *c = field.sdf(p).0 - r - margin;
+                    // (the container's cheap lower bound where it clears the particle alone:
+                    // it is below the field's value, so it clears only what that would)
+                    *c = match field.sdf_floor(p) {
+                        Some(floor) if floor - r - margin > half => floor - r - margin,
+                        _ => field.sdf(p).0 - r - margin,
+                    };
                     *at = *p;
                     kept = *c;
                 }
@@ -67,6 +73,12 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
             })
             .collect();
         self.walls = self.walls.refresh(self.field, &self.x, self.radii, self.skin, &plan);
+        // (a hint names a piece of its particle's list: only a kept list keeps it)
+        for (h, p) in self.wall_hints.iter_mut().zip(&plan) {
+            if !matches!(p, WallPlan::Keep) {
+                *h = PieceHint::default();
+            }
+        }
         self.walls_kept += plan.iter().filter(|p| matches!(p, WallPlan::Keep)).count() as u64;
     }
 
@@ -74,7 +86,7 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
     /// corner one move along the gradient can leave the sphere across the other wall, so
     /// the correction is repeated (up to [`WALL_PROJECTIONS`] times).
     #[inline]
-    pub(super) fn wall(&self, i: usize, x: &mut [f64; D], v: &mut [f64; D]) {
+    pub(super) fn wall(&self, i: usize, x: &mut [f64; D], v: &mut [f64; D], hint: &mut PieceHint<D>) {
         // clear of the wall while within half the skin of the list's position (a fast
         // particle may have left that ball within this step)
         if self.wall_clear[i] && norm(&sub(x, &self.x_at_build[i])) <= 0.5 * self.skin {
@@ -82,7 +94,7 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
         }
         let ri = self.radii[i];
         for _ in 0..WALL_PROJECTIONS {
-            let (sd, g) = match self.walls.listed(self.field, i, x, ri, self.skin) {
+            let (sd, g) = match self.walls.listed(self.field, i, x, ri, self.skin, hint) {
                 Some(Some(near)) => near,
                 Some(None) => return,
                 None => {
@@ -230,6 +242,7 @@ impl<const D: usize> WallLists<D> {
     /// Particle `i`'s wall from its list at `x`: `Some(Some(distance, gradient))` when a
     /// piece is within `r` (exact), `Some(None)` when none is (inside and clear of the
     /// wall), `None` when it has no list or has moved too far from its anchor for it.
+    /// `hint` is what the last search of particle `i`'s list learnt (updated).
     #[inline]
     pub(super) fn listed<F: Field<D>>(
         &self,
@@ -238,6 +251,7 @@ impl<const D: usize> WallLists<D> {
         x: &[f64; D],
         r: f64,
         skin: f64,
+        hint: &mut PieceHint<D>,
     ) -> Option<Option<(f64, [f64; D])>> {
         if !self.listed.get(i).copied().unwrap_or(false) {
             return None;
@@ -256,7 +270,8 @@ impl<const D: usize> WallLists<D> {
         }
         // the centre was inside at the anchor and has moved at most half the skin: it is
         // still inside wherever the wall is farther than that (no pseudo-normal needed)
-        let near = field.nearest_piece_moved(x, &self.pieces[rows.clone()], &self.built[rows], moved, 0.5 * skin);
+        let near =
+            field.nearest_piece_hinted(x, &self.pieces[rows.clone()], &self.built[rows], moved, 0.5 * skin, hint);
         Some(near.filter(|(sd, _)| sd.abs() <= r))
     }
 }

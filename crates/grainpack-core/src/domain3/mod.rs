@@ -28,6 +28,8 @@ pub use volume::VoxelVolume;
 pub use voxel_components::{label_components, volume_components, VoxelComponent};
 pub use winding::winding_number;
 
+use crate::geometry::PieceHint;
+
 /// Step of the central differences of the default [`Domain3::distance_gradient`], relative
 /// to the bounding-box diagonal.
 pub const GRADIENT_STEP_REL: f64 = 1e-7;
@@ -74,6 +76,12 @@ pub trait Domain3: Send + Sync {
     fn distance_capped(&self, p: [f64; 3], _cap: f64) -> (f64, [f64; 3]) {
         self.distance_gradient(p)
     }
+    /// A lower bound on the signed distance at `p` that needs no search of the boundary (a
+    /// mesh's interpolated grid), where the domain has one cheaper than
+    /// [`Domain3::exact_within`] and it is positive; `None` otherwise.
+    fn distance_floor(&self, _p: [f64; 3]) -> Option<f64> {
+        None
+    }
     /// The pieces of the boundary (a mesh's triangles) within `reach` of `p` and within
     /// `slack` of the nearest one's distance, into `out` (cleared first) nearest first, and
     /// their distances from `p` into `dist`, for
@@ -105,6 +113,20 @@ pub trait Domain3: Send + Sync {
         signed_within: f64,
     ) -> Option<(f64, [f64; 3])> {
         self.nearest_piece(p, pieces, signed_within)
+    }
+    /// [`Domain3::nearest_piece_moved`] (the same answer, to the bit), helped by what the
+    /// last search of the same list from nearby learnt (`hint`, updated): one piece's
+    /// distance where that proves it still the nearest. The default ignores the hint.
+    fn nearest_piece_hinted(
+        &self,
+        p: [f64; 3],
+        pieces: &[u32],
+        built: &[f64],
+        moved: f64,
+        signed_within: f64,
+        _hint: &mut PieceHint<3>,
+    ) -> Option<(f64, [f64; 3])> {
+        self.nearest_piece_moved(p, pieces, built, moved, signed_within)
     }
     /// A box `(min, max)` that contains the whole domain.
     fn bounding_box(&self) -> ([f64; 3], [f64; 3]);

@@ -2,6 +2,7 @@
 //! meshes built here (cube, icosphere, torus), the mesh checks and repairs, primitives.
 
 use super::*;
+use crate::geometry::PieceHint;
 use crate::rng_from_seed;
 use rand::Rng as _;
 
@@ -137,10 +138,20 @@ fn check_field(mut mesh: TriMesh, cells: usize, band: f64, samples: usize, seed:
     let mut worst_band = 0.0f64;
     let mut exact_count = 0usize;
     let mut band_count = 0usize;
+    let mut floors = 0usize;
     for _ in 0..samples {
         let p: [f64; 3] =
             std::array::from_fn(|a| lo[a] - 0.1 * (hi[a] - lo[a]) + rng.random::<f64>() * 1.2 * (hi[a] - lo[a]));
         let exact = brute(&reference, p);
+        // the cheap floor is a positive lower bound, given deep inside
+        if let Some(floor) = sdf.distance_floor(p) {
+            assert!(floor > 0.0 && floor <= exact, "floor {floor} at {p:?}, where the distance is {exact}");
+            floors += 1;
+        }
+        assert!(
+            sdf.distance_floor(p).is_some() || exact < 5.0 * sdf.cell() + 0.1 * exact,
+            "no floor at {p:?}, {exact} deep"
+        );
         let got = sdf.signed_distance(p);
         let refined = sdf.exact_distance_gradient(p).0;
         assert!(
@@ -161,6 +172,10 @@ fn check_field(mut mesh: TriMesh, cells: usize, band: f64, samples: usize, seed:
         }
     }
     assert!(exact_count as f64 >= 0.85 * band_count as f64, "{exact_count} of {band_count} exact");
+    // (where the container has room for points that deep)
+    let deep = reference.bounds();
+    let room = (0..3).map(|a| deep.1[a] - deep.0[a]).fold(f64::INFINITY, f64::min) > 20.0 * sdf.cell();
+    assert!(!room || floors * 20 > samples, "a floor at only {floors} of {samples} points");
     // the closest triangles of the cell's corners contain the true one almost always; at
     // sharp edges a point may be nearer a triangle none of them holds (error << cell)
     assert!(worst_band < 0.1 * sdf.cell(), "band error {worst_band} (cell {})", sdf.cell());
@@ -239,7 +254,8 @@ fn check_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64) {
 }
 
 /// From points moved away from where a list was gathered, the search that skips pieces
-/// by their old distances gives `nearest_piece`'s answer to the bit.
+/// by their old distances gives `nearest_piece`'s answer to the bit, and so does the one
+/// helped by the last search's hint along a walk of small steps.
 fn check_moved_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64) {
     mesh.check_and_repair(false).expect("test mesh is closed");
     let (lo, hi) = mesh.bounds();
@@ -248,6 +264,7 @@ fn check_moved_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64
     let mut rng = rng_from_seed(seed);
     let (mut out, mut built) = (Vec::new(), Vec::new());
     let mut compared = 0;
+    let (mut walked, mut from_hint) = (0, 0);
     for _ in 0..samples {
         let p: [f64; 3] = std::array::from_fn(|a| lo[a] + rng.random::<f64>() * (hi[a] - lo[a]));
         let reach = ext * (0.02 + 0.2 * rng.random::<f64>());
@@ -267,9 +284,33 @@ fn check_moved_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64
             assert_eq!(bits(full), bits(fast), "from {q:?}, {moved} from {p:?}");
             compared += full.is_some() as usize;
         }
+        // a walk of small steps from the list's spot, each searched with the last one's
+        // hint: the same answers, most of them from the hint alone
+        let mut hint = PieceHint::default();
+        let mut q = p;
+        let step = slack * 10f64.powf(-1.0 - 3.0 * rng.random::<f64>()) / WALK_STEPS as f64;
+        for _ in 0..WALK_STEPS {
+            let dir: [f64; 3] = std::array::from_fn(|_| rng.random::<f64>() - 0.5);
+            if norm(dir) > 0.0 {
+                q = add(q, scale(dir, step / norm(dir)));
+            }
+            let moved = norm(sub(q, p));
+            let before = hint;
+            let full = Domain3::nearest_piece(&sdf, q, &out, f64::INFINITY);
+            let hinted = Domain3::nearest_piece_hinted(&sdf, q, &out, &built, moved, f64::INFINITY, &mut hint);
+            let bits = |v: Option<(f64, [f64; 3])>| v.map(|(d, g)| (d.to_bits(), g.map(f64::to_bits)));
+            assert_eq!(bits(full), bits(hinted), "walk at {q:?}, {moved} from {p:?}");
+            // (a search renews the hint where it is; one the hint answered leaves it)
+            walked += 1;
+            from_hint += (hint == before && hint.count > 0) as usize;
+        }
     }
     assert!(compared * 2 > samples * 8, "only {compared} answers compared");
+    assert!(from_hint * 4 > walked, "only {from_hint} of {walked} answered by the hint");
 }
+
+/// Steps of each walk of `check_moved_pieces`.
+const WALK_STEPS: usize = 24;
 
 #[test]
 fn moved_points_find_the_same_nearest_piece() {

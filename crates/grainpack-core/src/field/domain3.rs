@@ -2,6 +2,7 @@
 
 use super::Field;
 use crate::domain3::Domain3;
+use crate::geometry::PieceHint;
 
 /// A 3D domain as a field.
 pub struct Field3<'a>(pub &'a dyn Domain3);
@@ -19,6 +20,9 @@ impl Field<3> for Field3<'_> {
     fn sdf_capped(&self, p: &[f64; 3], cap: f64) -> (f64, [f64; 3]) {
         self.0.distance_capped(*p, cap)
     }
+    fn sdf_floor(&self, p: &[f64; 3]) -> Option<f64> {
+        self.0.distance_floor(*p)
+    }
     fn pieces_within(&self, p: &[f64; 3], reach: f64, slack: f64, out: &mut Vec<u32>, dist: &mut Vec<f64>) -> bool {
         self.0.pieces_within(*p, reach, slack, out, dist)
     }
@@ -34,6 +38,17 @@ impl Field<3> for Field3<'_> {
         signed_within: f64,
     ) -> Option<(f64, [f64; 3])> {
         self.0.nearest_piece_moved(*p, pieces, built, moved, signed_within)
+    }
+    fn nearest_piece_hinted(
+        &self,
+        p: &[f64; 3],
+        pieces: &[u32],
+        built: &[f64],
+        moved: f64,
+        signed_within: f64,
+        hint: &mut PieceHint<3>,
+    ) -> Option<(f64, [f64; 3])> {
+        self.0.nearest_piece_hinted(*p, pieces, built, moved, signed_within, hint)
     }
     fn lipschitz(&self) -> f64 {
         self.0.lipschitz()

@@ -19,6 +19,7 @@ pub use periodic::PeriodicField;
 use crate::domain::Domain2;
 #[cfg(doc)]
 use crate::domain3::Domain3;
+use crate::geometry::PieceHint;
 use crate::spatial::Periodicity;
 
 /// A container in dimension `D`.
@@ -41,6 +42,11 @@ pub trait Field<const D: usize>: Sync {
     /// (cheaper for meshes far from their surface).
     fn sdf_capped(&self, p: &[f64; D], _cap: f64) -> (f64, [f64; D]) {
         self.sdf(p)
+    }
+    /// A positive lower bound on the signed distance at `p` found without a search of the
+    /// boundary (see [`Domain3::distance_floor`]); `None` where the container has none.
+    fn sdf_floor(&self, _p: &[f64; D]) -> Option<f64> {
+        None
     }
     /// The boundary's pieces within `reach` of `p` into `out` and their distances into
     /// `dist` (see [`Domain3::pieces_within`]); false where the container has none.
@@ -70,6 +76,19 @@ pub trait Field<const D: usize>: Sync {
         signed_within: f64,
     ) -> Option<(f64, [f64; D])> {
         self.nearest_piece(p, pieces, signed_within)
+    }
+    /// [`Field::nearest_piece_moved`] helped by what the last search of the same list
+    /// learnt (see [`Domain3::nearest_piece_hinted`]; the same answer).
+    fn nearest_piece_hinted(
+        &self,
+        p: &[f64; D],
+        pieces: &[u32],
+        built: &[f64],
+        moved: f64,
+        signed_within: f64,
+        _hint: &mut PieceHint<D>,
+    ) -> Option<(f64, [f64; D])> {
+        self.nearest_piece_moved(p, pieces, built, moved, signed_within)
     }
     /// A bound on how fast [`Field::sdf`] changes with the position: 1 for a distance
     /// (every container but an interpolated voxel field); the packers' lower bounds of the

@@ -10,6 +10,7 @@ use super::grid::SphereGrid;
 use super::params::{Af3dParams, Ranking3};
 use super::Field;
 use crate::psd::RadiusBalance;
+use rayon::prelude::*;
 
 /// A fill near removed spheres: the fronts are the spheres centred within the removed
 /// sphere's radius plus this many largest radii of its centre (its cage, and what the
@@ -135,29 +136,29 @@ fn near<F: Field<3> + ?Sized>(
         holes.insert(k as u32, c);
     }
     let cell = field.periodicity();
-    let mut fronts = Vec::new();
-    let mut kept = vec![false; centers.len()];
-    for (i, c) in centers.iter().enumerate() {
-        let (mut front, mut keep) = (false, false);
-        let mut visit = |q: &[f64; 3]| {
-            holes.for_each_near(q, widest, |k| {
-                let (p, r) = around[k as usize];
-                let d2 = (0..3).map(|a| (q[a] - p[a]).powi(2)).sum::<f64>();
-                let reach = reach_of(r);
-                front |= d2 < reach * reach;
-                let far = reach + AROUND_KEEP_RMAX * r_max;
-                keep |= d2 < far * far;
-            });
-        };
-        visit(c);
-        // (in a periodic cell, the holes across the faces too; every sphere is held there)
-        cell.for_each_image(c, widest, |q| visit(&q));
-        if front {
-            fronts.push(i as u32);
-        }
-        kept[i] = keep || cell.is_periodic();
-    }
-    (fronts, kept)
+    // (per sphere: whether it is a front, and whether the fill holds it)
+    let marks: Vec<(bool, bool)> = centers
+        .par_iter()
+        .map(|c| {
+            let (mut front, mut keep) = (false, false);
+            let mut visit = |q: &[f64; 3]| {
+                holes.for_each_near(q, widest, |k| {
+                    let (p, r) = around[k as usize];
+                    let d2 = (0..3).map(|a| (q[a] - p[a]).powi(2)).sum::<f64>();
+                    let reach = reach_of(r);
+                    front |= d2 < reach * reach;
+                    let far = reach + AROUND_KEEP_RMAX * r_max;
+                    keep |= d2 < far * far;
+                });
+            };
+            visit(c);
+            // (in a periodic cell, the holes across the faces too; every sphere is held there)
+            cell.for_each_image(c, widest, |q| visit(&q));
+            (front, keep || cell.is_periodic())
+        })
+        .collect();
+    let fronts = marks.iter().enumerate().filter(|(_, m)| m.0).map(|(i, _)| i as u32).collect();
+    (fronts, marks.into_iter().map(|m| m.1).collect())
 }
 
 /// [`fill_holes`] in a container with the front's settings, for the compaction.
@@ -246,6 +247,71 @@ mod tests {
         let twice =
             fill_holes(&field, &c, &r, &mut again, &gone, &mut RadiusBalance::unlimited(), &Af3dParams::default());
         assert_eq!(local, twice);
+    }
+
+    /// A container as `F` is, less its cheap floor of the distance (`F`'s answers
+    /// otherwise), counting the floors it hides.
+    struct NoFloor<'a, F: Field<3>>(&'a F, std::sync::atomic::AtomicUsize);
+
+    impl<F: Field<3>> Field<3> for NoFloor<'_, F> {
+        fn sdf(&self, p: &[f64; 3]) -> (f64, [f64; 3]) {
+            self.0.sdf(p)
+        }
+        fn sdf_exact(&self, p: &[f64; 3]) -> (f64, [f64; 3]) {
+            self.0.sdf_exact(p)
+        }
+        fn sdf_within(&self, p: &[f64; 3], reach: f64) -> (f64, [f64; 3]) {
+            self.0.sdf_within(p, reach)
+        }
+        fn sdf_capped(&self, p: &[f64; 3], cap: f64) -> (f64, [f64; 3]) {
+            self.0.sdf_capped(p, cap)
+        }
+        fn sdf_floor(&self, p: &[f64; 3]) -> Option<f64> {
+            if self.0.sdf_floor(p).is_some() {
+                self.1.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
+            None
+        }
+        fn lipschitz(&self) -> f64 {
+            self.0.lipschitz()
+        }
+        fn bounds(&self) -> ([f64; 3], [f64; 3]) {
+            self.0.bounds()
+        }
+        fn measure(&self) -> f64 {
+            self.0.measure()
+        }
+    }
+
+    /// The mesh's floor of the wall distance (kept for spheres deep inside instead of the
+    /// exact distance) changes no sphere of a front or of a fill: every test of a kept
+    /// distance is a bound.
+    #[test]
+    fn the_wall_floor_changes_no_placement() {
+        let mut m = crate::domain3::tests::icosphere(4.0, 3);
+        m.check_and_repair(false).unwrap();
+        let mesh = crate::domain3::MeshSdf::build(m, 48, 1.5, true);
+        let (with, without) = (Field3(&mesh), NoFloor(&Field3(&mesh), Default::default()));
+        let spec = PsdSpec { distribution: RadiusDistribution::Uniform { min: 0.15, max: 0.3 }, basis: Basis::Number };
+        let psd = Psd::new(spec, 3).unwrap();
+        let params = Af3dParams::default();
+        let a = super::super::pack(&with, &psd, &params, &mut rng_from_seed(3), &NoProgress).unwrap();
+        let b = super::super::pack(&without, &psd, &params, &mut rng_from_seed(3), &NoProgress).unwrap();
+        assert!(a.centers.len() > 1000);
+        assert_eq!((&a.centers, &a.radii), (&b.centers, &b.radii));
+        // every fifth sphere out, and back into the holes
+        let keep = |i: usize| i % 5 != 2;
+        let c: Vec<[f64; 3]> = a.centers.iter().enumerate().filter(|(i, _)| keep(*i)).map(|(_, c)| *c).collect();
+        let r: Vec<f64> = a.radii.iter().enumerate().filter(|(i, _)| keep(*i)).map(|(_, r)| *r).collect();
+        let gone: Spheres =
+            a.centers.iter().zip(&a.radii).enumerate().filter(|(i, _)| !keep(*i)).map(|(_, (c, r))| (*c, *r)).collect();
+        let fill = |f: &dyn Fn(&mut Vec<f64>) -> Spheres| f(&mut gone.iter().map(|g| g.1).collect());
+        let x = fill(&|s| fill_holes(&with, &c, &r, s, &gone, &mut RadiusBalance::unlimited(), &params));
+        let y = fill(&|s| fill_holes(&without, &c, &r, s, &gone, &mut RadiusBalance::unlimited(), &params));
+        assert!(x.len() > gone.len() / 4, "{} of {} back", x.len(), gone.len());
+        assert_eq!(x, y);
+        let hidden = without.1.load(std::sync::atomic::Ordering::Relaxed);
+        assert!(hidden > 1000, "only {hidden} floors");
     }
 
     #[test]

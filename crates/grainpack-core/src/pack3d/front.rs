@@ -26,6 +26,11 @@ const WALL_TANGENCY_REL: f64 = 1e-9;
 /// has no wall candidate and all its candidates are inside (a candidate lies within
 /// `r_front + r` of the front's centre, and `r_front + 2 r` is at most three largest radii).
 const WALL_REACH_PER_RMAX: f64 = 3.0;
+/// A sphere's wall distance may be kept as the container's cheap lower bound
+/// ([`Field::sdf_floor`]) where that is at least this many smallest radii: every test of
+/// the distance is a bound (a lower value only makes a test look closer), and one between
+/// spheres of the smallest radius asks for at most three of them.
+const WALL_FLOOR_FROM_RMIN: f64 = 4.0;
 /// Loop iterations between progress reports and cancellation checks.
 const PROGRESS_EVERY: u64 = 4096;
 /// Expected solid fraction, for the progress estimate only.
@@ -62,7 +67,8 @@ pub(super) struct Front<'a, F: Field<3> + ?Sized> {
     pub params: &'a Af3dParams,
     /// Placed spheres `[x, y, z, r]`.
     pub spheres: Vec<[f64; 4]>,
-    /// A lower bound of each centre's distance to the wall, exact below `wall_reach`.
+    /// A lower bound of each centre's distance to the wall, capped at `wall_reach`: exact
+    /// below it, or the container's cheap bound where that is far enough (`Front::wall_at`).
     pub wall: Vec<f64>,
     pub wall_reach: f64,
     pub grid: SphereGrid,
@@ -171,9 +177,22 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
     /// the wall from below (`f64::NEG_INFINITY` when nothing is known).
     pub fn insert(&mut self, p: [f64; 3], r: f64, lower: f64) -> u32 {
         let p = self.cell.wrap(&p);
-        let reach = self.wall_reach;
-        let wall = if lower >= reach { reach } else { self.field.sdf_within(&p, reach).0.min(reach) };
+        let wall = self.wall_at(&p, lower);
         self.push(p, r, wall)
+    }
+
+    /// The wall distance kept for a centre `p` whose distance is at least `lower`: exact
+    /// below the reach, or a lower bound where the container gives one for free and it is
+    /// far enough for every test ([`WALL_FLOOR_FROM_RMIN`]), capped at the reach.
+    fn wall_at(&self, p: &[f64; 3], lower: f64) -> f64 {
+        let reach = self.wall_reach;
+        if lower >= reach {
+            return reach;
+        }
+        match self.field.sdf_floor(p) {
+            Some(floor) if floor >= WALL_FLOOR_FROM_RMIN * self.r_min => floor.min(reach),
+            _ => self.field.sdf_within(p, reach).0.min(reach),
+        }
     }
 
     /// Add sphere `(p, r)` (`p` in the cell) with wall distance bound `wall` as a front.
@@ -192,13 +211,12 @@ impl<'a, F: Field<3> + ?Sized> Front<'a, F> {
     /// of their wall distances (found in parallel).
     pub fn insert_all(&mut self, given: Vec<([f64; 3], f64)>) {
         use rayon::prelude::*;
-        let reach = self.wall_reach;
-        let (field, cell) = (self.field, self.cell);
+        let this = &*self;
         let placed: Vec<([f64; 3], f64, f64)> = given
             .into_par_iter()
             .map(|(p, r)| {
-                let p = cell.wrap(&p);
-                (p, r, field.sdf_within(&p, reach).0.min(reach))
+                let p = this.cell.wrap(&p);
+                (p, r, this.wall_at(&p, f64::NEG_INFINITY))
             })
             .collect();
         for (p, r, wall) in placed {

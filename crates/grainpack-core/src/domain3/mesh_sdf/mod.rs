@@ -23,6 +23,7 @@
 use super::{add, cross, dot, norm, normalized, scale, sub, winding_number, Domain3, TriMesh, TriangleFeature};
 mod build;
 
+use crate::geometry::{PieceHint, PIECE_HINT_MAX};
 use build::{chamfer, pseudo_normals, z_ordered};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -31,6 +32,11 @@ const NO_TRI: u32 = u32::MAX;
 
 /// A triangle's squared distance from a point, its index, closest point and feature.
 type Closest = (f64, u32, [f64; 3], TriangleFeature);
+/// A hint of [`MeshSdf::nearest_of_hinted`] names the triangles within this share of the
+/// nearest one's distance beyond it.
+pub const HINT_GAP_REL: f64 = 1e-2;
+/// Margin of [`Domain3::distance_floor`] below the interpolated distance, in cells.
+const FLOOR_MARGIN_CELLS: f64 = 3.0;
 /// Largest band half-width in cells: beyond it the chamfer distance is used.
 pub const MAX_BAND_CELLS: f64 = 8.0;
 /// Smallest band half-width in cells.
@@ -371,6 +377,71 @@ impl MeshSdf {
         Some(self.signed_closest(p, best, signed_within))
     }
 
+    /// [`MeshSdf::nearest_of_moved`] (the same answer, to the bit) with a `hint` from the
+    /// last search of the same list: where the few triangles it names are still nearer
+    /// than the others can have come since (the distance is 1-Lipschitz), only they are
+    /// measured. Otherwise the list is searched on, past the nearest, to the first triangle
+    /// farther than [`HINT_GAP_REL`] beyond it, and the hint renewed with those nearer (at
+    /// most [`PIECE_HINT_MAX`]: two at an edge, a fan at a corner). A sphere at a mesh wall
+    /// moves far less per step than that gap.
+    pub fn nearest_of_hinted(
+        &self,
+        p: [f64; 3],
+        tris: &[u32],
+        built: &[f64],
+        moved: f64,
+        signed_within: f64,
+        hint: &mut PieceHint<3>,
+    ) -> Option<(f64, [f64; 3])> {
+        debug_assert_eq!(tris.len(), built.len());
+        let lower = hint.clear - norm(sub(p, hint.at));
+        if hint.count > 0 && lower > 0.0 {
+            let named = &hint.near[..hint.count as usize];
+            let mut best = self.closest_of(p, tris[named[0] as usize]);
+            for &k in &named[1..] {
+                let c = self.closest_of(p, tris[k as usize]);
+                if (c.0, c.1) < (best.0, best.1) {
+                    best = c;
+                }
+            }
+            // (the margin of `nearest_of`'s ball test: every triangle not named is surely
+            // farther, so the nearest named one is the one the search finds)
+            if lower * lower > best.0 * (1.0 + 1e-9) + 1e-300 {
+                return Some(self.signed_closest(p, best, signed_within));
+            }
+        }
+        // the nearest triangles so far, ascending (ties by index), with their places in
+        // the list; past the hint's gap from the first, one is enough
+        let first = (self.closest_of(p, *tris.first()?), 0u32);
+        let mut top = [first; PIECE_HINT_MAX + 1];
+        let mut n = 1;
+        let mut cut = f64::INFINITY;
+        for (k, (&t, &d0)) in tris.iter().zip(built).enumerate().skip(1) {
+            let lower = d0 - moved;
+            let m = hint_cut(&top[..n]);
+            // (as in `nearest_of_moved`, against the first triangle the hint leaves out)
+            if m < n && lower > 0.0 && lower * lower > top[m].0 .0 * (1.0 + 1e-9) + 1e-300 {
+                cut = lower;
+                break;
+            }
+            let c = self.closest_of(p, t);
+            let at = top[..n].partition_point(|e| (e.0 .0, e.0 .1) < (c.0, c.1));
+            if at <= PIECE_HINT_MAX {
+                n = (n + 1).min(PIECE_HINT_MAX + 1);
+                top.copy_within(at..n - 1, at + 1);
+                top[at] = (c, k as u32);
+            }
+        }
+        let m = hint_cut(&top[..n]);
+        let clear = if m < n { top[m].0 .0.sqrt().min(cut) } else { cut };
+        let mut near = [0; PIECE_HINT_MAX];
+        for (slot, e) in near.iter_mut().zip(&top[..m.min(n)]) {
+            *slot = e.1;
+        }
+        *hint = PieceHint { at: p, near, count: m.min(n) as u32, clear };
+        Some(self.signed_closest(p, top[0].0, signed_within))
+    }
+
     /// Squared distance, index, closest point and feature of triangle `t` from `p`.
     #[inline]
     fn closest_of(&self, p: [f64; 3], t: u32) -> Closest {
@@ -462,6 +533,15 @@ impl MeshSdf {
         self.max_distance
     }
 
+    /// Whether `p` lies in the grid's box (short of its last node: where it interpolates).
+    #[inline]
+    fn inside_grid(&self, p: [f64; 3]) -> bool {
+        (0..3).all(|a| {
+            let x = (p[a] - self.origin[a]) / self.h;
+            x >= 0.0 && x < (self.n[a] - 1) as f64
+        })
+    }
+
     #[inline]
     fn idx(&self, i: usize, j: usize, k: usize) -> usize {
         (k * self.n[1] + j) * self.n[0] + i
@@ -542,6 +622,14 @@ impl MeshSdf {
             -1.0
         }
     }
+}
+
+/// How many of the nearest triangles `top` (ascending, at least one) a hint names: those
+/// within [`HINT_GAP_REL`] of the first, at most [`PIECE_HINT_MAX`] (`top.len()` when all
+/// of them are: then the search has not yet seen one to leave out).
+fn hint_cut(top: &[(Closest, u32)]) -> usize {
+    let far = top[0].0 .0 * (1.0 + HINT_GAP_REL).powi(2);
+    top.iter().position(|e| e.0 .0 > far).unwrap_or(top.len()).min(PIECE_HINT_MAX)
 }
 
 impl Domain3 for MeshSdf {
@@ -646,23 +734,41 @@ impl Domain3 for MeshSdf {
     ) -> Option<(f64, [f64; 3])> {
         self.nearest_of_moved(p, pieces, built, moved, signed_within)
     }
+    fn nearest_piece_hinted(
+        &self,
+        p: [f64; 3],
+        pieces: &[u32],
+        built: &[f64],
+        moved: f64,
+        signed_within: f64,
+        hint: &mut PieceHint<3>,
+    ) -> Option<(f64, [f64; 3])> {
+        self.nearest_of_hinted(p, pieces, built, moved, signed_within, hint)
+    }
     fn distance_capped(&self, p: [f64; 3], cap: f64) -> (f64, [f64; 3]) {
         // trilinear interpolation of a 1-Lipschitz field from exact corner values errs by
         // at most the cell diagonal (< 2 h); corners beyond the band are at least `band`
         // from the surface. So an interpolated value above `cap + 2 h`, with `cap + 2 h`
         // inside the band, means the surface is farther than `cap`.
         let margin = 2.0 * self.h;
-        let inside_grid = (0..3).all(|a| {
-            let x = (p[a] - self.origin[a]) / self.h;
-            x >= 0.0 && x < (self.n[a] - 1) as f64
-        });
-        if inside_grid && cap + margin <= self.stats.band {
+        if self.inside_grid(p) && cap + margin <= self.stats.band {
             let (d, g) = self.trilinear(p);
             if d > cap + margin {
                 return (d, g);
             }
         }
         self.distance_gradient(p)
+    }
+    fn distance_floor(&self, p: [f64; 3]) -> Option<f64> {
+        // (as in `distance_capped`: the interpolation of exact band values errs by less than
+        // 2 h, a node beyond the band is at least `band` from the surface, and the margin
+        // also covers the far field's chamfer error next to the band; the holes' closing
+        // surfaces are not in the grid)
+        if !self.hole.is_empty() || !self.inside_grid(p) {
+            return None;
+        }
+        let floor = self.trilinear(p).0.min(self.stats.band) - FLOOR_MARGIN_CELLS * self.h;
+        (floor > 0.0).then_some(floor)
     }
     fn bounding_box(&self) -> ([f64; 3], [f64; 3]) {
         self.bounds
