@@ -7,7 +7,7 @@ pub use glam::{DVec2, DVec3};
 pub const PIECE_HINT_MAX: usize = 4;
 
 /// What a search for the nearest of a list of boundary pieces learnt for the next search
-/// of the same list from nearby (see [`crate::domain3::Domain3::nearest_piece_hinted`]):
+/// of the same list from nearby (see [`crate::domain3::Domain3::nearest_piece_moved`]):
 /// at `at`, every piece of the list but the first `count` of `near` (places in the list)
 /// was farther than `clear`. The default names none.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -206,10 +206,11 @@ impl<const D: usize> WallLists<D> {
                     }
                     // only spheres whose centre is inside (exactly signed by the pieces when
                     // the wall is within reach); a centre outside keeps the general query
-                    let inside = match field.nearest_piece_moved(p, buf, dist, 0.0, f64::INFINITY) {
-                        Some((sd, _)) => sd > 0.0,
-                        None => depth > 0.0 || field.sdf(p).0 > 0.0,
-                    };
+                    let inside =
+                        match field.nearest_piece_moved(p, buf, dist, 0.0, f64::INFINITY, &mut PieceHint::default()) {
+                            Some((sd, _)) => sd > 0.0,
+                            None => depth > 0.0 || field.sdf(p).0 > 0.0,
+                        };
                     inside.then(|| (buf.clone(), dist.clone()))
                 },
             )
@@ -270,8 +271,7 @@ impl<const D: usize> WallLists<D> {
         }
         // the centre was inside at the anchor and has moved at most half the skin: it is
         // still inside wherever the wall is farther than that (no pseudo-normal needed)
-        let near =
-            field.nearest_piece_hinted(x, &self.pieces[rows.clone()], &self.built[rows], moved, 0.5 * skin, hint);
+        let near = field.nearest_piece_moved(x, &self.pieces[rows.clone()], &self.built[rows], moved, 0.5 * skin, hint);
         Some(near.filter(|(sd, _)| sd.abs() <= r))
     }
 }

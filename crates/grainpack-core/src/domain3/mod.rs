@@ -102,8 +102,10 @@ pub trait Domain3: Send + Sync {
     }
     /// [`Domain3::nearest_piece`] (the same answer, to the bit) from a point within `moved`
     /// of the point at which `pieces` were `built` away, nearest first
-    /// ([`Domain3::pieces_within`]):
-    /// faster where few pieces can have come nearer than the nearest.
+    /// ([`Domain3::pieces_within`]), helped by what the last search of the same list from
+    /// nearby learnt (`hint`, updated; a default one knows nothing): faster where few
+    /// pieces can have come nearer than the nearest. The default ignores `built`, `moved`
+    /// and the hint.
     fn nearest_piece_moved(
         &self,
         p: [f64; 3],
@@ -111,22 +113,9 @@ pub trait Domain3: Send + Sync {
         _built: &[f64],
         _moved: f64,
         signed_within: f64,
-    ) -> Option<(f64, [f64; 3])> {
-        self.nearest_piece(p, pieces, signed_within)
-    }
-    /// [`Domain3::nearest_piece_moved`] (the same answer, to the bit), helped by what the
-    /// last search of the same list from nearby learnt (`hint`, updated): one piece's
-    /// distance where that proves it still the nearest. The default ignores the hint.
-    fn nearest_piece_hinted(
-        &self,
-        p: [f64; 3],
-        pieces: &[u32],
-        built: &[f64],
-        moved: f64,
-        signed_within: f64,
         _hint: &mut PieceHint<3>,
     ) -> Option<(f64, [f64; 3])> {
-        self.nearest_piece_moved(p, pieces, built, moved, signed_within)
+        self.nearest_piece(p, pieces, signed_within)
     }
     /// A box `(min, max)` that contains the whole domain.
     fn bounding_box(&self) -> ([f64; 3], [f64; 3]);

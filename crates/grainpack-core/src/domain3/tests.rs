@@ -279,7 +279,8 @@ fn check_moved_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64
             let moved = norm(sub(q, p));
             let signed_within = if rng.random::<f64>() < 0.5 { f64::INFINITY } else { 0.5 * slack };
             let full = Domain3::nearest_piece(&sdf, q, &out, signed_within);
-            let fast = Domain3::nearest_piece_moved(&sdf, q, &out, &built, moved, signed_within);
+            let fast =
+                Domain3::nearest_piece_moved(&sdf, q, &out, &built, moved, signed_within, &mut PieceHint::default());
             let bits = |v: Option<(f64, [f64; 3])>| v.map(|(d, g)| (d.to_bits(), g.map(f64::to_bits)));
             assert_eq!(bits(full), bits(fast), "from {q:?}, {moved} from {p:?}");
             compared += full.is_some() as usize;
@@ -297,7 +298,7 @@ fn check_moved_pieces(mut mesh: TriMesh, cells: usize, samples: usize, seed: u64
             let moved = norm(sub(q, p));
             let before = hint;
             let full = Domain3::nearest_piece(&sdf, q, &out, f64::INFINITY);
-            let hinted = Domain3::nearest_piece_hinted(&sdf, q, &out, &built, moved, f64::INFINITY, &mut hint);
+            let hinted = Domain3::nearest_piece_moved(&sdf, q, &out, &built, moved, f64::INFINITY, &mut hint);
             let bits = |v: Option<(f64, [f64; 3])>| v.map(|(d, g)| (d.to_bits(), g.map(f64::to_bits)));
             assert_eq!(bits(full), bits(hinted), "walk at {q:?}, {moved} from {p:?}");
             // (a search renews the hint where it is; one the hint answered leaves it)

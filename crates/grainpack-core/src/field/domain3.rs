@@ -36,19 +36,9 @@ impl Field<3> for Field3<'_> {
         built: &[f64],
         moved: f64,
         signed_within: f64,
-    ) -> Option<(f64, [f64; 3])> {
-        self.0.nearest_piece_moved(*p, pieces, built, moved, signed_within)
-    }
-    fn nearest_piece_hinted(
-        &self,
-        p: &[f64; 3],
-        pieces: &[u32],
-        built: &[f64],
-        moved: f64,
-        signed_within: f64,
         hint: &mut PieceHint<3>,
     ) -> Option<(f64, [f64; 3])> {
-        self.0.nearest_piece_hinted(*p, pieces, built, moved, signed_within, hint)
+        self.0.nearest_piece_moved(*p, pieces, built, moved, signed_within, hint)
     }
     fn lipschitz(&self) -> f64 {
         self.0.lipschitz()

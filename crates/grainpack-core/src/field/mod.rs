@@ -65,8 +65,8 @@ pub trait Field<const D: usize>: Sync {
     fn nearest_piece(&self, _p: &[f64; D], _pieces: &[u32], _signed_within: f64) -> Option<(f64, [f64; D])> {
         None
     }
-    /// [`Field::nearest_piece`] from near where `pieces` were `built` away (see
-    /// [`Domain3::nearest_piece_moved`]).
+    /// [`Field::nearest_piece`] from near where `pieces` were `built` away, helped by the
+    /// last search's `hint` (see [`Domain3::nearest_piece_moved`]).
     fn nearest_piece_moved(
         &self,
         p: &[f64; D],
@@ -74,21 +74,9 @@ pub trait Field<const D: usize>: Sync {
         _built: &[f64],
         _moved: f64,
         signed_within: f64,
-    ) -> Option<(f64, [f64; D])> {
-        self.nearest_piece(p, pieces, signed_within)
-    }
-    /// [`Field::nearest_piece_moved`] helped by what the last search of the same list
-    /// learnt (see [`Domain3::nearest_piece_hinted`]; the same answer).
-    fn nearest_piece_hinted(
-        &self,
-        p: &[f64; D],
-        pieces: &[u32],
-        built: &[f64],
-        moved: f64,
-        signed_within: f64,
         _hint: &mut PieceHint<D>,
     ) -> Option<(f64, [f64; D])> {
-        self.nearest_piece_moved(p, pieces, built, moved, signed_within)
+        self.nearest_piece(p, pieces, signed_within)
     }
     /// A bound on how fast [`Field::sdf`] changes with the position: 1 for a distance
     /// (every container but an interpolated voxel field); the packers' lower bounds of the

@@ -32,7 +32,7 @@ const NO_TRI: u32 = u32::MAX;
 
 /// A triangle's squared distance from a point, its index, closest point and feature.
 type Closest = (f64, u32, [f64; 3], TriangleFeature);
-/// A hint of [`MeshSdf::nearest_of_hinted`] names the triangles within this share of the
+/// A hint of [`MeshSdf::nearest_of_moved`] names the triangles within this share of the
 /// nearest one's distance beyond it.
 pub const HINT_GAP_REL: f64 = 1e-2;
 /// Margin of [`Domain3::distance_floor`] below the interpolated distance, in cells.
@@ -342,13 +342,19 @@ impl MeshSdf {
 
     /// [`MeshSdf::nearest_of`] from a point `p` within `moved` of the point `q0` at which
     /// `tris` were `built[k]` away, nearest first (as [`MeshSdf::triangles_within`] gives
-    /// them): triangle `k` is at least `built[k] - moved` from `p`, so after the triangle
-    /// nearest to `q0` only those that bound allows are measured, and the search ends at
-    /// the first that it rules out. The same answer as `nearest_of`, to the bit: the
-    /// nearest, the lowest index among equally near ones. (The wall lists ask this at every
-    /// step for every sphere at the wall; with a list of tens of triangles, measuring each
-    /// one was three quarters of a relaxation of spheres a few triangles wide, and on the
-    /// bunny the lists hold 19 triangles on average.)
+    /// them), with a `hint` from the last search of the same list. The same answer as
+    /// `nearest_of`, to the bit: the nearest, the lowest index among equally near ones.
+    ///
+    /// Where the few triangles the hint names are still nearer than the others can have
+    /// come since (the distance is 1-Lipschitz), only they are measured. Otherwise triangle
+    /// `k` is at least `built[k] - moved` from `p`: after the one nearest to `q0`, only
+    /// those that bound allows are measured, up to the first triangle farther than
+    /// [`HINT_GAP_REL`] beyond the nearest, and the hint is renewed with those nearer (at
+    /// most [`PIECE_HINT_MAX`]: two at an edge, a fan at a corner). (The wall lists ask
+    /// this at every step for every sphere at the wall; with a list of tens of triangles,
+    /// measuring each one was three quarters of a relaxation of spheres a few triangles
+    /// wide, and on the bunny the lists hold 19 triangles on average. A sphere at a mesh
+    /// wall moves far less per step than the hint's gap.)
     ///
     /// `built` must be in ascending order (checked in debug builds).
     pub fn nearest_of_moved(
@@ -358,42 +364,10 @@ impl MeshSdf {
         built: &[f64],
         moved: f64,
         signed_within: f64,
-    ) -> Option<(f64, [f64; 3])> {
-        debug_assert_eq!(tris.len(), built.len());
-        debug_assert!(built.windows(2).all(|w| w[0] <= w[1]), "pieces nearest first");
-        let mut best = self.closest_of(p, *tris.first()?);
-        for (&t, &d0) in tris.iter().zip(built).skip(1) {
-            let lower = d0 - moved;
-            // (the margin of `nearest_of`'s ball test: a skipped triangle is surely farther,
-            // and so is every one after it)
-            if lower > 0.0 && lower * lower > best.0 * (1.0 + 1e-9) + 1e-300 {
-                break;
-            }
-            let c = self.closest_of(p, t);
-            if c.0 < best.0 || (c.0 == best.0 && t < best.1) {
-                best = c;
-            }
-        }
-        Some(self.signed_closest(p, best, signed_within))
-    }
-
-    /// [`MeshSdf::nearest_of_moved`] (the same answer, to the bit) with a `hint` from the
-    /// last search of the same list: where the few triangles it names are still nearer
-    /// than the others can have come since (the distance is 1-Lipschitz), only they are
-    /// measured. Otherwise the list is searched on, past the nearest, to the first triangle
-    /// farther than [`HINT_GAP_REL`] beyond it, and the hint renewed with those nearer (at
-    /// most [`PIECE_HINT_MAX`]: two at an edge, a fan at a corner). A sphere at a mesh wall
-    /// moves far less per step than that gap.
-    pub fn nearest_of_hinted(
-        &self,
-        p: [f64; 3],
-        tris: &[u32],
-        built: &[f64],
-        moved: f64,
-        signed_within: f64,
         hint: &mut PieceHint<3>,
     ) -> Option<(f64, [f64; 3])> {
         debug_assert_eq!(tris.len(), built.len());
+        debug_assert!(built.windows(2).all(|w| w[0] <= w[1]), "pieces nearest first");
         let lower = hint.clear - norm(sub(p, hint.at));
         if hint.count > 0 && lower > 0.0 {
             let named = &hint.near[..hint.count as usize];
@@ -419,7 +393,8 @@ impl MeshSdf {
         for (k, (&t, &d0)) in tris.iter().zip(built).enumerate().skip(1) {
             let lower = d0 - moved;
             let m = hint_cut(&top[..n]);
-            // (as in `nearest_of_moved`, against the first triangle the hint leaves out)
+            // (the margin of `nearest_of`'s ball test: a skipped triangle is surely
+            // farther than the first the hint leaves out, and so is every one after it)
             if m < n && lower > 0.0 && lower * lower > top[m].0 .0 * (1.0 + 1e-9) + 1e-300 {
                 cut = lower;
                 break;
@@ -731,19 +706,9 @@ impl Domain3 for MeshSdf {
         built: &[f64],
         moved: f64,
         signed_within: f64,
-    ) -> Option<(f64, [f64; 3])> {
-        self.nearest_of_moved(p, pieces, built, moved, signed_within)
-    }
-    fn nearest_piece_hinted(
-        &self,
-        p: [f64; 3],
-        pieces: &[u32],
-        built: &[f64],
-        moved: f64,
-        signed_within: f64,
         hint: &mut PieceHint<3>,
     ) -> Option<(f64, [f64; 3])> {
-        self.nearest_of_hinted(p, pieces, built, moved, signed_within, hint)
+        self.nearest_of_moved(p, pieces, built, moved, signed_within, hint)
     }
     fn distance_capped(&self, p: [f64; 3], cap: f64) -> (f64, [f64; 3]) {
         // trilinear interpolation of a 1-Lipschitz field from exact corner values errs by
