@@ -1,6 +1,6 @@
 //! Eq. 7, the normal elastic forces, gathered per particle with the sums FIRE needs.
 
-use super::relaxation::{Relaxation, SUM_CHUNK};
+use super::relaxation::{Relaxation, PREFETCH_AHEAD, SUM_CHUNK};
 use crate::field::Field;
 use crate::vector::{axpy, dot};
 use rayon::prelude::*;
@@ -47,6 +47,20 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
         (f, touching, most)
     }
 
+    /// Ask the caches for the neighbours of particle `i` (if any) ahead of their use.
+    #[inline]
+    fn prefetch(&self, i: usize) {
+        #[cfg(target_arch = "x86_64")]
+        if i < self.x.len() {
+            for &j in self.list.neighbors(i) {
+                let j = j as usize;
+                safe_arch::prefetch_t0(&self.x[j]);
+                safe_arch::prefetch_t0(&self.radii[j]);
+                safe_arch::prefetch_t0(&self.stiff[j]);
+            }
+        }
+    }
+
     /// Forces on every particle into `self.forces`, with the sums FIRE needs:
     /// `[Σ F·v, Σ |v₀|², Σ v₀·a, Σ |a|²]`, `v₀` the velocity of a particle that keeps it.
     /// Summed per fixed chunk, then the chunks in order: the same figures whatever the
@@ -70,6 +84,7 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
                 let mut most = 0.0f64;
                 for (k, slot) in chunk.iter_mut().enumerate() {
                     let i = c * SUM_CHUNK + k;
+                    this.prefetch(i + PREFETCH_AHEAD);
                     if this.held[i] {
                         *slot = ([0.0; D], false);
                         continue;

@@ -14,6 +14,10 @@ use crate::spatial::Periodicity;
 use crate::vector::{axpy, dot, norm, sub};
 use rayon::prelude::*;
 
+/// How many particles ahead a step's loops ask the caches for what they will read at
+/// random (the neighbours' positions, the wall's nearest triangle): the loads a list
+/// entry waits for were most of the force loop's time.
+pub(super) const PREFETCH_AHEAD: usize = 8;
 /// Fraction of the critical time step `sqrt(m/k)` used.
 pub const DT_FACTOR: f64 = 0.2;
 /// Verlet skin relative to the smallest radius: the first list's, and the smallest the skin adapts to.
@@ -306,6 +310,7 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             .zip(hints.par_iter_mut())
             .enumerate()
             .map(|(i, ((x, v), hint))| {
+                this.walls.prefetch(this.field, i + PREFETCH_AHEAD);
                 if this.held[i] {
                     return (0.0, 0.0);
                 }

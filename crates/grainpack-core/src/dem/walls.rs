@@ -240,6 +240,15 @@ impl<const D: usize> WallLists<D> {
         w
     }
 
+    /// Ask the caches for the nearest piece of particle `i`'s list (if it has one) when it
+    /// was gathered, which its next wall search will most likely measure.
+    #[inline]
+    pub(super) fn prefetch<F: Field<D>>(&self, field: &F, i: usize) {
+        if self.listed.get(i).copied().unwrap_or(false) && self.start[i] < self.start[i + 1] {
+            field.prefetch_piece(self.pieces[self.start[i] as usize]);
+        }
+    }
+
     /// Particle `i`'s wall from its list at `x`: `Some(Some(distance, gradient))` when a
     /// piece is within `r` (exact), `Some(None)` when none is (inside and clear of the
     /// wall), `None` when it has no list or has moved too far from its anchor for it.

@@ -100,6 +100,10 @@ pub trait Domain3: Send + Sync {
     fn nearest_piece(&self, _p: [f64; 3], _pieces: &[u32], _signed_within: f64) -> Option<(f64, [f64; 3])> {
         None
     }
+    /// Ask the caches for piece `piece` (of [`Domain3::pieces_within`]) ahead of a search
+    /// that will measure it: a hint only, which changes no answer (the default does
+    /// nothing).
+    fn prefetch_piece(&self, _piece: u32) {}
     /// [`Domain3::nearest_piece`] (the same answer, to the bit) from a point within `moved`
     /// of the point at which `pieces` were `built` away, nearest first
     /// ([`Domain3::pieces_within`]), helped by what the last search of the same list from

@@ -29,6 +29,9 @@ impl Field<3> for Field3<'_> {
     fn nearest_piece(&self, p: &[f64; 3], pieces: &[u32], signed_within: f64) -> Option<(f64, [f64; 3])> {
         self.0.nearest_piece(*p, pieces, signed_within)
     }
+    fn prefetch_piece(&self, piece: u32) {
+        self.0.prefetch_piece(piece);
+    }
     fn nearest_piece_moved(
         &self,
         p: &[f64; 3],

@@ -65,6 +65,9 @@ pub trait Field<const D: usize>: Sync {
     fn nearest_piece(&self, _p: &[f64; D], _pieces: &[u32], _signed_within: f64) -> Option<(f64, [f64; D])> {
         None
     }
+    /// Ask the caches for boundary piece `piece` ahead of a search that will measure it
+    /// (see [`Domain3::prefetch_piece`]; a hint only, nothing changes).
+    fn prefetch_piece(&self, _piece: u32) {}
     /// [`Field::nearest_piece`] from near where `pieces` were `built` away, helped by the
     /// last search's `hint` (see [`Domain3::nearest_piece_moved`]).
     fn nearest_piece_moved(
