@@ -328,6 +328,25 @@ fn pieces_within_reach_give_the_exact_distance() {
 }
 
 #[test]
+fn prefetching_a_piece_changes_no_answer() {
+    let mut m = icosphere(0.5, 2);
+    m.check_and_repair(false).unwrap();
+    let sdf = MeshSdf::build(m, 32, 0.2, true);
+    let n = sdf.mesh().triangles.len() as u32;
+    let (mut out, mut dists) = (Vec::new(), Vec::new());
+    let p = [0.1, 0.38, -0.2];
+    assert!(Domain3::pieces_within(&sdf, p, 0.3, f64::INFINITY, &mut out, &mut dists));
+    let before = Domain3::nearest_piece(&sdf, p, &out, f64::INFINITY);
+    // every piece, and indices past the mesh's (a hint only: nothing is read)
+    for t in (0..n + 8).chain([u32::MAX]) {
+        sdf.prefetch_piece(t);
+    }
+    let after = Domain3::nearest_piece(&sdf, p, &out, f64::INFINITY);
+    assert!(before.is_some());
+    assert_eq!(format!("{before:?}"), format!("{after:?}"));
+}
+
+#[test]
 fn open_meshes_offer_no_pieces() {
     let mut m = cube_mesh(1.0);
     m.triangles.pop();
