@@ -59,6 +59,8 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
                 safe_arch::prefetch_t0(&self.stiff[j]);
             }
         }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = i;
     }
 
     /// Forces on every particle into `self.forces`, with the sums FIRE needs:
