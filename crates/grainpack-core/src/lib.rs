@@ -39,6 +39,7 @@ pub mod metrics;
 pub mod pack2d;
 pub mod pack3d;
 pub mod polygon_contains;
+pub(crate) mod prefetch;
 pub mod progress;
 pub mod psd;
 pub mod shake;

@@ -2,6 +2,7 @@
 
 use super::relaxation::{Relaxation, PREFETCH_AHEAD, SUM_CHUNK};
 use crate::field::Field;
+use crate::prefetch::prefetch;
 use crate::vector::{axpy, dot};
 use rayon::prelude::*;
 
@@ -50,17 +51,14 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
     /// Ask the caches for the neighbours of particle `i` (if any) ahead of their use.
     #[inline]
     fn prefetch(&self, i: usize) {
-        #[cfg(target_arch = "x86_64")]
         if i < self.x.len() {
             for &j in self.list.neighbors(i) {
                 let j = j as usize;
-                safe_arch::prefetch_t0(&self.x[j]);
-                safe_arch::prefetch_t0(&self.radii[j]);
-                safe_arch::prefetch_t0(&self.stiff[j]);
+                prefetch(&self.x[j]);
+                prefetch(&self.radii[j]);
+                prefetch(&self.stiff[j]);
             }
         }
-        #[cfg(not(target_arch = "x86_64"))]
-        let _ = i;
     }
 
     /// Forces on every particle into `self.forces`, with the sums FIRE needs:

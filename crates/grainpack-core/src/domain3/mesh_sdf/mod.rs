@@ -700,14 +700,11 @@ impl Domain3 for MeshSdf {
         self.nearest_of(p, pieces, signed_within)
     }
     fn prefetch_piece(&self, piece: u32) {
-        #[cfg(target_arch = "x86_64")]
         if let Some(c) = self.corners.get(piece as usize) {
             // (72 bytes: their first and last byte's cache lines)
-            safe_arch::prefetch_t0(&c[0]);
-            safe_arch::prefetch_t0(&c[2][2]);
+            crate::prefetch::prefetch(&c[0]);
+            crate::prefetch::prefetch(&c[2][2]);
         }
-        #[cfg(not(target_arch = "x86_64"))]
-        let _ = piece;
     }
     fn nearest_piece_moved(
         &self,
