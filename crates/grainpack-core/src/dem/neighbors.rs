@@ -8,6 +8,10 @@ use rayon::prelude::*;
 
 /// Particles per task of a build (fixed: the list does not depend on the thread count).
 const BUILD_CHUNK: usize = 256;
+/// The index a build searches has cells this many times the default width: fewer rows
+/// per query, of more candidates each, which the build tests without branches (the same
+/// list, in less time: docs/xps-tuning.md).
+const BUILD_COARSE: f64 = 2.0;
 
 /// Neighbours per particle (symmetric: `j` lists `i` when `i` lists `j`).
 pub struct NeighborList {
@@ -28,7 +32,7 @@ impl NeighborList {
             return NeighborList { start: vec![0], ids: Vec::new() };
         }
         let r_max = radii.iter().copied().fold(0.0, f64::max);
-        let index = SphereIndex::<D>::around_in(x, radii, cell, r_max + skin);
+        let index = SphereIndex::<D>::around_in_coarse(x, radii, cell, r_max + skin, BUILD_COARSE);
         let periodic = cell.is_periodic();
         // rows gathered per fixed chunk into one buffer each (a list is rebuilt every few
         // dozen steps, and one allocation per particle showed in the relaxation's time)

@@ -513,3 +513,28 @@ fn clear_marks_are_conservative() {
     assert!(builds > 3, "only {builds} rebuilds");
     assert!(kept > 0, "every sphere was measured again at every rebuild");
 }
+
+/// A list row is exactly every other sphere within the two radii and the skin, sorted
+/// (the build searches an index of coarse cells: the same list), in open space and in a
+/// periodic cell, over radii of several classes of the index.
+#[test]
+fn list_rows_are_every_sphere_within_reach() {
+    let mut s = 7u64;
+    let mut next = || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let x: Vec<[f64; 3]> = (0..600).map(|_| [next(), next(), next()]).collect();
+    let r: Vec<f64> = (0..600).map(|k| if k % 10 == 0 { 0.03 + 0.03 * next() } else { 0.01 + 0.01 * next() }).collect();
+    let skin = 0.006;
+    for cell in [crate::spatial::Periodicity::open(), crate::spatial::Periodicity::cell([0.0; 3], [1.0; 3]).unwrap()] {
+        let list = NeighborList::build_in(&x, &r, skin, &cell);
+        for i in 0..x.len() {
+            let want: Vec<u32> = (0..x.len())
+                .filter(|&j| j != i && cell.distance(&x[i], &x[j]) < r[i] + r[j] + skin)
+                .map(|j| j as u32)
+                .collect();
+            assert_eq!(list.neighbors(i), &want[..], "sphere {i}, periodic {}", cell.is_periodic());
+        }
+    }
+}

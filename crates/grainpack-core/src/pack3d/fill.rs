@@ -314,6 +314,34 @@ mod tests {
         assert!(hidden > 1000, "only {hidden} floors");
     }
 
+    /// The fronts without room are found in parallel: the same spheres on one, two and
+    /// three threads, around the holes and everywhere, with a balance that lets the
+    /// smallest allowed radius go down and up as spheres come back.
+    #[test]
+    fn a_fill_does_not_depend_on_the_thread_count() {
+        let (b, c, r, gone) = holed();
+        let field = Field3(&b);
+        let go = |threads: usize, around: &[([f64; 3], f64)]| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut balance = RadiusBalance::new(&r, 3, 8, 1.0);
+                for g in &gone {
+                    balance.removed(g.1);
+                }
+                let mut spare: Vec<f64> = gone.iter().map(|g| g.1).collect();
+                let new = fill_holes(&field, &c, &r, &mut spare, around, &mut balance, &Af3dParams::default());
+                (new, spare)
+            })
+        };
+        for around in [&gone[..], &[]] {
+            let one = go(1, around);
+            assert!(one.0.len() > 10, "{} back", one.0.len());
+            assert_valid(&c, &r, &one.0);
+            assert_eq!(one, go(2, around));
+            assert_eq!(one, go(3, around));
+        }
+    }
+
     #[test]
     fn the_balance_holds_back_the_small_end() {
         let (b, c, r, gone) = holed();

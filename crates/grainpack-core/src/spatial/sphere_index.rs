@@ -55,14 +55,7 @@ impl<const D: usize> SphereIndex<D> {
     /// Index the spheres `centers`/`radii` over the box of their centres and the range of
     /// their radii.
     pub fn around(centers: &[[f64; D]], radii: &[f64]) -> Self {
-        let mut lo = [f64::INFINITY; D];
-        let mut hi = [f64::NEG_INFINITY; D];
-        for p in centers {
-            for a in 0..D {
-                lo[a] = lo[a].min(p[a]);
-                hi[a] = hi[a].max(p[a]);
-            }
-        }
+        let (lo, hi) = Self::box_of(centers);
         let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
         let r_max = radii.iter().copied().fold(0.0, f64::max);
         Self::build(lo, hi, r_min, r_max, centers, radii)
@@ -71,7 +64,7 @@ impl<const D: usize> SphereIndex<D> {
     /// Index the spheres `centers`/`radii` (radii in `[r_min, r_max]`) over the box
     /// `[lo, hi]` (positions outside are clamped into the border cells).
     pub fn build(lo: [f64; D], hi: [f64; D], r_min: f64, r_max: f64, centers: &[[f64; D]], radii: &[f64]) -> Self {
-        Self::build_with(lo, hi, r_min, r_max, centers, radii, &[])
+        Self::build_with(lo, hi, r_min, r_max, centers, radii, &[], 1.0)
     }
 
     /// [`SphereIndex::around`] in `cell`: in a periodic cell, every sphere whose centre is
@@ -79,14 +72,66 @@ impl<const D: usize> SphereIndex<D> {
     /// centre and its own id), so that queries from points in the cell within `reach` find
     /// their neighbours across the faces with the centres to measure from.
     pub fn around_in(centers: &[[f64; D]], radii: &[f64], cell: &Periodicity<D>, reach: f64) -> Self {
+        Self::around_in_coarse(centers, radii, cell, reach, 1.0)
+    }
+
+    /// [`SphereIndex::around_in`] with the cells of every class `coarse` times as wide
+    /// (at least 1): a query's candidates (a superset of what it looks for, as always)
+    /// come in fewer rows of more spheres each, and in another order within a class.
+    /// Where every query tests all of its candidates without a branch (a neighbour
+    /// list), fewer and longer rows cost less than the default.
+    pub fn around_in_coarse(
+        centers: &[[f64; D]],
+        radii: &[f64],
+        cell: &Periodicity<D>,
+        reach: f64,
+        coarse: f64,
+    ) -> Self {
+        let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
+        let r_max = radii.iter().copied().fold(0.0, f64::max);
         match cell.bounds() {
-            None => Self::around(centers, radii),
+            None => {
+                let (lo, hi) = Self::box_of(centers);
+                Self::build_with(lo, hi, r_min, r_max, centers, radii, &[], coarse)
+            }
             Some((lo, hi)) => {
-                let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
-                let r_max = radii.iter().copied().fold(0.0, f64::max);
-                Self::build_in(lo, hi, r_min, r_max, centers, radii, cell, reach)
+                let (lo, hi, ghosts) = Self::ghosts(lo, hi, r_max, centers, radii, cell, reach);
+                Self::build_with(lo, hi, r_min, r_max, centers, radii, &ghosts, coarse)
             }
         }
+    }
+
+    /// The box of the centres.
+    fn box_of(centers: &[[f64; D]]) -> ([f64; D], [f64; D]) {
+        let mut lo = [f64::INFINITY; D];
+        let mut hi = [f64::NEG_INFINITY; D];
+        for p in centers {
+            for a in 0..D {
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
+            }
+        }
+        (lo, hi)
+    }
+
+    /// The images of the spheres within `reach + r_max` of a face of the periodic `cell`
+    /// (box `[lo, hi]`), and the box widened by that margin.
+    #[allow(clippy::type_complexity)]
+    fn ghosts(
+        lo: [f64; D],
+        hi: [f64; D],
+        r_max: f64,
+        centers: &[[f64; D]],
+        radii: &[f64],
+        cell: &Periodicity<D>,
+        reach: f64,
+    ) -> ([f64; D], [f64; D], Vec<Item<D>>) {
+        let margin = reach + r_max;
+        let mut ghosts = Vec::new();
+        for (i, (c, &r)) in centers.iter().zip(radii).enumerate() {
+            cell.for_each_image(c, margin, |q| ghosts.push(Item { c: q, r, id: i as u32 }));
+        }
+        (std::array::from_fn(|a| lo[a] - margin), std::array::from_fn(|a| hi[a] + margin), ghosts)
     }
 
     /// [`SphereIndex::build`] in `cell` (see [`SphereIndex::around_in`]; the box is the
@@ -105,17 +150,13 @@ impl<const D: usize> SphereIndex<D> {
         if !cell.is_periodic() {
             return Self::build(lo, hi, r_min, r_max, centers, radii);
         }
-        let margin = reach + r_max;
-        let mut ghosts = Vec::new();
-        for (i, (c, &r)) in centers.iter().zip(radii).enumerate() {
-            cell.for_each_image(c, margin, |q| ghosts.push(Item { c: q, r, id: i as u32 }));
-        }
-        let lo = std::array::from_fn(|a| lo[a] - margin);
-        let hi = std::array::from_fn(|a| hi[a] + margin);
-        Self::build_with(lo, hi, r_min, r_max, centers, radii, &ghosts)
+        let (lo, hi, ghosts) = Self::ghosts(lo, hi, r_max, centers, radii, cell, reach);
+        Self::build_with(lo, hi, r_min, r_max, centers, radii, &ghosts, 1.0)
     }
 
-    /// [`SphereIndex::build`] with extra items (periodic images) after the spheres.
+    /// [`SphereIndex::build`] with extra items (periodic images) after the spheres, and
+    /// cells `coarse` times the class's radius bound.
+    #[allow(clippy::too_many_arguments)]
     fn build_with(
         lo: [f64; D],
         hi: [f64; D],
@@ -124,12 +165,13 @@ impl<const D: usize> SphereIndex<D> {
         centers: &[[f64; D]],
         radii: &[f64],
         ghosts: &[Item<D>],
+        coarse: f64,
     ) -> Self {
         let bounds = class_bounds(r_min.max(f64::MIN_POSITIVE), r_max.max(r_min));
         let mut classes: Vec<Class<D>> = bounds
             .iter()
             .map(|&rc| {
-                let mut cell = rc;
+                let mut cell = rc * coarse.max(1.0);
                 let count = |cell: f64| (0..D).map(|a| ((hi[a] - lo[a]) / cell).ceil().max(1.0) + 1.0).product::<f64>();
                 while count(cell) > MAX_CELLS_PER_CLASS {
                     cell *= 1.25;
