@@ -80,6 +80,36 @@ impl<const D: usize> SphereIndex<D> {
     /// come in fewer rows of more spheres each, and in another order within a class.
     /// Where every query tests all of its candidates without a branch (a neighbour
     /// list), fewer and longer rows cost less than the default.
+    ///
+    /// ```
+    /// use grainpack_core::spatial::{Periodicity, SphereIndex};
+    /// let at = |k: usize| [(k % 10) as f64, (k / 10 % 10) as f64, (k / 100) as f64];
+    /// let centers: Vec<[f64; 3]> = (0..1000).map(at).collect();
+    /// let radii: Vec<f64> = (0..1000).map(|k| if k % 7 == 0 { 0.45 } else { 0.1 }).collect();
+    /// let open = Periodicity::open();
+    /// let (fine, coarse) = (
+    ///     SphereIndex::around_in(&centers, &radii, &open, 1.0),
+    ///     SphereIndex::around_in_coarse(&centers, &radii, &open, 1.0, 3.0),
+    /// );
+    /// // the spheres within 0.8 of a point, by either index (more candidates from the coarse one)
+    /// let within = |index: &SphereIndex<3>, p: [f64; 3]| {
+    ///     let (mut ids, mut seen) = (Vec::new(), 0);
+    ///     index.for_each_candidate(&p, 0.8, |it| {
+    ///         seen += 1;
+    ///         let d = (0..3).map(|a| (p[a] - it.c[a]).powi(2)).sum::<f64>().sqrt();
+    ///         if d - it.r < 0.8 {
+    ///             ids.push(it.id);
+    ///         }
+    ///         true
+    ///     });
+    ///     ids.sort_unstable();
+    ///     (ids, seen)
+    /// };
+    /// let (a, b) = (within(&fine, [4.5, 4.2, 3.9]), within(&coarse, [4.5, 4.2, 3.9]));
+    /// assert!(!a.0.is_empty());
+    /// assert_eq!(a.0, b.0);
+    /// assert!(b.1 > a.1);
+    /// ```
     pub fn around_in_coarse(
         centers: &[[f64; D]],
         radii: &[f64],
