@@ -23,15 +23,21 @@ fn params(steps: u32) -> DemParams {
     }
 }
 
+/// A stream of numbers uniform in `[0, 1)` from `seed` (a fixed generator: the tests'
+/// spheres do not change with the `rand` crate).
+fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut s = seed;
+    move || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 /// A cluster of strongly overlapping spheres in a box with room to spare.
 fn cluster(n: usize) -> (Vec<[f64; 3]>, Vec<f64>) {
     let mut x = Vec::new();
     let mut r = Vec::new();
-    let mut s = 12345u64;
-    let mut next = || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = uniform(12345u64);
     for _ in 0..n {
         x.push([0.4 + 0.2 * next(), 0.4 + 0.2 * next(), 0.4 + 0.2 * next()]);
         r.push(0.04 + 0.03 * next());
@@ -105,11 +111,7 @@ fn two_dimensional_relaxation_works_too() {
 
 /// `n` random spheres (radii 0.02-0.04) in the unit box up to solid fraction `phi`.
 fn random_box_packing(phi: f64, seed: u64) -> (Vec<[f64; 3]>, Vec<f64>) {
-    let mut s = seed;
-    let mut next = || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = uniform(seed);
     let (mut x, mut r, mut vol) = (Vec::new(), Vec::new(), 0.0);
     while vol < phi {
         let ri = 0.02 + 0.02 * next();
@@ -434,11 +436,7 @@ fn coincident_centres_stay_finite() {
 
 #[test]
 fn top_two_is_the_two_largest_in_any_order() {
-    let mut s = 99u64;
-    let mut next = || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = uniform(99u64);
     for n in 1..40 {
         let v: Vec<f64> = (0..n).map(|_| (next() * 8.0).floor()).collect();
         let mut sorted = v.clone();
@@ -519,11 +517,7 @@ fn clear_marks_are_conservative() {
 /// periodic cell, over radii of several classes of the index.
 #[test]
 fn list_rows_are_every_sphere_within_reach() {
-    let mut s = 7u64;
-    let mut next = || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = uniform(7u64);
     let x: Vec<[f64; 3]> = (0..600).map(|_| [next(), next(), next()]).collect();
     let r: Vec<f64> = (0..600).map(|k| if k % 10 == 0 { 0.03 + 0.03 * next() } else { 0.01 + 0.01 * next() }).collect();
     let skin = 0.006;

@@ -55,10 +55,7 @@ impl<const D: usize> SphereIndex<D> {
     /// Index the spheres `centers`/`radii` over the box of their centres and the range of
     /// their radii.
     pub fn around(centers: &[[f64; D]], radii: &[f64]) -> Self {
-        let (lo, hi) = Self::box_of(centers);
-        let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
-        let r_max = radii.iter().copied().fold(0.0, f64::max);
-        Self::build(lo, hi, r_min, r_max, centers, radii)
+        Self::around_in_coarse(centers, radii, &Periodicity::open(), 0.0, 1.0)
     }
 
     /// Index the spheres `centers`/`radii` (radii in `[r_min, r_max]`) over the box
@@ -121,7 +118,15 @@ impl<const D: usize> SphereIndex<D> {
         let r_max = radii.iter().copied().fold(0.0, f64::max);
         match cell.bounds() {
             None => {
-                let (lo, hi) = Self::box_of(centers);
+                // (the box of the centres)
+                let mut lo = [f64::INFINITY; D];
+                let mut hi = [f64::NEG_INFINITY; D];
+                for p in centers {
+                    for a in 0..D {
+                        lo[a] = lo[a].min(p[a]);
+                        hi[a] = hi[a].max(p[a]);
+                    }
+                }
                 Self::build_with(lo, hi, r_min, r_max, centers, radii, &[], coarse)
             }
             Some((lo, hi)) => {
@@ -129,19 +134,6 @@ impl<const D: usize> SphereIndex<D> {
                 Self::build_with(lo, hi, r_min, r_max, centers, radii, &ghosts, coarse)
             }
         }
-    }
-
-    /// The box of the centres.
-    fn box_of(centers: &[[f64; D]]) -> ([f64; D], [f64; D]) {
-        let mut lo = [f64::INFINITY; D];
-        let mut hi = [f64::NEG_INFINITY; D];
-        for p in centers {
-            for a in 0..D {
-                lo[a] = lo[a].min(p[a]);
-                hi[a] = hi[a].max(p[a]);
-            }
-        }
-        (lo, hi)
     }
 
     /// The images of the spheres within `reach + r_max` of a face of the periodic `cell`
