@@ -116,6 +116,7 @@ pub fn compact<const D: usize, F: Field<D>>(
         holes,
         spare: Vec::new(),
         removed_at: Vec::new(),
+        warm: 0.0,
         stats: CompactStats {
             scale_start: scale,
             solid_fraction_start: solid_fraction::<D>(&radii, field.measure()),
@@ -151,6 +152,8 @@ struct Growth<'a, const D: usize, F: Field<D>> {
     removed_at: Vec<([f64; D], f64)>,
     /// The removals and put-backs per stratum of radii (the distribution kept).
     balance: RadiusBalance,
+    /// FIRE's time step at the end of the last relaxation (relative; 0 before the first).
+    warm: f64,
     stats: CompactStats,
 }
 
@@ -170,7 +173,13 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
         let mut r = Relaxation::new(std::mem::take(&mut self.centers), &radii, self.field, dem);
         // (the energies go unread here: two passes over the lists saved per relaxation)
         r.measure_energy(false);
+        // (each relaxation goes on with the last one's work: FIRE starts at the step it had
+        // reached, rather than growing it again over forty steps; docs/af3d.md)
+        if self.warm > 0.0 {
+            r.warm_start(self.warm);
+        }
         let st = r.run_with_tail(progress, tail, stall);
+        self.warm = r.fire_dt_rel();
         self.centers = r.x;
         self.stats.steps += u64::from(st.steps);
         self.stats.time_relax_s += t.elapsed().as_secs_f64();

@@ -21,13 +21,51 @@ pub const DT_MAX_REL: f64 = 2.5;
 pub const DT_MIN_REL: f64 = 0.02;
 
 impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
+    /// Start FIRE at time step `dt_rel` (relative to the stable step of the plain
+    /// integrator, clamped to `[DT_MIN_REL, fire_dt_max]`) instead of 1, for a relaxation
+    /// that goes on with an earlier one's work (the compaction's settles). Its first
+    /// [`N_DELAY`] steps do not cut the time step on a restart (FIRE 2.0's initial delay: a
+    /// start from rest has no power yet), so it does not grow the step again from the
+    /// bottom over its first forty steps (a settle may stall after fifty).
+    ///
+    /// ```
+    /// use grainpack_core::dem::{DemParams, Relaxation};
+    /// use grainpack_core::domain3::Box3;
+    /// use grainpack_core::field::Field3;
+    /// let cube = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    /// let field = Field3(&cube);
+    /// let radii = [0.2, 0.2];
+    /// let x = vec![[0.4, 0.5, 0.5], [0.6, 0.5, 0.5]];
+    /// let mut r = Relaxation::new(x, &radii, &field, DemParams::default());
+    /// r.warm_start(2.0);
+    /// r.step(); // from rest: no power, a restart, but the step is kept
+    /// assert_eq!(r.fire_dt_rel(), 2.0);
+    /// r.warm_start(100.0); // clamped to the largest step
+    /// assert!((r.fire_dt_rel() - DemParams::default().fire_dt_max).abs() < 1e-12);
+    /// ```
+    pub fn warm_start(&mut self, dt_rel: f64) {
+        let hi = self.params.fire_dt_max.max(DT_MIN_REL);
+        self.fire_dt = dt_rel.clamp(DT_MIN_REL, hi) * self.dt;
+        self.fire_hold = self.fire_steps + N_DELAY;
+    }
+
+    /// FIRE's current time step relative to the stable step of the plain integrator.
+    pub fn fire_dt_rel(&self) -> f64 {
+        self.fire_dt / self.dt
+    }
+
     /// FIRE's global control from the step's sums ([`Relaxation::gather`]): whether it
     /// restarts, the time step, the mixing factor α and the force weight of the mix,
     /// `α |v| / |a|` over the kicked velocities.
     pub(super) fn fire_control(&mut self, sums: [f64; 4]) -> (bool, f64, f64, f64) {
         let [power, vv0, va0, aa] = sums;
         let restart = power <= 0.0;
-        if restart {
+        self.fire_steps += 1;
+        if restart && self.fire_steps <= self.fire_hold {
+            // a warm start's first steps (see `warm_start`): the mix starts again, the step stays
+            self.fire_positive = 0;
+            self.fire_alpha = ALPHA_START;
+        } else if restart {
             self.fire_positive = 0;
             self.fire_dt = (self.fire_dt * F_DEC).max(DT_MIN_REL * self.dt);
             self.fire_alpha = ALPHA_START;

@@ -180,6 +180,48 @@ fn fire_step_stays_under_its_ceiling() {
 }
 
 #[test]
+fn a_warm_start_goes_on_at_the_step_reached() {
+    // random spheres past jamming (solid fraction 0.64) relaxed 400 steps, then relaxed on
+    // from those positions at rest, as the compaction's settles go on: a warm start keeps
+    // the step the first run had grown to through its first restarts (a cold one begins at
+    // 1 and is cut to half on the first), and in 40 steps it lowers the mean overlap by a
+    // quarter more than the cold start does (about 1.6 times as much here)
+    let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
+    let fb = Field3(&b);
+    let (x, r) = random_box_packing(0.64, 5);
+    let p = with(Integrator::Fire, 1);
+    let mut first = Relaxation::new(x, &r, &fb, p);
+    for _ in 0..400 {
+        first.step();
+    }
+    let reached = first.fire_dt_rel();
+    assert!(reached > 1.5, "the first run's step only grew to {reached}");
+    let on = |warm: bool| {
+        let mut relax = Relaxation::new(first.x.clone(), &r, &fb, p);
+        if warm {
+            relax.warm_start(reached);
+        }
+        relax.step();
+        let after_one = relax.fire_dt_rel();
+        for _ in 1..40 {
+            relax.step();
+        }
+        (after_one, relax.mean_overlap())
+    };
+    let ((warm_dt, warm), (cold_dt, cold)) = (on(true), on(false));
+    assert!((warm_dt - reached).abs() < 1e-12 * reached, "warm start's step {warm_dt} against {reached}");
+    assert!((cold_dt - 0.5).abs() < 1e-12, "cold start's step {cold_dt}");
+    let m0 = first.mean_overlap();
+    assert!(m0 - warm > 1.25 * (m0 - cold), "mean overlap {m0:e}, after 40 steps: warm {warm:e}, cold {cold:e}");
+    // and the clamp: a warm start stays inside FIRE's range
+    let mut relax = Relaxation::new(first.x.clone(), &r, &fb, p);
+    relax.warm_start(0.0);
+    assert!((relax.fire_dt_rel() - fire::DT_MIN_REL).abs() < 1e-12);
+    relax.warm_start(1e9);
+    assert!((relax.fire_dt_rel() - p.fire_dt_max).abs() < 1e-12 * p.fire_dt_max);
+}
+
+#[test]
 fn fire_compacts_a_crowded_box_faster_than_eq8() {
     // random spheres at solid fraction 0.55 (below jamming): after the same number of
     // steps FIRE leaves overlaps at least 10 times smaller than the paper's damping (about
@@ -227,7 +269,7 @@ fn a_jammed_relaxation_stops_once_its_overlap_stalls() {
     // overlaps left, and the stall rule ends the run long before its step budget
     let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
     let f = Field3(&b);
-    let (x, r) = random_box_packing(0.8, 5);
+    let (x, r) = random_box_packing(0.64, 5);
     let budget = 20_000;
     let mut relax = Relaxation::new(x.clone(), &r, &f, with(Integrator::Fire, budget));
     let st = relax.run_with_tail(&NoProgress, 0, true);
@@ -334,7 +376,7 @@ fn unit_cube_mesh_and_box() -> (MeshSdf, Box3) {
 fn wall_lists_of_a_mesh_match_the_exact_box() {
     let (mesh, b) = unit_cube_mesh_and_box();
     let (fm, fb) = (Field3(&mesh), Field3(&b));
-    let (x, r) = random_box_packing(0.62, 5);
+    let (x, r) = random_box_packing(0.64, 5);
     let mut rm = Relaxation::new(x.clone(), &r, &fm, params(300));
     let mut rb = Relaxation::new(x, &r, &fb, params(300));
     assert!(rm.walls.listed.iter().filter(|&&l| l).count() > 20, "few spheres near the walls have lists");
