@@ -46,7 +46,7 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
     pub fn warm_start(&mut self, dt_rel: f64) {
         let hi = self.params.fire_dt_max.max(DT_MIN_REL);
         self.fire_dt = dt_rel.clamp(DT_MIN_REL, hi) * self.dt;
-        self.fire_hold = self.fire_steps + N_DELAY;
+        self.fire_hold = N_DELAY;
     }
 
     /// FIRE's current time step relative to the stable step of the plain integrator.
@@ -60,14 +60,14 @@ impl<const D: usize, F: Field<D>> Relaxation<'_, D, F> {
     pub(super) fn fire_control(&mut self, sums: [f64; 4]) -> (bool, f64, f64, f64) {
         let [power, vv0, va0, aa] = sums;
         let restart = power <= 0.0;
-        self.fire_steps += 1;
-        if restart && self.fire_steps <= self.fire_hold {
-            // a warm start's first steps (see `warm_start`): the mix starts again, the step stays
+        // (a warm start's first steps keep the time step on a restart: see `warm_start`)
+        let held = self.fire_hold > 0;
+        self.fire_hold = self.fire_hold.saturating_sub(1);
+        if restart {
             self.fire_positive = 0;
-            self.fire_alpha = ALPHA_START;
-        } else if restart {
-            self.fire_positive = 0;
-            self.fire_dt = (self.fire_dt * F_DEC).max(DT_MIN_REL * self.dt);
+            if !held {
+                self.fire_dt = (self.fire_dt * F_DEC).max(DT_MIN_REL * self.dt);
+            }
             self.fire_alpha = ALPHA_START;
         } else {
             self.fire_positive += 1;

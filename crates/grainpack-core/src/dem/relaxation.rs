@@ -91,9 +91,8 @@ pub struct Relaxation<'a, const D: usize, F: Field<D>> {
     pub(super) fire_dt: f64,
     pub(super) fire_alpha: f64,
     pub(super) fire_positive: u32,
-    /// FIRE steps so far, and the last of those that do not cut the time step on a
-    /// restart ([`Relaxation::warm_start`]; 0: none).
-    pub(super) fire_steps: u32,
+    /// FIRE steps still to come that do not cut the time step on a restart
+    /// ([`Relaxation::warm_start`]).
     pub(super) fire_hold: u32,
     /// The step's forces and whether each particle touches another (kept between steps
     /// to save the allocation).
@@ -149,7 +148,6 @@ impl<'a, const D: usize, F: Field<D>> Relaxation<'a, D, F> {
             fire_dt: dt,
             fire_alpha: fire::ALPHA_START,
             fire_positive: 0,
-            fire_steps: 0,
             fire_hold: 0,
             forces: Vec::new(),
             held,

@@ -269,7 +269,7 @@ fn a_jammed_relaxation_stops_once_its_overlap_stalls() {
     // overlaps left, and the stall rule ends the run long before its step budget
     let b = Box3::new([0.0; 3], [1.0; 3]).unwrap();
     let f = Field3(&b);
-    let (x, r) = random_box_packing(0.64, 5);
+    let (x, r) = random_box_packing(0.8, 5);
     let budget = 20_000;
     let mut relax = Relaxation::new(x.clone(), &r, &f, with(Integrator::Fire, budget));
     let st = relax.run_with_tail(&NoProgress, 0, true);
@@ -376,7 +376,7 @@ fn unit_cube_mesh_and_box() -> (MeshSdf, Box3) {
 fn wall_lists_of_a_mesh_match_the_exact_box() {
     let (mesh, b) = unit_cube_mesh_and_box();
     let (fm, fb) = (Field3(&mesh), Field3(&b));
-    let (x, r) = random_box_packing(0.64, 5);
+    let (x, r) = random_box_packing(0.62, 5);
     let mut rm = Relaxation::new(x.clone(), &r, &fm, params(300));
     let mut rb = Relaxation::new(x, &r, &fb, params(300));
     assert!(rm.walls.listed.iter().filter(|&&l| l).count() > 20, "few spheres near the walls have lists");
