@@ -53,12 +53,22 @@ fn container(sphere: bool, size: f64) -> (Box<dyn Domain3>, Exact) {
 /// Front and compaction as `grainpack run` chains them; returns the solid fraction of the
 /// front alone (at the drawn radii), the compacted packing and the distribution.
 fn run(sphere: bool, size: f64, ratio: f64, seed: u64) -> (f64, compact::Compacted<3>, Psd) {
+    run_with(sphere, size, ratio, seed, &CompactParams::default())
+}
+
+/// [`run`] with the compaction's `params`.
+fn run_with(
+    sphere: bool,
+    size: f64,
+    ratio: f64,
+    seed: u64,
+    params: &CompactParams,
+) -> (f64, compact::Compacted<3>, Psd) {
     let (domain, _) = container(sphere, size);
     let field = Field3(domain.as_ref());
     let spec =
         PsdSpec { distribution: RadiusDistribution::Uniform { min: 1.0 / ratio, max: 1.0 }, basis: Basis::Number };
     let psd = Psd::new(spec, 3).unwrap();
-    let params = CompactParams::default();
     let mut rng = rng_from_seed(seed);
     let front = pack3d::pilot_solid_fraction(&psd, &Af3dParams::default(), &mut rng_from_seed(seed + 1)).unwrap();
     let s = compact::shrink_for(front, params.aim, 3);
@@ -68,7 +78,7 @@ fn run(sphere: bool, size: f64, ratio: f64, seed: u64) -> (f64, compact::Compact
     let front_fraction = solid_fraction::<3>(&alone.radii, field.measure());
     let holes = pack3d::FrontFill { field: &field, params: &Af3dParams::default() };
     let bounds = (psd.r_min(), psd.r_max());
-    let c = compact::compact(p.centers, p.radii, s, bounds, &field, &params, Some(&holes), &mut rng, &NoProgress);
+    let c = compact::compact(p.centers, p.radii, s, bounds, &field, params, Some(&holes), &mut rng, &NoProgress);
     (front_fraction, c, psd)
 }
 
@@ -155,4 +165,20 @@ fn compaction_densifies_a_box() {
 #[test]
 fn compaction_beats_the_front_in_a_box_of_side_12_1() {
     check(false, 12.102787535049123, 1.7323030658535759, 386).unwrap();
+}
+
+/// With too few settling rounds for the jam to go by the usual removals (three here, where
+/// this box takes 9-13), the last rounds remove more, and the strict clean-up has little
+/// left to take: without that, it took about 530 of 850 spheres and left the packing at
+/// 0.53, below the front alone (0.55).
+#[test]
+fn a_compaction_with_few_settling_rounds_still_beats_the_front() {
+    let params = CompactParams { settle_max: 3, ..CompactParams::default() };
+    let (front_fraction, c, _) = run_with(false, 14.0, 2.0, 1, &params);
+    assert!(c.stats.settle_rounds <= 3);
+    let n = c.centers.len();
+    assert!(c.stats.removed_cleanup as usize * 100 <= n, "the clean-up removed {} of {n}", c.stats.removed_cleanup);
+    let cube = Box3::new([0.0; 3], [14.0; 3]).unwrap();
+    let phi = solid_fraction::<3>(&c.radii, Field3(&cube).measure());
+    assert!(phi > front_fraction, "compacted {phi}, the front alone {front_fraction}");
 }

@@ -38,12 +38,12 @@ mod params;
 pub(crate) mod removal;
 mod stats;
 
-pub use params::{shrink_for, CompactParams, AIM_DEFAULT, SETTLE_STALL_STEPS, UNLOAD_MAX};
+pub use params::{shrink_for, CompactParams, AIM_DEFAULT, SETTLE_MAX, SETTLE_STALL_STEPS, UNLOAD_MAX};
 pub use stats::CompactStats;
 
 use params::{
-    FILL_SLACK, FILL_STRATA, FINAL_STOP, GROW_STEP, REMOVE_PER_OVERLAP, REMOVE_SHARE_MAX, REMOVE_SHARE_MIN, SETTLE_MAX,
-    STAGE_STEPS, STAGE_STOP, SWAP_EASED, SWAP_TRIES, UNLOAD_FACTOR, UNLOAD_FROM,
+    FILL_SLACK, FILL_STRATA, FINAL_STOP, GROW_STEP, REMOVE_PER_OVERLAP, REMOVE_RAMP_ROUNDS, REMOVE_SHARE_MAX,
+    REMOVE_SHARE_MIN, STAGE_STEPS, STAGE_STOP, SWAP_EASED, SWAP_TRIES, UNLOAD_FACTOR, UNLOAD_FROM,
 };
 use removal::{cover_overlaps, retain_unmarked, strata_to_remove};
 
@@ -112,6 +112,7 @@ pub fn compact<const D: usize, F: Field<D>>(
         scale,
         field,
         relax: params.relax,
+        settle_max: params.settle_max,
         bounds,
         holes,
         spare: Vec::new(),
@@ -134,6 +135,13 @@ pub fn compact<const D: usize, F: Field<D>>(
     Compacted { centers: g.centers, radii, stats: g.stats, partial: !grown || progress.cancelled() }
 }
 
+/// The factor of a removal's share with `left` settling rounds after its own: 1, doubled
+/// over each of the last [`REMOVE_RAMP_ROUNDS`] rounds (a jam has to be gone before the
+/// rounds are).
+fn ramp(left: u32) -> f64 {
+    f64::from(1u32 << REMOVE_RAMP_ROUNDS.saturating_sub(left))
+}
+
 /// The state of a compaction.
 struct Growth<'a, const D: usize, F: Field<D>> {
     centers: Vec<[f64; D]>,
@@ -143,6 +151,8 @@ struct Growth<'a, const D: usize, F: Field<D>> {
     scale: f64,
     field: &'a F,
     relax: DemParams,
+    /// Settling rounds at most ([`CompactParams::settle_max`]).
+    settle_max: u32,
     /// The distribution's `(r_min, r_max)`.
     bounds: (f64, f64),
     /// What puts removed spheres back into holes; the drawn radii of the removed spheres
@@ -250,10 +260,12 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
     fn finish(&mut self, rng: &mut Rng, progress: &dyn Progress) {
         let dem = DemParams { stop_overlap: FINAL_STOP, ..self.relax };
         let mut st = self.relax(dem, 0, true, progress);
-        for _ in 1..SETTLE_MAX {
+        self.stats.settle_rounds = 1;
+        for round in 1..self.settle_max {
             if st.max_overlap_end <= UNLOAD_FROM || progress.cancelled() {
                 break;
             }
+            self.stats.settle_rounds += 1;
             // stopped short of its step budget with overlaps left: stalled, jammed
             if st.steps < dem.steps {
                 // first the compressed spheres trade radii with smaller neighbours where that
@@ -271,7 +283,8 @@ impl<const D: usize, F: Field<D>> Growth<'_, D, F> {
                     continue;
                 }
                 self.stats.jams += 1;
-                self.remove((REMOVE_PER_OVERLAP * st.mean_overlap_end).clamp(REMOVE_SHARE_MIN, REMOVE_SHARE_MAX), rng);
+                let share = REMOVE_PER_OVERLAP * st.mean_overlap_end * ramp(self.settle_max - 1 - round);
+                self.remove(share.clamp(REMOVE_SHARE_MIN, REMOVE_SHARE_MAX), rng);
             }
             st = self.relax(dem, 0, true, progress);
             // the relaxation closed the removed spheres' holes around the jam; what room

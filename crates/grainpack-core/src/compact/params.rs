@@ -50,8 +50,14 @@ pub(crate) const FILL_STRATA: usize = 40;
 /// How far a stratum's put-backs may run ahead of the others, in square roots of its
 /// count: within the sampling noise of the stratum's count.
 pub(crate) const FILL_SLACK: f64 = 1.0;
-/// Settling relaxations at most (each up to `relax.steps` steps).
-pub(crate) const SETTLE_MAX: u32 = 30;
+/// Default of [`CompactParams::settle_max`]: settling rounds at most.
+pub const SETTLE_MAX: u32 = 30;
+/// Over the last this many settling rounds, each removal at jamming takes twice the share
+/// the one before would have (at most [`REMOVE_SHARE_MAX`]): a jam that outlasts the rounds
+/// would leave the strict clean-up to take what it still holds, the fewest spheres that
+/// leave no pair overlapping by more than its bound, which in a jammed packing is thousands
+/// of spheres where removals by strata take tens (docs/af3d.md).
+pub(crate) const REMOVE_RAMP_ROUNDS: u32 = 5;
 /// Once the settling's largest overlap is below this, the packing unloads (below).
 pub(crate) const UNLOAD_FROM: f64 = 1e-3;
 /// The unload shrinks every radius by this times the mean overlap per sphere...
@@ -67,23 +73,42 @@ pub struct CompactParams {
     pub aim: f64,
     /// The relaxation of every stage (FIRE, mesh walls, neighbour lists: [`crate::dem`]).
     pub relax: DemParams,
+    /// Settling rounds at most at the drawn radii (each a relaxation, and at a jam the
+    /// swaps, a removal and a fill; [`SETTLE_MAX`] by default).
+    pub settle_max: u32,
 }
 
 impl Default for CompactParams {
     fn default() -> Self {
-        CompactParams { aim: AIM_DEFAULT, relax: DemParams { stall_steps: SETTLE_STALL_STEPS, ..DemParams::default() } }
+        CompactParams {
+            aim: AIM_DEFAULT,
+            relax: DemParams { stall_steps: SETTLE_STALL_STEPS, ..DemParams::default() },
+            settle_max: SETTLE_MAX,
+        }
     }
 }
 
 impl CompactParams {
     /// Every problem with these settings, the relaxation's keys named under `prefix` (the
-    /// scenario's `method`) and `aim` by its field name (no scenario sets it); empty when
-    /// they are usable.
+    /// scenario's `method`), `aim` and `settle_max` by their field names (no scenario sets
+    /// them); empty when they are usable.
+    ///
+    /// ```
+    /// use grainpack_core::compact::CompactParams;
+    /// assert!(CompactParams::default().problems("method").is_empty());
+    /// let none = CompactParams { settle_max: 0, ..CompactParams::default() };
+    /// let p = none.problems("method");
+    /// assert_eq!(p.len(), 1);
+    /// assert!(p[0].to_string().contains("settle_max"), "{}", p[0]);
+    /// ```
     pub fn problems(&self, prefix: &str) -> Vec<CoreError> {
         let mut out = self.relax.problems(&format!("{prefix}.relax"));
         let a = self.aim;
         if !(a > 0.0 && a < 1.0) {
             out.push(CoreError::param("aim", format!("must lie in (0, 1), found {a}")));
+        }
+        if self.settle_max == 0 {
+            out.push(CoreError::param("settle_max", "must be at least 1, found 0"));
         }
         out
     }

@@ -15,6 +15,8 @@ pub struct CompactStats {
     pub stages: u32,
     /// Relaxation steps over the compaction.
     pub steps: u64,
+    /// Settling rounds run at the drawn radii (at most [`super::CompactParams::settle_max`]).
+    pub settle_rounds: u32,
     /// Times the growth met jamming.
     pub jams: u32,
     /// Radius swaps made at jamming.
