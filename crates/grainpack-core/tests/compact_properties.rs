@@ -169,8 +169,8 @@ fn compaction_beats_the_front_in_a_box_of_side_12_1() {
 
 /// With too few settling rounds for the jam to go by the usual removals (three here, where
 /// this box takes 9-13), the last rounds remove more, and the strict clean-up has little
-/// left to take: without that, it took 542 spheres (the last fill gave some back) and left the packing at
-/// 0.53, below the front alone (0.55).
+/// left to take: without that, it took 542 spheres (the last fill gave some back) and left
+/// the packing at 0.53, below the front alone (0.55).
 #[test]
 fn a_compaction_with_few_settling_rounds_still_beats_the_front() {
     let params = CompactParams { settle_max: 3, ..CompactParams::default() };
